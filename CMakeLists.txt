@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.18)
+project(bonelab VERSION 0.1.0 LANGUAGES C CXX)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
+  message(FATAL_ERROR "in-source builds are not supported: use scripts/setup, or cmake -B build")
+endif()
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(BONELAB_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BONELAB_FUZZ "build the libFuzzer targets (needs clang)" OFF)
+
+include(GNUInstallDirs)
+include(CTest)
+
+# One place for the warnings and sanitizer flags of every target of ours.
+function(bonelab_target_options target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wno-unused-parameter)
+  if(BONELAB_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                           -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+find_package(OpenMesh REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS C CXX)
+find_library(READLINE_LIBRARY readline REQUIRED)
+find_path(READLINE_INCLUDE_DIR readline/readline.h REQUIRED)
+find_library(MATH_LIBRARY m)
+
+add_subdirectory(src)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+
+install(FILES man/man1/bonelab.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)

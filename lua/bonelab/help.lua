@@ -1,0 +1,2 @@
+-- placeholder: replaced by the help system
+return function() print("help is not written yet") end

@@ -1,0 +1,6 @@
+-- bonelab: the module table returned by require "bonelab". Each field is one of bonelab's modules.
+local bonelab = {
+  mesh = require "bonelab.mesh",
+  help = require "bonelab.help",
+}
+return bonelab

@@ -1,0 +1,53 @@
+# Layers, bottom up: shim (C++ wrappers) <- core (C11 geometry and numerics) <- bind (Lua) <- program.
+
+add_library(bonelab_shim STATIC
+  shim/meshio.cpp
+)
+target_include_directories(bonelab_shim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/shim)
+target_link_libraries(bonelab_shim PRIVATE OpenMeshCore)
+set_target_properties(bonelab_shim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+bonelab_target_options(bonelab_shim)
+
+add_library(bonelab_core STATIC
+  core/mesh.c
+  core/mesh_io.c
+  core/mesh_geometry.c
+  core/mesh_transform.c
+  core/mesh_check.c
+  core/mesh_primitives.c
+)
+target_include_directories(bonelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
+target_link_libraries(bonelab_core PRIVATE bonelab_shim PUBLIC OpenMP::OpenMP_C ${MATH_LIBRARY})
+set_target_properties(bonelab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+bonelab_target_options(bonelab_core)
+
+# The Lua library of lua/, embedded in the program so that it is found from any working directory.
+file(GLOB_RECURSE BONELAB_LUA_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lua/*.lua)
+set(BONELAB_EMBEDDED_C ${CMAKE_CURRENT_BINARY_DIR}/embedded_lua.c)
+add_custom_command(
+  OUTPUT ${BONELAB_EMBEDDED_C}
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/lua -DOUTPUT=${BONELAB_EMBEDDED_C}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_lua.cmake
+  DEPENDS ${BONELAB_LUA_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_lua.cmake
+  COMMENT "embedding lua/ in the program")
+
+add_library(bonelab_bind STATIC
+  bind/bind_util.c
+  bind/lbonelab.c
+  bind/lmesh.c
+  ${BONELAB_EMBEDDED_C}
+)
+target_include_directories(bonelab_bind PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bind)
+target_link_libraries(bonelab_bind PUBLIC bonelab_core PkgConfig::LUA)
+bonelab_target_options(bonelab_bind)
+
+add_executable(bonelab
+  main.c
+  repl/repl.c
+)
+target_include_directories(bonelab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${READLINE_INCLUDE_DIR})
+target_compile_definitions(bonelab PRIVATE BONELAB_VERSION="${PROJECT_VERSION}")
+target_link_libraries(bonelab PRIVATE bonelab_bind ${READLINE_LIBRARY})
+set_target_properties(bonelab PROPERTIES LINKER_LANGUAGE CXX)
+bonelab_target_options(bonelab)
+install(TARGETS bonelab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

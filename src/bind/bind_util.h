@@ -1,0 +1,34 @@
+/* bind_util: argument checks and conversions shared by every binding in src/bind.
+ *
+ * Convention (also in the man page): a failure of the outside world (a missing or unreadable file) returns
+ * nil and a message; misuse (a wrong argument type, an impossible option) raises an error. */
+#ifndef BONELAB_BIND_UTIL_H
+#define BONELAB_BIND_UTIL_H
+
+#include <lua.h>
+#include <lauxlib.h>
+#include <stddef.h>
+
+/* Makes (or finds) the metatable `tname`, whose __index is the table itself, with the given methods. */
+void bl_newclass(lua_State *L, const char *tname, const luaL_Reg *methods);
+
+/* Returns the usual outside-world failure: pushes nil and msg, returns 2. */
+int bl_fail(lua_State *L, const char *msg);
+
+/* Reads a finite number: raises "bad argument #arg to 'f' (finite number expected, got nan)". */
+double bl_checkfinite(lua_State *L, int arg);
+/* Reads a table {x, y, z} (or three numbers starting at arg when `loose`) into v. */
+void bl_checkvec3(lua_State *L, int arg, double v[3]);
+void bl_pushvec3(lua_State *L, const double v[3]);
+
+/* Options tables. `arg` may be none or nil (then every getter returns its default). The getters raise
+ * "bad argument #arg to 'f' (option 'name': number expected, got string)". */
+void bl_checkoptions(lua_State *L, int arg, const char *const known[]); /* raises on an unknown option */
+double bl_optnumber(lua_State *L, int arg, const char *name, double def);
+lua_Integer bl_optinteger(lua_State *L, int arg, const char *name, lua_Integer def);
+int bl_optboolean(lua_State *L, int arg, const char *name, int def);
+const char *bl_optstring(lua_State *L, int arg, const char *name, const char *def);
+/* One of the strings of `lst`, returned as its index (like luaL_checkoption, for an option field). */
+int bl_optchoice(lua_State *L, int arg, const char *name, const char *def, const char *const lst[]);
+
+#endif

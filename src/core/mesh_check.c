@@ -1,0 +1,2 @@
+/* mesh_check: being written */
+#include "mesh_check.h"

@@ -1,0 +1,2 @@
+/* mesh_geometry: being written */
+#include "mesh_geometry.h"

@@ -1,0 +1,2 @@
+/* mesh_io: being written */
+#include "mesh_io.h"

@@ -1,0 +1,2 @@
+/* mesh_primitives: being written */
+#include "mesh_primitives.h"

@@ -1,0 +1,2 @@
+/* mesh_transform: being written */
+#include "mesh_transform.h"

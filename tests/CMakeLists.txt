@@ -1,0 +1,21 @@
+# C tests of the core (one executable per core module) and Lua specs run by the bonelab program.
+
+function(bonelab_c_test name)
+  add_executable(${name} core/${name}.c)
+  target_link_libraries(${name} PRIVATE bonelab_core)
+  bonelab_target_options(${name})
+  add_test(NAME core/${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(core/${name} PROPERTIES ENVIRONMENT
+    "BONELAB_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;BONELAB_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+endfunction()
+
+# A spec is a Lua script of plain asserts; it exits 77 to say "skipped" (data absent), with the reason.
+function(bonelab_lua_spec name)
+  add_test(NAME lua/${name} COMMAND bonelab ${CMAKE_CURRENT_SOURCE_DIR}/lua/${name}.lua
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(lua/${name} PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT
+    "BONELAB_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;BONELAB_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+endfunction()
+
+bonelab_c_test(test_mesh)
+bonelab_lua_spec(mesh_spec)

@@ -1,0 +1,48 @@
+-- helper: what every spec shares. Load with dofile(arg[0]:match("^(.*/)") .. "helper.lua").
+local helper = {}
+
+-- Asserts that f(...) raises an error whose message contains msg (plain text, not a pattern).
+function helper.checkerr(msg, f, ...)
+  local ok, err = pcall(f, ...)
+  assert(not ok, "expected an error containing '" .. msg .. "', got success")
+  err = tostring(err)
+  assert(err:find(msg, 1, true), "expected an error containing '" .. msg .. "', got '" .. err .. "'")
+end
+
+-- Asserts the outside-world failure convention: nil, message containing msg.
+function helper.checkfail(msg, v, err)
+  assert(v == nil, "expected nil, got " .. tostring(v))
+  assert(type(err) == "string" and err:find(msg, 1, true),
+         "expected a message containing '" .. msg .. "', got '" .. tostring(err) .. "'")
+end
+
+function helper.near(a, b, tol)
+  tol = tol or 1e-9
+  assert(math.abs(a - b) <= tol, string.format("%.17g is not within %g of %.17g", a, tol, b))
+end
+
+-- A fresh scratch directory for the spec's files.
+function helper.tmpdir()
+  local p = os.tmpname()
+  os.remove(p)
+  assert(os.execute("mkdir -p '" .. p .. "'"))
+  return p
+end
+
+-- The shared real-bone data, or nil: a spec that needs it calls helper.skip when it is absent.
+function helper.shared_data(sub)
+  local root = os.getenv("BONELAB_SHARED_DATA") or "../shared/data"
+  local f = io.open(root .. "/" .. sub, "r")
+  if not f then return nil end
+  f:close()
+  return root .. "/" .. sub
+end
+
+function helper.skip(why)
+  io.stderr:write("skipped: ", why, "\n")
+  os.exit(77)
+end
+
+helper.data = os.getenv("BONELAB_TEST_DATA") or "tests/data"
+
+return helper
