@@ -31,8 +31,16 @@ void mesh_clear_fields(mesh_t *m) {
   m->nfields = 0;
 }
 
+static void drop_index(mesh_t *m) {
+  if (m->index && m->index_free) m->index_free(m->index);
+  m->index = NULL;
+  m->index_free = NULL;
+  m->index_version = 0;
+}
+
 void mesh_free(mesh_t *m) {
   if (!m) return;
+  drop_index(m);
   mesh_clear_fields(m);
   free(m->vertices);
   free(m->faces);
@@ -75,6 +83,7 @@ mesh_t *mesh_from_arrays(const double *vertices, size_t nvertices, const uint32_
 
 void mesh_swap_contents(mesh_t *m, mesh_t *src) {
   uint64_t version = m->version;
+  drop_index(m);
   mesh_clear_fields(m);
   free(m->vertices);
   free(m->faces);

@@ -31,6 +31,11 @@ typedef struct mesh {
   size_t nfields;
   mesh_field_t *fields; /* per-vertex scalar fields (deviation, labels), dropped when topology changes */
   uint64_t version;   /* bumped by every change */
+  /* Derived data owned by the mesh, valid while index_version == version: the closest-point index of
+   * src/core/closest.h. mesh_free calls index_free; copies do not share it. */
+  void *index;
+  uint64_t index_version;
+  void (*index_free)(void *index);
 } mesh_t;
 
 /* Creation and ownership. mesh_new allocates uninitialised arrays of the given sizes (either may be 0);
