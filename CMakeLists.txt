@@ -23,6 +23,8 @@ include(CTest)
 # One place for the warnings and sanitizer flags of every target of ours.
 function(bonelab_target_options target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wno-unused-parameter)
+  # POSIX and the usual math constants (M_PI) under -std=c11
+  target_compile_definitions(${target} PRIVATE _DEFAULT_SOURCE)
   if(BONELAB_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                            -fno-sanitize-recover=undefined)
