@@ -1,2 +1,150 @@
 /* bind_util: argument checks and conversions shared by every binding. */
 #include "bind_util.h"
+
+#include <math.h>
+#include <string.h>
+
+void bl_newclass(lua_State *L, const char *tname, const luaL_Reg *methods) {
+  luaL_newmetatable(L, tname);
+  luaL_setfuncs(L, methods, 0);
+  lua_pushvalue(L, -1);
+  lua_setfield(L, -2, "__index");
+}
+
+int bl_fail(lua_State *L, const char *msg) {
+  lua_pushnil(L);
+  lua_pushstring(L, msg);
+  return 2;
+}
+
+double bl_checkfinite(lua_State *L, int arg) {
+  double x = luaL_checknumber(L, arg);
+  if (!isfinite(x)) luaL_argerror(L, arg, lua_pushfstring(L, "finite number expected, got %f", x));
+  return x;
+}
+
+void bl_checkvec3(lua_State *L, int arg, double v[3]) {
+  luaL_checktype(L, arg, LUA_TTABLE);
+  for (int k = 0; k < 3; k++) {
+    int t = lua_rawgeti(L, arg, k + 1);
+    int isnum = 0;
+    v[k] = lua_tonumberx(L, -1, &isnum);
+    lua_pop(L, 1);
+    if (t != LUA_TNUMBER || !isnum)
+      luaL_argerror(L, arg, lua_pushfstring(L, "{x, y, z} expected, item %d is %s", k + 1, lua_typename(L, t)));
+    if (!isfinite(v[k])) luaL_argerror(L, arg, lua_pushfstring(L, "item %d is not finite", k + 1));
+  }
+}
+
+void bl_pushvec3(lua_State *L, const double v[3]) {
+  lua_createtable(L, 3, 0);
+  for (int k = 0; k < 3; k++) {
+    lua_pushnumber(L, v[k]);
+    lua_rawseti(L, -2, k + 1);
+  }
+}
+
+void bl_checkoptions(lua_State *L, int arg, const char *const known[]) {
+  if (lua_isnoneornil(L, arg)) return;
+  luaL_checktype(L, arg, LUA_TTABLE);
+  lua_pushnil(L);
+  while (lua_next(L, arg)) {
+    lua_pop(L, 1);
+    if (lua_type(L, -1) != LUA_TSTRING)
+      luaL_argerror(L, arg, lua_pushfstring(L, "option names must be strings, got %s", luaL_typename(L, -1)));
+    const char *name = lua_tostring(L, -1);
+    int found = 0;
+    for (const char *const *k = known; *k && !found; k++) found = strcmp(*k, name) == 0;
+    if (!found) {
+      luaL_Buffer b;
+      luaL_buffinit(L, &b);
+      for (const char *const *k = known; *k; k++) {
+        if (k != known) luaL_addstring(&b, ", ");
+        luaL_addstring(&b, *k);
+      }
+      luaL_pushresult(&b);
+      luaL_argerror(L, arg, lua_pushfstring(L, "unknown option '%s' (known: %s)", name, lua_tostring(L, -1)));
+    }
+  }
+}
+
+/* Pushes opts[name] and returns its type; LUA_TNIL when arg is absent. */
+static int getopt(lua_State *L, int arg, const char *name) {
+  if (lua_isnoneornil(L, arg)) {
+    lua_pushnil(L);
+    return LUA_TNIL;
+  }
+  luaL_checktype(L, arg, LUA_TTABLE);
+  return lua_getfield(L, arg, name);
+}
+
+static int opterror(lua_State *L, int arg, const char *name, const char *expected) {
+  return luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': %s expected, got %s", name, expected,
+                                               luaL_typename(L, -1)));
+}
+
+double bl_optnumber(lua_State *L, int arg, const char *name, double def) {
+  if (getopt(L, arg, name) == LUA_TNIL) {
+    lua_pop(L, 1);
+    return def;
+  }
+  int isnum = 0;
+  double x = lua_tonumberx(L, -1, &isnum);
+  if (!isnum || lua_type(L, -1) != LUA_TNUMBER) opterror(L, arg, name, "number");
+  if (!isfinite(x)) opterror(L, arg, name, "finite number");
+  lua_pop(L, 1);
+  return x;
+}
+
+lua_Integer bl_optinteger(lua_State *L, int arg, const char *name, lua_Integer def) {
+  if (getopt(L, arg, name) == LUA_TNIL) {
+    lua_pop(L, 1);
+    return def;
+  }
+  int isint = 0;
+  lua_Integer x = lua_tointegerx(L, -1, &isint);
+  if (!isint || lua_type(L, -1) != LUA_TNUMBER) opterror(L, arg, name, "integer");
+  lua_pop(L, 1);
+  return x;
+}
+
+int bl_optboolean(lua_State *L, int arg, const char *name, int def) {
+  int t = getopt(L, arg, name);
+  if (t == LUA_TNIL) {
+    lua_pop(L, 1);
+    return def;
+  }
+  if (t != LUA_TBOOLEAN) opterror(L, arg, name, "boolean");
+  int b = lua_toboolean(L, -1);
+  lua_pop(L, 1);
+  return b;
+}
+
+const char *bl_optstring(lua_State *L, int arg, const char *name, const char *def) {
+  int t = getopt(L, arg, name);
+  if (t == LUA_TNIL) {
+    lua_pop(L, 1);
+    return def;
+  }
+  if (t != LUA_TSTRING) opterror(L, arg, name, "string");
+  const char *s = lua_tostring(L, -1);
+  lua_pop(L, 1); /* still referenced by the options table, so s stays valid */
+  return s;
+}
+
+int bl_optchoice(lua_State *L, int arg, const char *name, const char *def, const char *const lst[]) {
+  const char *s = bl_optstring(L, arg, name, def);
+  for (int i = 0; lst[i]; i++)
+    if (strcmp(lst[i], s) == 0) return i;
+  luaL_Buffer b;
+  luaL_buffinit(L, &b);
+  for (int i = 0; lst[i]; i++) {
+    if (i) luaL_addstring(&b, ", ");
+    luaL_addchar(&b, '"');
+    luaL_addstring(&b, lst[i]);
+    luaL_addchar(&b, '"');
+  }
+  luaL_pushresult(&b);
+  return luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': invalid value '%s' (expected one of %s)", name, s,
+                                               lua_tostring(L, -1)));
+}
