@@ -1,6 +1,568 @@
-/* lmesh: being written */
+/* lmesh: the bonelab.mesh userdata: files, geometry queries, changes, checks and per-vertex fields.
+ *
+ * The userdata holds a pointer to a core mesh_t; close() frees it and leaves NULL, the "closed" state that
+ * every method rejects ("attempt to use a closed mesh"). The module table is also the __index table, so
+ * m:area() and mesh.area(m) are the same function. */
 #include "lmesh.h"
+
 #include <lauxlib.h>
-mesh_t *lmesh_check(lua_State *L, int arg) { mesh_t **p = luaL_checkudata(L, arg, BL_MESH); return *p; }
-void lmesh_push(lua_State *L, mesh_t *m) { mesh_t **p = lua_newuserdatauv(L, sizeof *p, 1); *p = m; luaL_setmetatable(L, BL_MESH); }
-int luaopen_bonelab_mesh(lua_State *L) { lua_newtable(L); return 1; }
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bind_util.h"
+#include "mesh_check.h"
+#include "mesh_geometry.h"
+#include "mesh_io.h"
+#include "mesh_primitives.h"
+#include "mesh_transform.h"
+
+/* ---- the object ---- */
+
+static mesh_t **tobox(lua_State *L, int arg) { return (mesh_t **)luaL_checkudata(L, arg, BL_MESH); }
+
+mesh_t *lmesh_check(lua_State *L, int arg) {
+  mesh_t **box = tobox(L, arg);
+  if (!*box) luaL_error(L, "attempt to use a closed mesh");
+  return *box;
+}
+
+mesh_t *lmesh_test(lua_State *L, int arg) {
+  mesh_t **box = (mesh_t **)luaL_testudata(L, arg, BL_MESH);
+  return box ? *box : NULL;
+}
+
+static int newbox(lua_State *L) {
+  mesh_t **box = (mesh_t **)lua_newuserdatauv(L, sizeof *box, 1);
+  *box = NULL; /* closed until filled: nothing half-made if the metatable step fails */
+  luaL_setmetatable(L, BL_MESH);
+  return 1;
+}
+
+void lmesh_push(lua_State *L, mesh_t *m) {
+  if (!m) luaL_error(L, "not enough memory");
+  /* the box is allocated in protected mode, so that a failure frees m instead of leaking it */
+  lua_pushcfunction(L, newbox);
+  if (lua_pcall(L, 0, 1, 0) != LUA_OK) {
+    mesh_free(m);
+    lua_error(L);
+  }
+  *(mesh_t **)lua_touserdata(L, -1) = m;
+}
+
+static int l_mesh_close(lua_State *L) {
+  mesh_t **box = tobox(L, 1);
+  mesh_free(*box);
+  *box = NULL;
+  return 0;
+}
+
+static int l_mesh_tostring(lua_State *L) {
+  mesh_t **box = tobox(L, 1);
+  if (!*box) {
+    lua_pushliteral(L, "mesh (closed)");
+    return 1;
+  }
+  double lo[3], hi[3];
+  mesh_bbox(*box, lo, hi);
+  char buf[160];
+  snprintf(buf, sizeof buf, "mesh: %zu vertices, %zu faces, %.1f x %.1f x %.1f mm", (*box)->nvertices,
+           (*box)->nfaces, hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  lua_pushstring(L, buf);
+  return 1;
+}
+
+/* ---- construction ---- */
+
+static int l_mesh_load(lua_State *L) {
+  const char *path = luaL_checkstring(L, 1);
+  static const char *const known[] = {"units", NULL};
+  static const char *const units[] = {"mm", "cm", "m", NULL};
+  static const double scale[] = {1, 10, 1000};
+  bl_checkoptions(L, 2, known);
+  mesh_load_options_t o = {scale[bl_optchoice(L, 2, "units", "mm", units)]};
+  char err[BL_ERRLEN];
+  mesh_t *m = mesh_load(path, &o, err);
+  if (!m) return bl_fail(L, err);
+  lmesh_push(L, m);
+  return 1;
+}
+
+static size_t checklength(lua_State *L, int arg, const char *what) {
+  luaL_checktype(L, arg, LUA_TTABLE);
+  lua_Integer n = luaL_len(L, arg);
+  if (n < 0) luaL_argerror(L, arg, lua_pushfstring(L, "%s: negative length", what));
+  return (size_t)n;
+}
+
+/* Reads item i of the table at arg, itself a table of three numbers, into v (doubles or indices). */
+static void checktriple(lua_State *L, int arg, size_t i, const char *what, double v[3]) {
+  if (lua_rawgeti(L, arg, (lua_Integer)i + 1) != LUA_TTABLE)
+    luaL_argerror(L, arg, lua_pushfstring(L, "%s %d: table of 3 numbers expected, got %s", what, (int)i + 1,
+                                          luaL_typename(L, -1)));
+  for (int k = 0; k < 3; k++) {
+    int isnum = 0;
+    lua_rawgeti(L, -1, k + 1);
+    v[k] = lua_tonumberx(L, -1, &isnum);
+    if (!isnum || !isfinite(v[k]))
+      luaL_argerror(L, arg, lua_pushfstring(L, "%s %d: item %d is not a finite number", what, (int)i + 1, k + 1));
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+}
+
+/* Fills dst (n by 3) from a Lua table of {x, y, z}. */
+static void checkpoints(lua_State *L, int arg, size_t n, double *dst) {
+  for (size_t i = 0; i < n; i++) checktriple(L, arg, i, "vertex", dst + 3 * i);
+}
+
+static int l_mesh_from(lua_State *L) {
+  size_t nv = checklength(L, 1, "vertices"), nf = checklength(L, 2, "faces");
+  mesh_t *m = mesh_new(nv, nf);
+  lmesh_push(L, m); /* owned by Lua from here, so errors below free it */
+  checkpoints(L, 1, nv, m->vertices);
+  for (size_t f = 0; f < nf; f++) {
+    double t[3];
+    checktriple(L, 2, f, "face", t);
+    for (int k = 0; k < 3; k++) {
+      if (t[k] != floor(t[k]) || t[k] < 1 || t[k] > (double)nv)
+        luaL_argerror(L, 2, lua_pushfstring(L, "face %d: vertex index %f out of range 1..%d", (int)f + 1, t[k],
+                                            (int)nv));
+      m->faces[3 * f + k] = (uint32_t)t[k] - 1;
+    }
+  }
+  return 1;
+}
+
+static int l_mesh_icosphere(lua_State *L) {
+  double r = luaL_optnumber(L, 1, 1);
+  lua_Integer level = luaL_optinteger(L, 2, 3);
+  luaL_argcheck(L, r > 0 && isfinite(r), 1, "radius must be positive");
+  luaL_argcheck(L, level >= 0 && level <= 9, 2, "level must be in 0..9");
+  lmesh_push(L, mesh_icosphere(r, (int)level));
+  return 1;
+}
+
+static int l_mesh_box(lua_State *L) {
+  double sx = luaL_optnumber(L, 1, 1);
+  double sy = luaL_optnumber(L, 2, sx), sz = luaL_optnumber(L, 3, sx);
+  luaL_argcheck(L, sx > 0 && sy > 0 && sz > 0 && isfinite(sx + sy + sz), 1, "sizes must be positive");
+  lmesh_push(L, mesh_box(sx, sy, sz));
+  return 1;
+}
+
+static int l_mesh_cylinder(lua_State *L) {
+  double r = luaL_optnumber(L, 1, 1), h = luaL_optnumber(L, 2, 1);
+  lua_Integer n = luaL_optinteger(L, 3, 32);
+  luaL_argcheck(L, r > 0 && isfinite(r), 1, "radius must be positive");
+  luaL_argcheck(L, h > 0 && isfinite(h), 2, "height must be positive");
+  luaL_argcheck(L, n >= 3 && n <= 1000000, 3, "segments must be in 3..1000000");
+  lmesh_push(L, mesh_cylinder(r, h, (int)n));
+  return 1;
+}
+
+static int l_mesh_copy(lua_State *L) {
+  lmesh_push(L, mesh_copy(lmesh_check(L, 1)));
+  return 1;
+}
+
+/* ---- files ---- */
+
+static int l_mesh_save(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  const char *path = luaL_checkstring(L, 2);
+  static const char *const known[] = {"binary", "field", "range", NULL};
+  bl_checkoptions(L, 3, known);
+  const char *fmt = mesh_format_of(path);
+  mesh_save_options_t o = {0};
+  o.binary = bl_optboolean(L, 3, "binary", fmt && strcmp(fmt, "stl") == 0 ? 1 : fmt && strcmp(fmt, "ply") == 0);
+  o.field = bl_optstring(L, 3, "field", NULL);
+  if (o.field && !mesh_get_field(m, o.field))
+    luaL_argerror(L, 3, lua_pushfstring(L, "option 'field': the mesh has no field '%s'", o.field));
+  if (!lua_isnoneornil(L, 3) && lua_getfield(L, 3, "range") != LUA_TNIL) {
+    double r[3] = {0, 0, 0};
+    luaL_argcheck(L, lua_istable(L, -1) && luaL_len(L, -1) == 2, 3, "option 'range': {min, max} expected");
+    for (int k = 0; k < 2; k++) {
+      lua_rawgeti(L, -1, k + 1);
+      r[k] = luaL_checknumber(L, -1);
+      lua_pop(L, 1);
+    }
+    luaL_argcheck(L, r[0] < r[1], 3, "option 'range': min must be below max");
+    o.range_min = r[0];
+    o.range_max = r[1];
+  }
+  char err[BL_ERRLEN];
+  if (mesh_save(m, path, &o, err) != 0) return bl_fail(L, err);
+  lua_pushboolean(L, 1);
+  return 1;
+}
+
+/* ---- queries ---- */
+
+static int l_mesh_nvertices(lua_State *L) {
+  lua_pushinteger(L, (lua_Integer)lmesh_check(L, 1)->nvertices);
+  return 1;
+}
+
+static int l_mesh_nfaces(lua_State *L) {
+  lua_pushinteger(L, (lua_Integer)lmesh_check(L, 1)->nfaces);
+  return 1;
+}
+
+static size_t checkvertex(lua_State *L, const mesh_t *m, int arg) {
+  lua_Integer i = luaL_checkinteger(L, arg);
+  if (i < 1 || (size_t)i > m->nvertices)
+    luaL_argerror(L, arg, lua_pushfstring(L, "vertex %I out of range 1..%I", i, (lua_Integer)m->nvertices));
+  return (size_t)i - 1;
+}
+
+static int l_mesh_vertex(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  const double *p = m->vertices + 3 * checkvertex(L, m, 2);
+  for (int k = 0; k < 3; k++) lua_pushnumber(L, p[k]);
+  return 3;
+}
+
+static void pushpoints(lua_State *L, const double *p, size_t n) {
+  lua_createtable(L, (int)n, 0);
+  for (size_t i = 0; i < n; i++) {
+    bl_pushvec3(L, p + 3 * i);
+    lua_rawseti(L, -2, (lua_Integer)i + 1);
+  }
+}
+
+static int l_mesh_vertices(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  pushpoints(L, m->vertices, m->nvertices);
+  return 1;
+}
+
+static int l_mesh_faces(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  lua_createtable(L, (int)m->nfaces, 0);
+  for (size_t f = 0; f < m->nfaces; f++) {
+    lua_createtable(L, 3, 0);
+    for (int k = 0; k < 3; k++) {
+      lua_pushinteger(L, (lua_Integer)m->faces[3 * f + k] + 1);
+      lua_rawseti(L, -2, k + 1);
+    }
+    lua_rawseti(L, -2, (lua_Integer)f + 1);
+  }
+  return 1;
+}
+
+static int l_mesh_bbox(lua_State *L) {
+  double lo[3], hi[3];
+  mesh_bbox(lmesh_check(L, 1), lo, hi);
+  bl_pushvec3(L, lo);
+  bl_pushvec3(L, hi);
+  return 2;
+}
+
+static int l_mesh_centroid(lua_State *L) {
+  double c[3];
+  mesh_centroid(lmesh_check(L, 1), c);
+  bl_pushvec3(L, c);
+  return 1;
+}
+
+static int l_mesh_area(lua_State *L) {
+  lua_pushnumber(L, mesh_area(lmesh_check(L, 1)));
+  return 1;
+}
+
+static int l_mesh_volume(lua_State *L) {
+  lua_pushnumber(L, mesh_volume(lmesh_check(L, 1)));
+  return 1;
+}
+
+static int l_mesh_normals(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  /* a userdata buffer, so that an error while building the table leaks nothing */
+  double *n = (double *)lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * 3 * sizeof *n, 0);
+  mesh_vertex_normals(m, n);
+  pushpoints(L, n, m->nvertices);
+  return 1;
+}
+
+static int l_mesh_edge_lengths(lua_State *L) {
+  double lo, mean, hi;
+  mesh_edge_lengths(lmesh_check(L, 1), &lo, &mean, &hi);
+  lua_pushnumber(L, lo);
+  lua_pushnumber(L, mean);
+  lua_pushnumber(L, hi);
+  return 3;
+}
+
+/* ---- changes ---- */
+
+static int l_mesh_set_vertex(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  size_t i = checkvertex(L, m, 2);
+  double p[3];
+  for (int k = 0; k < 3; k++) p[k] = bl_checkfinite(L, 3 + k);
+  memcpy(m->vertices + 3 * i, p, sizeof p);
+  mesh_touch(m);
+  lua_settop(L, 1);
+  return 1;
+}
+
+static int l_mesh_set_vertices(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  size_t n = checklength(L, 2, "vertices");
+  if (n != m->nvertices)
+    luaL_argerror(L, 2, lua_pushfstring(L, "%I vertices expected, got %I", (lua_Integer)m->nvertices,
+                                        (lua_Integer)n));
+  /* read everything before changing anything, so a bad item leaves the mesh as it was */
+  double *p = (double *)lua_newuserdatauv(L, (n ? n : 1) * 3 * sizeof *p, 0);
+  checkpoints(L, 2, n, p);
+  memcpy(m->vertices, p, n * 3 * sizeof *p);
+  mesh_touch(m);
+  lua_settop(L, 1);
+  return 1;
+}
+
+/* A 3-vector from either a table {x, y, z} or three numbers; a single number n gives {n, n, n} when
+ * `uniform`. Returns the index of the next argument. */
+static int checkvector(lua_State *L, int arg, double v[3], int uniform) {
+  if (lua_istable(L, arg)) {
+    bl_checkvec3(L, arg, v);
+    return arg + 1;
+  }
+  v[0] = bl_checkfinite(L, arg);
+  if (uniform && lua_isnoneornil(L, arg + 1)) {
+    v[1] = v[2] = v[0];
+    return arg + 1;
+  }
+  v[1] = bl_checkfinite(L, arg + 1);
+  v[2] = bl_checkfinite(L, arg + 2);
+  return arg + 3;
+}
+
+static int checkaxis(lua_State *L, int arg) {
+  static const char *const axes[] = {"x", "y", "z", NULL};
+  return luaL_checkoption(L, arg, NULL, axes);
+}
+
+static int l_mesh_translate(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  double d[3];
+  checkvector(L, 2, d, 0);
+  mesh_translate(m, d[0], d[1], d[2]);
+  lua_settop(L, 1);
+  return 1;
+}
+
+static int l_mesh_scale(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  double s[3];
+  checkvector(L, 2, s, 1);
+  luaL_argcheck(L, s[0] != 0 && s[1] != 0 && s[2] != 0, 2, "scale factors must not be zero");
+  mesh_scale(m, s[0], s[1], s[2]);
+  lua_settop(L, 1);
+  return 1;
+}
+
+static int l_mesh_rotate(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  double axis[3] = {0, 0, 0}, centre[3];
+  if (lua_type(L, 2) == LUA_TSTRING)
+    axis[checkaxis(L, 2)] = 1;
+  else
+    bl_checkvec3(L, 2, axis);
+  luaL_argcheck(L, axis[0] != 0 || axis[1] != 0 || axis[2] != 0, 2, "axis must not be zero");
+  double degrees = bl_checkfinite(L, 3);
+  int has_centre = !lua_isnoneornil(L, 4);
+  if (has_centre) bl_checkvec3(L, 4, centre);
+  mesh_rotate(m, axis, degrees, has_centre ? centre : NULL);
+  lua_settop(L, 1);
+  return 1;
+}
+
+static int l_mesh_mirror(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  mesh_mirror(m, checkaxis(L, 2));
+  lua_settop(L, 1);
+  return 1;
+}
+
+/* Reads a 4x4 matrix given as 4 rows of 4 numbers, or as 16 numbers row by row. */
+static void checkmatrix(lua_State *L, int arg, double M[16]) {
+  luaL_checktype(L, arg, LUA_TTABLE);
+  int nested = lua_rawgeti(L, arg, 1) == LUA_TTABLE;
+  lua_pop(L, 1);
+  lua_Integer n = luaL_len(L, arg);
+  if (n != (nested ? 4 : 16)) luaL_argerror(L, arg, "4x4 matrix expected (4 rows of 4, or 16 numbers)");
+  for (int i = 0; i < 16; i++) {
+    int isnum = 0;
+    if (nested) {
+      if (lua_rawgeti(L, arg, i / 4 + 1) != LUA_TTABLE || luaL_len(L, -1) != 4)
+        luaL_argerror(L, arg, lua_pushfstring(L, "row %d: 4 numbers expected", i / 4 + 1));
+      lua_rawgeti(L, -1, i % 4 + 1);
+      M[i] = lua_tonumberx(L, -1, &isnum);
+      lua_pop(L, 2);
+    } else {
+      lua_rawgeti(L, arg, i + 1);
+      M[i] = lua_tonumberx(L, -1, &isnum);
+      lua_pop(L, 1);
+    }
+    if (!isnum || !isfinite(M[i]))
+      luaL_argerror(L, arg, lua_pushfstring(L, "entry (%d, %d) is not a finite number", i / 4 + 1, i % 4 + 1));
+  }
+  if (M[12] != 0 || M[13] != 0 || M[14] != 0 || M[15] != 1)
+    luaL_argerror(L, arg, "last row must be 0 0 0 1 (affine transforms only)");
+}
+
+static int l_mesh_transform(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  double M[16];
+  checkmatrix(L, 2, M);
+  mesh_transform(m, M);
+  lua_settop(L, 1);
+  return 1;
+}
+
+/* ---- checks and repairs ---- */
+
+#define SETINT(field)                                   \
+  do {                                                  \
+    lua_pushinteger(L, (lua_Integer)r.field);           \
+    lua_setfield(L, -2, #field);                        \
+  } while (0)
+
+static int l_mesh_check(lua_State *L) {
+  mesh_report_t r;
+  char err[BL_ERRLEN];
+  if (mesh_check(lmesh_check(L, 1), &r, err) != 0) return luaL_error(L, "%s", err);
+  lua_createtable(L, 0, 16);
+  SETINT(vertices);
+  SETINT(faces);
+  SETINT(boundary_edges);
+  SETINT(boundary_loops);
+  SETINT(nonmanifold_edges);
+  SETINT(nonmanifold_vertices);
+  SETINT(degenerate_faces);
+  SETINT(duplicate_faces);
+  SETINT(duplicate_vertices);
+  SETINT(unreferenced_vertices);
+  SETINT(components);
+  SETINT(nonfinite);
+  lua_pushboolean(L, r.closed);
+  lua_setfield(L, -2, "closed");
+  lua_pushboolean(L, r.oriented);
+  lua_setfield(L, -2, "oriented");
+  return 1;
+}
+
+static int l_mesh_repair(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  static const char *const known[] = {"weld", "tolerance", "degenerate", "duplicates", "unreferenced", "orient",
+                                      NULL};
+  bl_checkoptions(L, 2, known);
+  mesh_repair_options_t o;
+  mesh_repair_defaults(&o);
+  o.weld = bl_optboolean(L, 2, "weld", o.weld);
+  o.weld_tolerance = bl_optnumber(L, 2, "tolerance", 0);
+  luaL_argcheck(L, o.weld_tolerance >= 0, 2, "option 'tolerance' must not be negative");
+  o.remove_degenerate = bl_optboolean(L, 2, "degenerate", 1);
+  o.remove_duplicate_faces = bl_optboolean(L, 2, "duplicates", 1);
+  o.remove_unreferenced = bl_optboolean(L, 2, "unreferenced", 1);
+  o.orient = bl_optboolean(L, 2, "orient", 1);
+  mesh_repair_log_t r;
+  char err[BL_ERRLEN];
+  if (mesh_repair(m, &o, &r, err) != 0) return luaL_error(L, "%s", err);
+  lua_createtable(L, 0, 5);
+  SETINT(welded_vertices);
+  SETINT(removed_degenerate);
+  SETINT(removed_duplicate_faces);
+  SETINT(removed_unreferenced);
+  SETINT(flipped_faces);
+  lua_pushfstring(L, "welded %I vertices, removed %I degenerate and %I duplicate faces and %I unreferenced "
+                     "vertices, flipped %I faces",
+                  (lua_Integer)r.welded_vertices, (lua_Integer)r.removed_degenerate,
+                  (lua_Integer)r.removed_duplicate_faces, (lua_Integer)r.removed_unreferenced,
+                  (lua_Integer)r.flipped_faces);
+  return 2;
+}
+
+/* ---- per-vertex fields ---- */
+
+static int l_mesh_set_field(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  const char *name = luaL_checkstring(L, 2);
+  luaL_argcheck(L, *name, 2, "field name must not be empty");
+  size_t n = checklength(L, 3, "values");
+  if (n != m->nvertices)
+    luaL_argerror(L, 3, lua_pushfstring(L, "%I values expected (one per vertex), got %I",
+                                        (lua_Integer)m->nvertices, (lua_Integer)n));
+  double *v = (double *)lua_newuserdatauv(L, (n ? n : 1) * sizeof *v, 0);
+  for (size_t i = 0; i < n; i++) {
+    int isnum = 0;
+    lua_rawgeti(L, 3, (lua_Integer)i + 1);
+    v[i] = lua_tonumberx(L, -1, &isnum);
+    if (!isnum) luaL_argerror(L, 3, lua_pushfstring(L, "value %I is not a number", (lua_Integer)i + 1));
+    lua_pop(L, 1);
+  }
+  char err[BL_ERRLEN];
+  if (mesh_set_field(m, name, v, err) != 0) return luaL_error(L, "%s", err);
+  lua_settop(L, 1);
+  return 1;
+}
+
+static int l_mesh_field(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  const mesh_field_t *f = mesh_get_field(m, luaL_checkstring(L, 2));
+  if (!f) return bl_fail(L, lua_pushfstring(L, "the mesh has no field '%s'", lua_tostring(L, 2)));
+  lua_createtable(L, (int)m->nvertices, 0);
+  for (size_t i = 0; i < m->nvertices; i++) {
+    lua_pushnumber(L, f->values[i]);
+    lua_rawseti(L, -2, (lua_Integer)i + 1);
+  }
+  return 1;
+}
+
+static int l_mesh_fields(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  lua_createtable(L, (int)m->nfields, 0);
+  for (size_t i = 0; i < m->nfields; i++) {
+    lua_pushstring(L, m->fields[i].name);
+    lua_rawseti(L, -2, (lua_Integer)i + 1);
+  }
+  return 1;
+}
+
+static const luaL_Reg functions[] = {
+  {"load", l_mesh_load},           {"from", l_mesh_from},
+  {"icosphere", l_mesh_icosphere}, {"box", l_mesh_box},
+  {"cylinder", l_mesh_cylinder},   {"copy", l_mesh_copy},
+  {"save", l_mesh_save},           {"close", l_mesh_close},
+  {"nvertices", l_mesh_nvertices}, {"nfaces", l_mesh_nfaces},
+  {"vertex", l_mesh_vertex},       {"vertices", l_mesh_vertices},
+  {"faces", l_mesh_faces},         {"bbox", l_mesh_bbox},
+  {"centroid", l_mesh_centroid},   {"area", l_mesh_area},
+  {"volume", l_mesh_volume},       {"normals", l_mesh_normals},
+  {"edge_lengths", l_mesh_edge_lengths},
+  {"set_vertex", l_mesh_set_vertex}, {"set_vertices", l_mesh_set_vertices},
+  {"translate", l_mesh_translate}, {"scale", l_mesh_scale},
+  {"rotate", l_mesh_rotate},       {"mirror", l_mesh_mirror},
+  {"transform", l_mesh_transform}, {"check", l_mesh_check},
+  {"repair", l_mesh_repair},       {"set_field", l_mesh_set_field},
+  {"field", l_mesh_field},         {"fields", l_mesh_fields},
+  {NULL, NULL},
+};
+
+static const luaL_Reg metamethods[] = {
+  {"__len", l_mesh_nvertices}, {"__tostring", l_mesh_tostring},
+  {"__gc", l_mesh_close},      {"__close", l_mesh_close},
+  {NULL, NULL},
+};
+
+int luaopen_bonelab_mesh(lua_State *L) {
+  luaL_newlib(L, functions);
+  luaL_newmetatable(L, BL_MESH);
+  luaL_setfuncs(L, metamethods, 0);
+  lua_pushvalue(L, -2);
+  lua_setfield(L, -2, "__index");
+  lua_pop(L, 1);
+  return 1;
+}
