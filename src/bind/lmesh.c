@@ -126,8 +126,11 @@ static int l_mesh_from(lua_State *L) {
     checktriple(L, 2, f, "face", t);
     for (int k = 0; k < 3; k++) {
       if (t[k] != floor(t[k]) || t[k] < 1 || t[k] > (double)nv)
-        luaL_argerror(L, 2, lua_pushfstring(L, "face %d: vertex index %f out of range 1..%d", (int)f + 1, t[k],
-                                            (int)nv));
+        luaL_argerror(L, 2, t[k] == floor(t[k]) && fabs(t[k]) < 1e15
+                                ? lua_pushfstring(L, "face %d: vertex index %I out of range 1..%d", (int)f + 1,
+                                                  (lua_Integer)t[k], (int)nv)
+                                : lua_pushfstring(L, "face %d: vertex index %f out of range 1..%d", (int)f + 1,
+                                                  t[k], (int)nv));
       m->faces[3 * f + k] = (uint32_t)t[k] - 1;
     }
   }

@@ -1,1 +1,102 @@
-print("ok")
+-- mesh_spec: the bonelab.mesh object from Lua: construction, queries, changes, checks and misuse.
+local t = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local checkerr, near = t.checkerr, t.near
+local bonelab = require "bonelab"
+local mesh = bonelab.mesh
+
+-- the module table is the methods table, so both call styles are one function
+local b = mesh.box(1, 2, 3)
+assert(b.area == mesh.area)
+assert(#b == 8 and b:nvertices() == 8 and b:nfaces() == 12)
+near(b:area(), 22)
+near(b:volume(), 6)
+assert(tostring(b) == "mesh: 8 vertices, 12 faces, 1.0 x 2.0 x 3.0 mm", tostring(b))
+local lo, hi = b:bbox()
+near(hi[3] - lo[3], 3)
+local c = b:centroid()
+near(c[1], 0); near(c[2], 0); near(c[3], 0)
+local emin, emean, emax = b:edge_lengths()
+near(emin, 1); near(emax, math.sqrt(13))
+assert(emean > emin and emean < emax)
+local x, y, z = b:vertex(8)
+assert(x == 0.5 and y == 1 and z == 1.5)
+assert(#b:vertices() == 8 and #b:faces() == 12 and #b:normals() == 8)
+local f = b:faces()[1]
+assert(math.type(f[1]) == "integer" and f[1] >= 1 and f[1] <= 8)
+
+-- check report of a closed primitive
+local r = mesh.icosphere(5, 2):check()
+assert(r.closed and r.oriented and r.components == 1 and r.boundary_loops == 0)
+assert(r.nonmanifold_edges == 0 and r.nonmanifold_vertices == 0 and r.degenerate_faces == 0)
+assert(r.duplicate_vertices == 0 and r.nonfinite == 0 and r.vertices == 162 and r.faces == 320)
+assert(mesh.cylinder(2, 5, 12):check().closed)
+
+-- changes return the mesh, so they chain; copies are independent
+local m = mesh.box(2):translate(1, 2, 3)
+near(m:centroid()[1], 1)
+local m2 = m:copy():translate({-1, -2, -3})
+near(m:centroid()[1], 1); near(m2:centroid()[1], 0)
+m2:scale(2); near(m2:volume(), 64)
+m2:scale(1, 2, 0.5); near(m2:volume(), 64)
+m2:rotate("z", 90); near(m2:volume(), 64)
+local rl, rh = m2:rotate({0, 0, 1}, -90):bbox()
+near(rh[1] - rl[1], 4); near(rh[2] - rl[2], 8)
+m2:mirror("x")
+assert(m2:volume() > 0 and m2:check().oriented, "mirror keeps normals outward")
+m2:transform({{1, 0, 0, 10}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}})
+near(m2:centroid()[1], 10)
+m2:transform({1, 0, 0, -10, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1})
+near(m2:centroid()[1], 0)
+m2:set_vertex(1, 7, 8, 9)
+assert(select(3, m2:vertex(1)) == 9)
+local vs = m2:vertices(); vs[1] = {0, 0, 0}
+m2:set_vertices(vs)
+assert(m2:vertex(1) == 0)
+
+-- mesh.from and repair
+local sq = mesh.from({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{1, 2, 3}, {4, 5, 6}})
+assert(sq:check().duplicate_vertices == 2 and sq:check().components == 2)
+local log, summary = sq:repair()
+assert(log.welded_vertices == 2 and #sq == 4, summary)
+assert(summary:find("welded 2 vertices", 1, true))
+assert(sq:check().components == 1 and sq:check().boundary_loops == 1)
+
+-- fields
+local s = mesh.icosphere(1, 0)
+local vals = {}
+for i = 1, #s do vals[i] = i / 10 end
+s:set_field("deviation", vals)
+assert(s:field("deviation")[12] == 1.2 and s:fields()[1] == "deviation")
+t.checkfail("no field 'labels'", s:field("labels"))
+
+-- misuse raises, naming the argument
+checkerr("bonelab.mesh expected, got nil", mesh.area, nil)
+checkerr("vertex 9 out of range 1..8", b.vertex, b, 9)
+checkerr("finite number expected", b.set_vertex, b, 1, 0 / 0, 0, 0)
+checkerr("4x4 matrix expected", b.transform, b, {1, 2, 3})
+checkerr("last row must be 0 0 0 1", b.transform, b, {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 1, 1}})
+checkerr("invalid option 'w'", b.mirror, b, "w")
+checkerr("axis must not be zero", b.rotate, b, {0, 0, 0}, 10)
+checkerr("scale factors must not be zero", b.scale, b, 0)
+checkerr("8 vertices expected, got 2", b.set_vertices, b, {{0, 0, 0}, {1, 1, 1}})
+checkerr("vertex 2: item 3 is not a finite number", b.set_vertices, b,
+         {{0, 0, 0}, {1, 1, 0 / 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}})
+near(b:volume(), 6) -- the failed set_vertices changed nothing
+checkerr("face 1: vertex index 4 out of range 1..3", mesh.from, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{1, 2, 4}})
+checkerr("face 1: vertex index 1.5 out of range", mesh.from, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{1, 2, 1.5}})
+checkerr("vertex 1: item 2 is not a finite number", mesh.from, {{0, 1 / 0, 0}}, {})
+checkerr("level must be in 0..9", mesh.icosphere, 1, 12)
+checkerr("radius must be positive", mesh.cylinder, -1, 2)
+checkerr("unknown option 'welding'", b.repair, b, {welding = true})
+checkerr("option 'weld': boolean expected, got string", b.repair, b, {weld = "yes"})
+checkerr("12 values expected (one per vertex), got 1", s.set_field, s, "x", {1})
+checkerr("invalid value 'inch'", mesh.load, "x.stl", {units = "inch"})
+
+-- close: idempotent, and use after close is an error
+local closed = mesh.box(1)
+closed:close(); closed:close()
+assert(tostring(closed) == "mesh (closed)")
+checkerr("attempt to use a closed mesh", closed.area, closed)
+do local scoped <close> = mesh.box(1) end
+
+print("mesh_spec: ok")
