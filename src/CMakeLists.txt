@@ -12,6 +12,9 @@ add_library(bonelab_core STATIC
   core/mesh.c
   core/mesh_edges.c
   core/mesh_io.c
+  core/mesh_stl.c
+  core/mesh_vtp.c
+  core/colormap.c
   core/mesh_geometry.c
   core/mesh_transform.c
   core/mesh_check.c
