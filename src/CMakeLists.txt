@@ -19,9 +19,14 @@ add_library(bonelab_core STATIC
   core/mesh_transform.c
   core/mesh_check.c
   core/mesh_primitives.c
+  core/closest.c
+  core/hausdorff.c
+  core/stats.c
+  core/surface_sampling.c
 )
 target_include_directories(bonelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(bonelab_core PRIVATE bonelab_shim PUBLIC OpenMP::OpenMP_C ${MATH_LIBRARY})
+target_link_libraries(bonelab_core PRIVATE embree)
 set_target_properties(bonelab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 bonelab_target_options(bonelab_core)
 
@@ -39,6 +44,7 @@ add_library(bonelab_bind STATIC
   bind/bind_util.c
   bind/lbonelab.c
   bind/lmesh.c
+  bind/lhausdorff.c
   ${BONELAB_EMBEDDED_C}
 )
 target_include_directories(bonelab_bind PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bind)

@@ -1,6 +1,7 @@
 -- bonelab: the module table returned by require "bonelab". Each field is one of bonelab's modules.
 local bonelab = {
   mesh = require "bonelab.mesh",
+  hausdorff = require "bonelab.hausdorff",
   help = require "bonelab.help",
 }
 return bonelab

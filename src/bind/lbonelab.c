@@ -6,10 +6,12 @@
 #include <string.h>
 
 #include "embedded_lua.h"
+#include "lhausdorff.h"
 #include "lmesh.h"
 
 static const luaL_Reg c_modules[] = {
   {"bonelab.mesh", luaopen_bonelab_mesh},
+  {"bonelab.hausdorff", luaopen_bonelab_hausdorff},
   {NULL, NULL},
 };
 
