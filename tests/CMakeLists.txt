@@ -19,3 +19,4 @@ endfunction()
 
 bonelab_c_test(test_mesh)
 bonelab_lua_spec(mesh_spec)
+bonelab_c_test(test_mesh_io)
