@@ -19,6 +19,11 @@ add_library(bonelab_core STATIC
   core/mesh_transform.c
   core/mesh_check.c
   core/mesh_primitives.c
+  core/rng.c
+  core/smooth_noise.c
+  core/synth_long_bone.c
+  core/synth_measure.c
+  core/synth_scan.c
   core/closest.c
   core/hausdorff.c
   core/stats.c
@@ -44,6 +49,7 @@ add_library(bonelab_bind STATIC
   bind/bind_util.c
   bind/lbonelab.c
   bind/lmesh.c
+  bind/lsynth.c
   bind/lhausdorff.c
   ${BONELAB_EMBEDDED_C}
 )

@@ -1,0 +1,120 @@
+/* synth_scan: surface noise and holes; see synth_scan.h. */
+#include "synth_scan.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "mesh_geometry.h"
+#include "rng.h"
+
+int synth_add_noise(mesh_t *m, double sigma, uint64_t seed, char err[BL_ERRLEN]) {
+  if (m->nvertices == 0 || sigma == 0) return 0;
+  double *n = malloc(m->nvertices * 3 * sizeof *n);
+  if (!n) {
+    if (err) snprintf(err, BL_ERRLEN, "not enough memory");
+    return -1;
+  }
+  mesh_vertex_normals(m, n);
+  rng_t r;
+  rng_seed(&r, seed ^ 0x7363616eu); /* "scan" */
+  for (size_t i = 0; i < m->nvertices; i++) {
+    double d = sigma * rng_normal(&r);
+    for (int c = 0; c < 3; c++) m->vertices[3 * i + c] += d * n[3 * i + c];
+  }
+  free(n);
+  mesh_clear_fields(m); /* a field of the old surface would describe the wrong points */
+  mesh_touch(m);
+  return 0;
+}
+
+static size_t pick_face(const double *cum, size_t n, double x) {
+  size_t lo = 0, hi = n - 1;
+  while (lo < hi) {
+    size_t mid = lo + (hi - lo) / 2;
+    if (cum[mid] > x) hi = mid;
+    else lo = mid + 1;
+  }
+  return lo;
+}
+
+static void face_centroid(const mesh_t *m, size_t f, double c[3]) {
+  const uint32_t *t = m->faces + 3 * f;
+  for (int k = 0; k < 3; k++)
+    c[k] = (m->vertices[3 * t[0] + k] + m->vertices[3 * t[1] + k] + m->vertices[3 * t[2] + k]) / 3;
+}
+
+mesh_t *synth_punch_holes(const mesh_t *m, int count, double radius, uint64_t seed, char err[BL_ERRLEN]) {
+  char scratch[BL_ERRLEN];
+  if (!err) err = scratch;
+  size_t nf = m->nfaces, nv = m->nvertices;
+  double *cum = malloc((nf ? nf : 1) * sizeof *cum);
+  double *centres = malloc((size_t)(count > 0 ? count : 1) * 3 * sizeof *centres);
+  unsigned char *keep = malloc(nf ? nf : 1);
+  uint32_t *remap = malloc((nv ? nv : 1) * sizeof *remap);
+  mesh_t *out = NULL;
+  if (!cum || !centres || !keep || !remap) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    goto done;
+  }
+  double total = 0;
+  for (size_t f = 0; f < nf; f++) {
+    double nrm[3];
+    total += 0.5 * mesh_face_normal(m, f, nrm);
+    cum[f] = total;
+  }
+  rng_t r;
+  rng_seed(&r, seed ^ 0x686f6c65u); /* "hole" */
+  for (int h = 0; h < count && nf > 0; h++)
+    face_centroid(m, pick_face(cum, nf, rng_uniform(&r) * total), centres + 3 * h);
+  size_t kept = 0;
+  double r2 = radius * radius;
+  for (size_t f = 0; f < nf; f++) {
+    double c[3];
+    face_centroid(m, f, c);
+    keep[f] = 1;
+    for (int h = 0; h < count; h++) {
+      const double *q = centres + 3 * h;
+      double d2 = (c[0] - q[0]) * (c[0] - q[0]) + (c[1] - q[1]) * (c[1] - q[1]) + (c[2] - q[2]) * (c[2] - q[2]);
+      if (d2 <= r2) {
+        keep[f] = 0;
+        break;
+      }
+    }
+    kept += keep[f];
+  }
+  if (kept == 0) {
+    snprintf(err, BL_ERRLEN, "holes of radius %g mm would remove the whole mesh", radius);
+    goto done;
+  }
+  for (size_t i = 0; i < nv; i++) remap[i] = UINT32_MAX;
+  size_t used = 0;
+  for (size_t f = 0; f < nf; f++)
+    if (keep[f])
+      for (int k = 0; k < 3; k++) {
+        uint32_t v = m->faces[3 * f + k];
+        if (remap[v] == UINT32_MAX) remap[v] = 0; /* marked; numbered below in vertex order */
+      }
+  for (size_t i = 0; i < nv; i++)
+    if (remap[i] != UINT32_MAX) remap[i] = (uint32_t)used++;
+  out = mesh_new(used, kept);
+  if (!out) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    goto done;
+  }
+  for (size_t i = 0; i < nv; i++)
+    if (remap[i] != UINT32_MAX)
+      for (int k = 0; k < 3; k++) out->vertices[3 * remap[i] + k] = m->vertices[3 * i + k];
+  size_t g = 0;
+  for (size_t f = 0; f < nf; f++)
+    if (keep[f]) {
+      for (int k = 0; k < 3; k++) out->faces[3 * g + k] = remap[m->faces[3 * f + k]];
+      g++;
+    }
+done:
+  free(cum);
+  free(centres);
+  free(keep);
+  free(remap);
+  return out;
+}
