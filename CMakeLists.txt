@@ -1,9 +1,9 @@
 cmake_minimum_required(VERSION 3.18)
-project(bonelab VERSION 0.1.0 LANGUAGES C CXX)
-
+# Refused before project(), so that a mistaken `cmake .` leaves no CMakeFiles/ behind.
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
   message(FATAL_ERROR "in-source builds are not supported: use scripts/setup, or cmake -B build")
 endif()
+project(bonelab VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
