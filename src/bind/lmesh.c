@@ -454,6 +454,8 @@ static int l_mesh_check(lua_State *L) {
   lua_setfield(L, -2, "closed");
   lua_pushboolean(L, r.oriented);
   lua_setfield(L, -2, "oriented");
+  lua_pushboolean(L, r.outward);
+  lua_setfield(L, -2, "outward");
   return 1;
 }
 

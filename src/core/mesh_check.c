@@ -230,6 +230,7 @@ int mesh_check(const mesh_t *m, mesh_report_t *r, char err[BL_ERRLEN]) {
   for (size_t v = 0; v < nv; v++) r->nonmanifold_vertices += fans_at(m, &vf, (uint32_t)v, scratch) > 1;
   free(scratch);
   r->closed = nf > 0 && r->boundary_edges == 0 && r->nonmanifold_edges == 0;
+  r->outward = r->closed && r->oriented && mesh_volume(m) > 0;
   status = 0;
 done:
   if (status) nomem(err);

@@ -22,6 +22,7 @@ typedef struct mesh_report {
   size_t components;           /* connected by shared vertices */
   size_t nonfinite;            /* vertices with a NaN or infinite coordinate */
   int oriented;                /* every interior manifold edge is used once in each direction */
+  int outward;                 /* closed, oriented, and enclosing a positive volume (normals point out) */
 } mesh_report_t;
 
 /* Returns 0, or -1 when out of memory. */

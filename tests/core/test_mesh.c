@@ -35,7 +35,7 @@ static void primitivesAreClosedOrientedManifolds(void) {
   mesh_t *ms[] = {mesh_box(1, 1, 1), mesh_icosphere(2, 3), mesh_cylinder(1, 3, 24)};
   for (int i = 0; i < 3; i++) {
     mesh_report_t r = report(ms[i]);
-    CHECK(r.closed && r.oriented);
+    CHECK(r.closed && r.oriented && r.outward);
     CHECK(r.components == 1 && r.boundary_loops == 0 && r.nonmanifold_edges == 0);
     CHECK(r.nonmanifold_vertices == 0 && r.degenerate_faces == 0 && r.duplicate_vertices == 0);
     CHECK(mesh_volume(ms[i]) > 0);
@@ -158,9 +158,11 @@ static void repairOrientsInsideOutAndMixedFaces(void) {
     inv->faces[3 * f + 2] = t;
   }
   CHECK(mesh_volume(inv) < 0);
+  CHECK(report(inv).oriented && !report(inv).outward);
   CHECK(mesh_repair(inv, &o, &log, err) == 0);
   CHECK(log.flipped_faces == inv->nfaces);
   CHECK_NEAR(mesh_volume(inv), mesh_volume(s), 1e-12);
+  CHECK(report(inv).outward);
   mesh_free(s);
   mesh_free(inv);
   mesh_free(m);

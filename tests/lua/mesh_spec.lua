@@ -26,7 +26,7 @@ assert(math.type(f[1]) == "integer" and f[1] >= 1 and f[1] <= 8)
 
 -- check report of a closed primitive
 local r = mesh.icosphere(5, 2):check()
-assert(r.closed and r.oriented and r.components == 1 and r.boundary_loops == 0)
+assert(r.closed and r.oriented and r.outward and r.components == 1 and r.boundary_loops == 0)
 assert(r.nonmanifold_edges == 0 and r.nonmanifold_vertices == 0 and r.degenerate_faces == 0)
 assert(r.duplicate_vertices == 0 and r.nonfinite == 0 and r.vertices == 162 and r.faces == 320)
 assert(mesh.cylinder(2, 5, 12):check().closed)

@@ -73,8 +73,9 @@ A validity report: vertices, faces, closed (every edge in exactly two faces), bo
 boundary_loops, nonmanifold_edges (edges in more than two faces), nonmanifold_vertices (vertices whose
 faces form more than one fan), degenerate_faces (a repeated index or zero area), duplicate_faces,
 duplicate_vertices (identical coordinates), unreferenced_vertices, components (connected through shared
-vertices), nonfinite (vertices with NaN or infinite coordinates) and oriented (every two-face edge is
-used once in each direction).]]},
+vertices), nonfinite (vertices with NaN or infinite coordinates), oriented (every two-face edge is
+used once in each direction) and outward (closed, oriented and enclosing a positive volume: the normals
+point out; a scan that is inside out is oriented but not outward, and m:repair() turns it).]]},
     {name = "m:repair", usage = "m:repair([{weld, tolerance, degenerate, duplicates, unreferenced, orient}]) -> log, summary",
      text = [[
 Fixes what is safe to fix, each step on by default: weld vertices with identical coordinates (within
