@@ -2,9 +2,12 @@
 
 add_library(bonelab_shim STATIC
   shim/meshio.cpp
+  shim/decimate.cpp
+  shim/fit_solver.cpp
 )
 target_include_directories(bonelab_shim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/shim)
 target_link_libraries(bonelab_shim PRIVATE OpenMeshCore)
+target_link_libraries(bonelab_shim PRIVATE Ceres::ceres)
 set_target_properties(bonelab_shim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 bonelab_target_options(bonelab_shim)
 
@@ -28,6 +31,8 @@ add_library(bonelab_core STATIC
   core/hausdorff.c
   core/stats.c
   core/surface_sampling.c
+  core/tffd.c
+  core/lattice.c
 )
 target_include_directories(bonelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(bonelab_core PRIVATE bonelab_shim PUBLIC OpenMP::OpenMP_C ${MATH_LIBRARY})

@@ -1,0 +1,838 @@
+/* lattice: control mesh construction, t-FFD binding and fitting; see lattice.h. */
+#include "lattice.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "closest.h"
+#include "decimate.h"
+#include "fit_solver.h"
+#include "hausdorff.h"
+#include "mesh_check.h"
+#include "mesh_edges.h"
+#include "mesh_geometry.h"
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static void sub3(const double a[3], const double b[3], double r[3]) {
+  r[0] = a[0] - b[0];
+  r[1] = a[1] - b[1];
+  r[2] = a[2] - b[2];
+}
+static void cross3(const double a[3], const double b[3], double r[3]) {
+  r[0] = a[1] * b[2] - a[2] * b[1];
+  r[1] = a[2] * b[0] - a[0] * b[2];
+  r[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double diagonal(const mesh_t *m) {
+  double lo[3], hi[3], d[3];
+  mesh_bbox(m, lo, hi);
+  sub3(hi, lo, d);
+  return sqrt(dot3(d, d));
+}
+
+/* ---- templates ---- */
+
+int lattice_check_template(const mesh_t *m, char err[BL_ERRLEN]) {
+  mesh_report_t r;
+  if (m->nvertices == 0 || m->nfaces == 0) {
+    snprintf(err, BL_ERRLEN, "the template is empty (%zu vertices, %zu faces)", m->nvertices, m->nfaces);
+    return -1;
+  }
+  if (mesh_check(m, &r, err) != 0) return -1;
+  if (r.nonfinite) {
+    snprintf(err, BL_ERRLEN, "the template has %zu vertices with a NaN or infinite coordinate", r.nonfinite);
+    return -1;
+  }
+  if (r.nonmanifold_edges || r.nonmanifold_vertices) {
+    snprintf(err, BL_ERRLEN, "the template is not manifold (%zu non-manifold edges, %zu non-manifold vertices): "
+             "try m:repair()", r.nonmanifold_edges, r.nonmanifold_vertices);
+    return -1;
+  }
+  if (!r.closed) {
+    snprintf(err, BL_ERRLEN, "the template is open (%zu boundary edges in %zu loops): a lattice needs a closed "
+             "surface; try m:repair() (it welds split vertices), or fill the holes", r.boundary_edges,
+             r.boundary_loops);
+    return -1;
+  }
+  if (!r.oriented) {
+    snprintf(err, BL_ERRLEN, "the template's faces are not consistently oriented: try m:repair()");
+    return -1;
+  }
+  if (r.degenerate_faces || r.duplicate_faces) {
+    snprintf(err, BL_ERRLEN, "the template has %zu degenerate and %zu duplicate faces: try m:repair()",
+             r.degenerate_faces, r.duplicate_faces);
+    return -1;
+  }
+  if (r.components != 1) {
+    snprintf(err, BL_ERRLEN, "the template has %zu separate pieces: a lattice binds one closed surface",
+             r.components);
+    return -1;
+  }
+  if (mesh_volume(m) <= 0) {
+    snprintf(err, BL_ERRLEN, "the template is oriented inside out (negative volume): try m:repair()");
+    return -1;
+  }
+  return 0;
+}
+
+/* ---- validity of a control mesh: folds and self-intersections ---- */
+
+static size_t count_folded(const mesh_t *c, const mesh_edges_t *e) {
+  size_t n = 0;
+  for (size_t i = 0; i < e->nedges; i++) {
+    const mesh_edge_t *ed = e->edges + i;
+    if (ed->nfaces != 2) continue;
+    double n0[3], n1[3];
+    mesh_face_normal(c, ed->f0, n0);
+    mesh_face_normal(c, ed->f1, n1);
+    if (dot3(n0, n1) < -0.95) n++;
+  }
+  return n;
+}
+
+/* Does the open segment p0-p1 cross the interior of the triangle (a, b, c)? Moller-Trumbore. */
+static int segment_crosses(const double p0[3], const double p1[3], const double a[3], const double b[3],
+                           const double c[3]) {
+  double d[3], e1[3], e2[3], h[3], s[3], q[3];
+  sub3(p1, p0, d);
+  sub3(b, a, e1);
+  sub3(c, a, e2);
+  cross3(d, e2, h);
+  double det = dot3(e1, h), scale = sqrt(dot3(e1, e1) * dot3(e2, e2) * dot3(d, d));
+  if (fabs(det) <= 1e-12 * scale) return 0; /* parallel or coplanar: not a crossing */
+  double inv = 1.0 / det;
+  sub3(p0, a, s);
+  double u = inv * dot3(s, h);
+  if (u <= 1e-9 || u >= 1 - 1e-9) return 0;
+  cross3(s, e1, q);
+  double v = inv * dot3(d, q);
+  if (v <= 1e-9 || u + v >= 1 - 1e-9) return 0;
+  double t = inv * dot3(e2, q);
+  return t > 1e-9 && t < 1 - 1e-9;
+}
+
+static long count_intersecting(const mesh_t *c, const mesh_edges_t *e) {
+  if (c->nfaces > 4000) return -1;
+  long n = 0;
+  for (size_t i = 0; i < e->nedges; i++) {
+    const mesh_edge_t *ed = e->edges + i;
+    for (size_t f = 0; f < c->nfaces; f++) {
+      const uint32_t *F = c->faces + 3 * f;
+      if (F[0] == ed->a || F[1] == ed->a || F[2] == ed->a || F[0] == ed->b || F[1] == ed->b || F[2] == ed->b)
+        continue;
+      if (segment_crosses(c->vertices + 3 * ed->a, c->vertices + 3 * ed->b, c->vertices + 3 * F[0],
+                          c->vertices + 3 * F[1], c->vertices + 3 * F[2])) {
+        n++;
+        break;
+      }
+    }
+  }
+  return n;
+}
+
+static int control_validity(const mesh_t *c, size_t *folded, long *intersecting) {
+  mesh_edges_t e;
+  if (mesh_edges_build(c, &e) != 0) return -1;
+  *folded = count_folded(c, &e);
+  *intersecting = count_intersecting(c, &e);
+  mesh_edges_free(&e);
+  return 0;
+}
+
+/* ---- enclosing the template ---- */
+
+/* Template vertices outside the control mesh, and the largest distance among them. */
+static int count_outside(mesh_t *ctrl, const mesh_t *tmpl, closest_hit_t *hits, unsigned char *outside,
+                         size_t *n, double *maxd, char err[BL_ERRLEN]) {
+  closest_index_t *ix = closest_index_get(ctrl, CLOSEST_SIGNS, err);
+  if (!ix) return -1;
+  closest_batch(ix, tmpl->vertices, tmpl->nvertices, 0, hits);
+  size_t k = 0;
+  double m = 0;
+  for (size_t i = 0; i < tmpl->nvertices; i++) {
+    outside[i] = closest_sign(ix, tmpl->vertices + 3 * i, hits + i) > 0;
+    if (outside[i]) {
+      k++;
+      if (hits[i].distance > m) m = hits[i].distance;
+    }
+  }
+  *n = k;
+  *maxd = m;
+  return 0;
+}
+
+static int enclose(mesh_t *ctrl, const mesh_t *tmpl, lattice_build_report_t *rep, char err[BL_ERRLEN]) {
+  size_t nc = ctrl->nvertices, nt = tmpl->nvertices;
+  closest_hit_t *hits = malloc(nt * sizeof *hits);
+  unsigned char *outside = malloc(nt);
+  double *push = malloc(nc * sizeof *push), *normals = malloc(3 * nc * sizeof *normals);
+  double *saved = malloc(3 * nc * sizeof *saved);
+  int status = -1;
+  if (!hits || !outside || !push || !normals || !saved) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    goto done;
+  }
+  double margin = 1e-3 * diagonal(tmpl);
+  size_t nout;
+  double maxd;
+  if (count_outside(ctrl, tmpl, hits, outside, &nout, &maxd, err) != 0) goto done;
+  rep->outside_before = nout;
+  rep->max_outside_before = maxd;
+  rep->push_rounds = 0;
+  for (int round = 0; round < 60 && nout > 0; round++) {
+    memset(push, 0, nc * sizeof *push);
+    mesh_vertex_normals(ctrl, normals);
+    for (size_t i = 0; i < nt; i++) {
+      if (!outside[i]) continue;
+      const closest_hit_t *h = hits + i;
+      const uint32_t *F = ctrl->faces + 3 * h->face;
+      double nf[3], bmax = fmax(h->bary[0], fmax(h->bary[1], h->bary[2]));
+      mesh_face_normal(ctrl, h->face, nf);
+      for (int k = 0; k < 3; k++) {
+        /* a corner moved by s along its normal moves the facet by about s (n_k . n_f) */
+        double along = fmax(dot3(normals + 3 * F[k], nf), 0.3);
+        double s = (h->distance + margin) * (h->bary[k] / bmax) / along;
+        if (s > push[F[k]]) push[F[k]] = s;
+      }
+    }
+    memcpy(saved, ctrl->vertices, 3 * nc * sizeof *saved);
+    int accepted = 0;
+    for (int halving = 0; halving <= 4 && !accepted; halving++) {
+      double f = ldexp(1.0, -halving);
+      for (size_t j = 0; j < nc; j++)
+        for (int k = 0; k < 3; k++)
+          ctrl->vertices[3 * j + k] = saved[3 * j + k] + f * push[j] * normals[3 * j + k];
+      mesh_touch(ctrl);
+      size_t folded;
+      long crossing;
+      if (control_validity(ctrl, &folded, &crossing) != 0) {
+        snprintf(err, BL_ERRLEN, "not enough memory");
+        goto done;
+      }
+      accepted = folded == 0 && crossing <= 0;
+    }
+    if (!accepted) {
+      memcpy(ctrl->vertices, saved, 3 * nc * sizeof *saved);
+      mesh_touch(ctrl);
+      break;
+    }
+    rep->push_rounds++;
+    if (count_outside(ctrl, tmpl, hits, outside, &nout, &maxd, err) != 0) goto done;
+  }
+  rep->outside_after = nout;
+  rep->max_outside_after = maxd;
+  status = 0;
+done:
+  free(hits);
+  free(outside);
+  free(push);
+  free(normals);
+  free(saved);
+  return status;
+}
+
+/* ---- construction ---- */
+
+static lattice_t *bind(const mesh_t *tmpl, mesh_t *ctrl, double beta, char err[BL_ERRLEN]) {
+  lattice_t *lat = calloc(1, sizeof *lat);
+  if (!lat) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    mesh_free(ctrl);
+    return NULL;
+  }
+  lat->control = ctrl;
+  lat->tmpl = tmpl;
+  lat->tmpl_version = tmpl->version;
+  lat->tmpl_nvertices = tmpl->nvertices;
+  lat->tmpl_nfaces = tmpl->nfaces;
+  lat->map = tffd_bind(ctrl->vertices, ctrl->nvertices, ctrl->faces, ctrl->nfaces, tmpl->vertices,
+                       tmpl->nvertices, beta, err);
+  if (!lat->map) {
+    lattice_free(lat);
+    return NULL;
+  }
+  return lat;
+}
+
+lattice_t *lattice_new(const mesh_t *tmpl, size_t vertices, double beta, char err[BL_ERRLEN]) {
+  if (lattice_check_template(tmpl, err) != 0) return NULL;
+  if (vertices < 4) {
+    snprintf(err, BL_ERRLEN, "a control mesh needs at least 4 vertices (got %zu)", vertices);
+    return NULL;
+  }
+  if (vertices > tmpl->nvertices) {
+    snprintf(err, BL_ERRLEN, "a control mesh cannot have more vertices (%zu) than the template (%zu)", vertices,
+             tmpl->nvertices);
+    return NULL;
+  }
+  if (!(beta > 0) || !isfinite(beta)) {
+    snprintf(err, BL_ERRLEN, "beta must be a positive number (got %g)", beta);
+    return NULL;
+  }
+  decimate_result_t d;
+  if (decimate_mesh(tmpl->vertices, tmpl->nvertices, tmpl->faces, tmpl->nfaces, vertices, &d, err,
+                    BL_ERRLEN) != 0)
+    return NULL;
+  mesh_t *ctrl = mesh_from_arrays(d.vertices, d.nvertices, d.faces, d.nfaces, err);
+  lattice_build_report_t rep = {0};
+  rep.decimated = 1;
+  rep.stages = d.stages;
+  rep.normal_bound = d.normal_bound;
+  decimate_result_free(&d);
+  if (!ctrl) return NULL;
+  /* Euler: a closed mesh has F = 2 V - 2 chi, and decimation keeps chi */
+  long chi = (long)tmpl->nvertices - (long)(3 * tmpl->nfaces / 2) + (long)tmpl->nfaces;
+  mesh_report_t cr;
+  if (mesh_check(ctrl, &cr, err) != 0) goto fail;
+  if (!cr.closed || cr.nonmanifold_edges || cr.nonmanifold_vertices || !cr.oriented ||
+      (long)ctrl->nfaces != 2 * (long)vertices - 2 * chi) {
+    snprintf(err, BL_ERRLEN, "decimation to %zu vertices gave an invalid control mesh (%zu facets, %s, %s)",
+             vertices, ctrl->nfaces, cr.closed ? "closed" : "open",
+             cr.nonmanifold_edges || cr.nonmanifold_vertices ? "non-manifold" : "manifold");
+    goto fail;
+  }
+  if (enclose(ctrl, tmpl, &rep, err) != 0) goto fail;
+  if (control_validity(ctrl, &rep.folded, &rep.intersecting) != 0) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    goto fail;
+  }
+  lattice_t *lat = bind(tmpl, ctrl, beta, err);
+  if (lat) lat->build = rep;
+  return lat;
+fail:
+  mesh_free(ctrl);
+  return NULL;
+}
+
+lattice_t *lattice_from_control(const mesh_t *tmpl, const mesh_t *control, double beta, char err[BL_ERRLEN]) {
+  if (lattice_check_template(tmpl, err) != 0) return NULL;
+  if (control->nfaces == 0) {
+    snprintf(err, BL_ERRLEN, "the control mesh has no facets");
+    return NULL;
+  }
+  mesh_t *ctrl = mesh_copy(control);
+  if (!ctrl) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    return NULL;
+  }
+  mesh_clear_fields(ctrl);
+  lattice_build_report_t rep = {0};
+  closest_hit_t *hits = malloc(tmpl->nvertices * sizeof *hits);
+  unsigned char *outside = malloc(tmpl->nvertices);
+  int ok = hits && outside;
+  if (ok && count_outside(ctrl, tmpl, hits, outside, &rep.outside_before, &rep.max_outside_before, err) != 0)
+    ok = -1;
+  free(hits);
+  free(outside);
+  if (ok != 1) {
+    if (ok == 0) snprintf(err, BL_ERRLEN, "not enough memory");
+    mesh_free(ctrl);
+    return NULL;
+  }
+  rep.outside_after = rep.outside_before;
+  rep.max_outside_after = rep.max_outside_before;
+  if (control_validity(ctrl, &rep.folded, &rep.intersecting) != 0) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    mesh_free(ctrl);
+    return NULL;
+  }
+  lattice_t *lat = bind(tmpl, ctrl, beta, err);
+  if (lat) lat->build = rep;
+  return lat;
+}
+
+void lattice_free(lattice_t *lat) {
+  if (!lat) return;
+  mesh_free(lat->control);
+  tffd_free(lat->map);
+  free(lat);
+}
+
+static int template_unchanged(const lattice_t *lat, char err[BL_ERRLEN]) {
+  const mesh_t *t = lat->tmpl;
+  if (t->version != lat->tmpl_version || t->nvertices != lat->tmpl_nvertices || t->nfaces != lat->tmpl_nfaces) {
+    snprintf(err, BL_ERRLEN, "the template changed since the lattice was made: make a new lattice");
+    return -1;
+  }
+  return 0;
+}
+
+mesh_t *lattice_deform(const lattice_t *lat, const double *control, char err[BL_ERRLEN]) {
+  if (template_unchanged(lat, err) != 0) return NULL;
+  mesh_t *m = mesh_new(lat->tmpl_nvertices, lat->tmpl_nfaces);
+  if (!m) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    return NULL;
+  }
+  memcpy(m->faces, lat->tmpl->faces, 3 * lat->tmpl_nfaces * sizeof *m->faces);
+  if (tffd_deform(lat->map, control, m->vertices, err) != 0) {
+    mesh_free(m);
+    return NULL;
+  }
+  mesh_touch(m);
+  return m;
+}
+
+/* ---- fitting ---- */
+
+void lattice_fit_defaults(lattice_fit_options_t *o, lattice_method_t method) {
+  o->method = method;
+  o->rounds = 10;
+  o->iterations = method == LATTICE_DESCENT ? 50 : 10;
+  o->tolerance = 1e-3;
+  o->loss = LATTICE_LOSS_HUBER;
+  o->loss_scale = 0;
+  o->regularize = 1e-4;
+  o->backward_weight = 1;
+  o->reject = 0;
+  o->far = 0.25;
+  o->threads = 2;
+}
+
+/* Correspondences of one round: forward (template vertex p to a point c of the target) and backward
+ * (a target vertex t to the point bary of face f of the deformed template), each with a unit normal. */
+typedef struct corr {
+  size_t nf, nb;
+  uint32_t *fp;        /* nf template vertices */
+  double *fc, *fn;     /* nf by 3 */
+  uint32_t *bface;     /* nb faces of the template */
+  double *bbary, *bt, *bn; /* nb by 3 */
+} corr_t;
+
+typedef struct fit_state {
+  lattice_t *lat;
+  mesh_t *target, *def;
+  closest_index_t *tix;
+  double *tnormals, *dnormals;      /* target and deformed-template vertex normals */
+  closest_hit_t *fh, *bh;
+  corr_t c;
+  double wf, wb, lambda, delta, reject;
+  int loss;
+  double *lambda_p, *scratch, *grad; /* descent */
+  double *xtry;
+} fit_state_t;
+
+static double rho(int loss, double delta, double s, double *d1) {
+  double d2 = delta * delta;
+  switch (loss) {
+  case LATTICE_LOSS_HUBER:
+    if (s <= d2) {
+      *d1 = 1;
+      return s;
+    }
+    *d1 = delta / sqrt(s);
+    return 2 * delta * sqrt(s) - d2;
+  case LATTICE_LOSS_CAUCHY:
+    *d1 = 1 / (1 + s / d2);
+    return d2 * log1p(s / d2);
+  default:
+    *d1 = 1;
+    return s;
+  }
+}
+
+static void normal_at(const mesh_t *m, const double *vn, const closest_hit_t *h, double n[3]) {
+  const uint32_t *F = m->faces + 3 * h->face;
+  for (int k = 0; k < 3; k++)
+    n[k] = h->bary[0] * vn[3 * F[0] + k] + h->bary[1] * vn[3 * F[1] + k] + h->bary[2] * vn[3 * F[2] + k];
+  double l = sqrt(dot3(n, n));
+  if (l > 0)
+    for (int k = 0; k < 3; k++) n[k] /= l;
+  else
+    mesh_face_normal(m, h->face, n);
+}
+
+/* Deforms the template into s->def for x. */
+static void deform_into(fit_state_t *s, const double *x, double *frames) {
+  tffd_frames(s->lat->map, x, frames);
+  tffd_deform_frames(s->lat->map, x, frames, s->def->vertices);
+  mesh_touch(s->def);
+}
+
+/* Finds the correspondences for the current s->def; returns the mean forward distance through fmean. */
+static int correspond(fit_state_t *s, double *fmean, double *fmedian, char err[BL_ERRLEN]) {
+  mesh_t *def = s->def, *tg = s->target;
+  closest_batch(s->tix, def->vertices, def->nvertices, 0, s->fh);
+  closest_index_t *dix = closest_index_get(def, CLOSEST_FACES, err);
+  if (!dix) return -1;
+  closest_batch(dix, tg->vertices, tg->nvertices, 0, s->bh);
+  mesh_vertex_normals(def, s->dnormals);
+  corr_t *c = &s->c;
+  c->nf = c->nb = 0;
+  double sum = 0;
+  for (size_t p = 0; p < def->nvertices; p++) {
+    const closest_hit_t *h = s->fh + p;
+    sum += h->distance;
+    double n[3];
+    normal_at(tg, s->tnormals, h, n);
+    if (dot3(n, s->dnormals + 3 * p) <= 0 || h->distance > s->reject) continue;
+    c->fp[c->nf] = (uint32_t)p;
+    memcpy(c->fc + 3 * c->nf, h->point, sizeof h->point);
+    memcpy(c->fn + 3 * c->nf, n, sizeof n);
+    c->nf++;
+  }
+  *fmean = def->nvertices ? sum / (double)def->nvertices : 0;
+  /* median of the forward distances, for the alignment check (a copy: nth element by partial sort) */
+  if (fmedian) {
+    size_t n = def->nvertices, step = n > 2001 ? n / 2001 : 1, k = 0;
+    double sample[2002];
+    for (size_t p = 0; p < n && k < 2002; p += step) sample[k++] = s->fh[p].distance;
+    for (size_t i = 1; i < k; i++)
+      for (size_t j = i; j > 0 && sample[j - 1] > sample[j]; j--) {
+        double t = sample[j];
+        sample[j] = sample[j - 1];
+        sample[j - 1] = t;
+      }
+    *fmedian = k ? sample[k / 2] : 0;
+  }
+  for (size_t t = 0; t < tg->nvertices; t++) {
+    const closest_hit_t *h = s->bh + t;
+    double n[3];
+    normal_at(def, s->dnormals, h, n);
+    if (dot3(n, s->tnormals + 3 * t) <= 0 || h->distance > s->reject) continue;
+    c->bface[c->nb] = h->face;
+    memcpy(c->bbary + 3 * c->nb, h->bary, sizeof h->bary);
+    memcpy(c->bt + 3 * c->nb, tg->vertices + 3 * t, 3 * sizeof(double));
+    memcpy(c->bn + 3 * c->nb, s->tnormals + 3 * t, 3 * sizeof(double));
+    c->nb++;
+  }
+  return 0;
+}
+
+/* E(x) with the correspondences fixed and s->def deformed for x; with lambda_p, also dE/dq' per template
+ * vertex (for tffd_adjoint). */
+static double energy(fit_state_t *s, const double *x, double *lambda_p) {
+  const corr_t *c = &s->c;
+  const double *q = s->def->vertices;
+  const uint32_t *faces = s->def->faces;
+  double ef = 0, eb = 0, d1;
+  if (lambda_p) memset(lambda_p, 0, 3 * s->def->nvertices * sizeof *lambda_p);
+  double wf = c->nf ? s->wf / (double)c->nf : 0, wb = c->nb ? s->wb / (double)c->nb : 0;
+  for (size_t i = 0; i < c->nf; i++) {
+    const double *p = q + 3 * c->fp[i], *n = c->fn + 3 * i, *cc = c->fc + 3 * i;
+    double d[3];
+    sub3(p, cc, d);
+    double r = dot3(n, d);
+    ef += rho(s->loss, s->delta, r * r, &d1);
+    if (lambda_p)
+      for (int k = 0; k < 3; k++) lambda_p[3 * c->fp[i] + k] += wf * 2 * d1 * r * n[k];
+  }
+  for (size_t i = 0; i < c->nb; i++) {
+    const uint32_t *F = faces + 3 * c->bface[i];
+    const double *b = c->bbary + 3 * i, *n = c->bn + 3 * i, *t = c->bt + 3 * i;
+    double y[3];
+    for (int k = 0; k < 3; k++) y[k] = b[0] * q[3 * F[0] + k] + b[1] * q[3 * F[1] + k] + b[2] * q[3 * F[2] + k] - t[k];
+    double r = dot3(n, y);
+    eb += rho(s->loss, s->delta, r * r, &d1);
+    if (lambda_p)
+      for (int v = 0; v < 3; v++)
+        for (int k = 0; k < 3; k++) lambda_p[3 * F[v] + k] += wb * 2 * d1 * r * b[v] * n[k];
+  }
+  const double *rest = s->lat->control->vertices;
+  size_t nc = s->lat->control->nvertices;
+  double er = 0;
+  for (size_t j = 0; j < 3 * nc; j++) er += (x[j] - rest[j]) * (x[j] - rest[j]);
+  return wf * ef + wb * eb + s->lambda * er / (double)nc;
+}
+
+/* One round of the paper's steepest descent; returns the iterations made. */
+static int descent_round(fit_state_t *s, double *x, int iterations, double *frames, double *e_out) {
+  size_t nc = s->lat->control->nvertices;
+  const double *rest = s->lat->control->vertices;
+  double step = 0;
+  deform_into(s, x, frames);
+  double e = energy(s, x, s->lambda_p);
+  int it;
+  for (it = 0; it < iterations; it++) {
+    memset(s->grad, 0, 3 * nc * sizeof *s->grad);
+    tffd_adjoint(s->lat->map, x, s->lambda_p, s->grad, s->scratch);
+    double g2 = 0, gmax = 0;
+    for (size_t j = 0; j < 3 * nc; j++) {
+      s->grad[j] += 2 * s->lambda * (x[j] - rest[j]) / (double)nc;
+      g2 += s->grad[j] * s->grad[j];
+      gmax = fmax(gmax, fabs(s->grad[j]));
+    }
+    if (!(gmax > 0)) break;
+    if (step == 0) step = 0.01 * diagonal(s->lat->control) / gmax; /* first step: 1% of the size */
+    int accepted = 0;
+    for (int tries = 0; tries < 30; tries++) {
+      for (size_t j = 0; j < 3 * nc; j++) s->xtry[j] = x[j] - step * s->grad[j];
+      deform_into(s, s->xtry, frames);
+      double et = energy(s, s->xtry, NULL);
+      if (et <= e - 1e-4 * step * g2) {
+        memcpy(x, s->xtry, 3 * nc * sizeof *x);
+        e = et;
+        accepted = 1;
+        step *= 2;
+        break;
+      }
+      step *= 0.5;
+    }
+    deform_into(s, x, frames);
+    if (!accepted) break;
+    energy(s, x, s->lambda_p);
+  }
+  *e_out = e;
+  return it;
+}
+
+/* The problem of fit_solver.h for the current correspondences. */
+typedef struct terms {
+  size_t *lin_off, *w_off;
+  uint32_t *lin_index, *w_facet;
+  double *lin_coef, *w_coef, *normal, *target, *weight;
+  size_t lin_cap, w_cap;
+} terms_t;
+
+static void terms_free(terms_t *t) {
+  free(t->lin_off);
+  free(t->w_off);
+  free(t->lin_index);
+  free(t->w_facet);
+  free(t->lin_coef);
+  free(t->w_coef);
+  free(t->normal);
+  free(t->target);
+  free(t->weight);
+}
+
+static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
+  const tffd_t *map = s->lat->map;
+  const corr_t *c = &s->c;
+  size_t n = c->nf + c->nb, lin_cap = 0, w_cap = 0;
+  for (size_t i = 0; i < c->nf; i++) {
+    size_t e = map->offsets[c->fp[i] + 1] - map->offsets[c->fp[i]];
+    lin_cap += 3 * e;
+    w_cap += e;
+  }
+  for (size_t i = 0; i < c->nb; i++) {
+    const uint32_t *F = s->def->faces + 3 * c->bface[i];
+    for (int v = 0; v < 3; v++) {
+      size_t e = map->offsets[F[v] + 1] - map->offsets[F[v]];
+      lin_cap += 3 * e;
+      w_cap += e;
+    }
+  }
+  memset(t, 0, sizeof *t);
+  t->lin_off = malloc((n + 1) * sizeof *t->lin_off);
+  t->w_off = malloc((n + 1) * sizeof *t->w_off);
+  t->lin_index = malloc((lin_cap + 1) * sizeof *t->lin_index);
+  t->lin_coef = malloc((lin_cap + 1) * sizeof *t->lin_coef);
+  t->w_facet = malloc((w_cap + 1) * sizeof *t->w_facet);
+  t->w_coef = malloc((w_cap + 1) * sizeof *t->w_coef);
+  t->normal = malloc((3 * n + 1) * sizeof *t->normal);
+  t->target = malloc((3 * n + 1) * sizeof *t->target);
+  t->weight = malloc((n + 1) * sizeof *t->weight);
+  if (!t->lin_off || !t->w_off || !t->lin_index || !t->lin_coef || !t->w_facet || !t->w_coef || !t->normal ||
+      !t->target || !t->weight) {
+    terms_free(t);
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    return -1;
+  }
+  /* Ceres minimises 1/2 sum w rho: the weights are 2 w so that its cost is E */
+  double wf = c->nf ? 2 * s->wf / (double)c->nf : 0, wb = c->nb ? 2 * s->wb / (double)c->nb : 0;
+  size_t nl = 0, nw = 0, k = 0;
+  t->lin_off[0] = t->w_off[0] = 0;
+  for (size_t i = 0; i < c->nf; i++, k++) {
+    size_t a, b;
+    tffd_point_terms(map, c->fp[i], t->lin_index + nl, t->lin_coef + nl, &a, t->w_facet + nw, t->w_coef + nw,
+                     &b);
+    nl += a;
+    nw += b;
+    t->lin_off[k + 1] = nl;
+    t->w_off[k + 1] = nw;
+    memcpy(t->normal + 3 * k, c->fn + 3 * i, 3 * sizeof(double));
+    memcpy(t->target + 3 * k, c->fc + 3 * i, 3 * sizeof(double));
+    t->weight[k] = wf;
+  }
+  for (size_t i = 0; i < c->nb; i++, k++) {
+    const uint32_t *F = s->def->faces + 3 * c->bface[i];
+    size_t l0 = nl, w0 = nw;
+    for (int v = 0; v < 3; v++) {
+      size_t a, b, from = nl, wfrom = nw;
+      tffd_point_terms(map, F[v], t->lin_index + nl, t->lin_coef + nl, &a, t->w_facet + nw, t->w_coef + nw, &b);
+      double beta = c->bbary[3 * i + v];
+      for (size_t j = from; j < from + a; j++) t->lin_coef[j] *= beta;
+      for (size_t j = wfrom; j < wfrom + b; j++) t->w_coef[j] *= beta;
+      nl += a;
+      nw += b;
+    }
+    (void)l0;
+    (void)w0;
+    t->lin_off[k + 1] = nl;
+    t->w_off[k + 1] = nw;
+    memcpy(t->normal + 3 * k, c->bn + 3 * i, 3 * sizeof(double));
+    memcpy(t->target + 3 * k, c->bt + 3 * i, 3 * sizeof(double));
+    t->weight[k] = wb;
+  }
+  return 0;
+}
+
+static int lsq_round(fit_state_t *s, double *x, const lattice_fit_options_t *o, int *iterations, char err[BL_ERRLEN]) {
+  terms_t t;
+  if (build_terms(s, &t, err) != 0) return -1;
+  fit_problem_t p = {
+    .ncontrol = s->lat->control->nvertices,
+    .x = x,
+    .rest = s->lat->control->vertices,
+    .nfacets = s->lat->control->nfaces,
+    .facets = s->lat->control->faces,
+    .nterms = s->c.nf + s->c.nb,
+    .lin_offsets = t.lin_off,
+    .lin_index = t.lin_index,
+    .lin_coef = t.lin_coef,
+    .w_offsets = t.w_off,
+    .w_facet = t.w_facet,
+    .w_coef = t.w_coef,
+    .normal = t.normal,
+    .target = t.target,
+    .weight = t.weight,
+  };
+  fit_solver_options_t so;
+  fit_solver_defaults(&so);
+  so.loss = s->loss == LATTICE_LOSS_HUBER ? FIT_LOSS_HUBER : s->loss == LATTICE_LOSS_CAUCHY ? FIT_LOSS_CAUCHY
+                                                                                             : FIT_LOSS_NONE;
+  so.loss_scale = s->delta;
+  so.regularize = s->lambda / (double)p.ncontrol * 2; /* Ceres' 1/2 */
+  so.max_iterations = o->iterations;
+  so.threads = o->threads;
+  fit_solver_summary_t sum;
+  int rc = fit_solve(&p, &so, &sum, err, BL_ERRLEN);
+  terms_free(&t);
+  *iterations = sum.iterations;
+  return rc;
+}
+
+static void corr_free(corr_t *c) {
+  free(c->fp);
+  free(c->fc);
+  free(c->fn);
+  free(c->bface);
+  free(c->bbary);
+  free(c->bt);
+  free(c->bn);
+}
+
+int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, double *x,
+                lattice_fit_report_t *r, char err[BL_ERRLEN]) {
+  double t0 = now();
+  memset(r, 0, sizeof *r);
+  if (template_unchanged(lat, err) != 0) return -1;
+  if (target->nvertices == 0 || target->nfaces == 0) {
+    snprintf(err, BL_ERRLEN, "the target has no faces");
+    return -1;
+  }
+  const mesh_t *tm = lat->tmpl;
+  double diag = diagonal(tm), tdiag = diagonal(target), ct[3], cg[3], d[3];
+  mesh_centroid(tm, ct);
+  mesh_centroid(target, cg);
+  sub3(cg, ct, d);
+  double apart = sqrt(dot3(d, d));
+  if (apart > o->far * diag || tdiag > 3 * diag || tdiag < diag / 3) {
+    snprintf(err, BL_ERRLEN, "the target is far from the template (centroids %.4g mm apart, sizes %.4g and %.4g "
+             "mm): not aligned; align it to the template first", apart, tdiag, diag);
+    return -1;
+  }
+  fit_state_t s = {0};
+  int status = -1;
+  size_t np = tm->nvertices, nt = target->nvertices, nc = lat->control->nvertices;
+  s.lat = lat;
+  s.target = target;
+  s.wf = 1;
+  s.wb = o->backward_weight;
+  s.lambda = o->regularize;
+  s.loss = o->loss;
+  s.delta = o->loss_scale > 0 ? o->loss_scale : 0.005 * diag;
+  s.reject = o->reject > 0 ? o->reject : 0.1 * diag;
+  s.def = mesh_new(np, tm->nfaces);
+  s.tnormals = malloc(3 * nt * sizeof *s.tnormals);
+  s.dnormals = malloc(3 * np * sizeof *s.dnormals);
+  s.fh = malloc(np * sizeof *s.fh);
+  s.bh = malloc(nt * sizeof *s.bh);
+  s.c.fp = malloc(np * sizeof *s.c.fp);
+  s.c.fc = malloc(3 * np * sizeof *s.c.fc);
+  s.c.fn = malloc(3 * np * sizeof *s.c.fn);
+  s.c.bface = malloc(nt * sizeof *s.c.bface);
+  s.c.bbary = malloc(3 * nt * sizeof *s.c.bbary);
+  s.c.bt = malloc(3 * nt * sizeof *s.c.bt);
+  s.c.bn = malloc(3 * nt * sizeof *s.c.bn);
+  s.lambda_p = malloc(3 * np * sizeof *s.lambda_p);
+  s.scratch = malloc(3 * lat->control->nfaces * sizeof *s.scratch);
+  s.grad = malloc(3 * nc * sizeof *s.grad);
+  s.xtry = malloc(3 * nc * sizeof *s.xtry);
+  double *frames = malloc(3 * lat->control->nfaces * sizeof *frames);
+  hd_result_t *hd = NULL;
+  if (!s.def || !s.tnormals || !s.dnormals || !s.fh || !s.bh || !s.c.fp || !s.c.fc || !s.c.fn || !s.c.bface ||
+      !s.c.bbary || !s.c.bt || !s.c.bn || !s.lambda_p || !s.scratch || !s.grad || !s.xtry || !frames) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    goto done;
+  }
+  memcpy(s.def->faces, tm->faces, 3 * tm->nfaces * sizeof *tm->faces);
+  mesh_vertex_normals(target, s.tnormals);
+  s.tix = closest_index_get(target, CLOSEST_FACES, err);
+  if (!s.tix) goto done;
+  double fmean = 0, prev = INFINITY, median = 0, e = 0;
+  for (int round = 0; round < o->rounds; round++) {
+    deform_into(&s, x, frames);
+    if (correspond(&s, &fmean, round == 0 ? &median : NULL, err) != 0) goto done;
+    if (round == 0) {
+      r->start_mean = fmean;
+      if (median > 0.1 * diag) {
+        snprintf(err, BL_ERRLEN, "the target is far from the template (median distance %.4g mm, %.0f%% of the "
+                 "template's size): not aligned; align it to the template first", median, 100 * median / diag);
+        goto done;
+      }
+    }
+    if (prev - fmean < o->tolerance * prev) break;
+    prev = fmean;
+    if (s.c.nf + s.c.nb == 0) {
+      snprintf(err, BL_ERRLEN, "no correspondences between the template and the target (every pair rejected)");
+      goto done;
+    }
+    int its = 0;
+    if (o->method == LATTICE_DESCENT) {
+      its = descent_round(&s, x, o->iterations, frames, &e);
+    } else {
+      if (lsq_round(&s, x, o, &its, err) != 0) goto done;
+    }
+    r->iterations += its;
+    r->rounds++;
+  }
+  deform_into(&s, x, frames);
+  r->energy = energy(&s, x, NULL);
+  hd_options_t ho;
+  hd_options_init(&ho);
+  hd = hd_compute(s.def, target, &ho, err);
+  if (!hd) goto done;
+  const stats_summary_t *sm = hd_summary(hd, HD_SYMMETRIC, 0);
+  r->max = sm->max;
+  r->mean = sm->mean;
+  if (hd_percentile(hd, HD_SYMMETRIC, 95, &r->p95, err) != 0) goto done;
+  (void)e;
+  status = 0;
+done:
+  hd_result_free(hd);
+  mesh_free(s.def);
+  free(s.tnormals);
+  free(s.dnormals);
+  free(s.fh);
+  free(s.bh);
+  corr_free(&s.c);
+  free(s.lambda_p);
+  free(s.scratch);
+  free(s.grad);
+  free(s.xtry);
+  free(frames);
+  r->seconds = now() - t0;
+  return status;
+}

@@ -1,0 +1,113 @@
+/* lattice: a control mesh, the t-FFD binding of a template mesh to it (tffd.h), and the fit of the control
+ * vertices to a target surface (the first paper's Section 3: "Constructing the Control Mesh",
+ * "Parameterization", "Deformation", "Deriving the Mapping").
+ *
+ * Control mesh. lattice_new decimates the template (src/shim/decimate.h: quadric edge collapses under a
+ * normal-flip and an aspect-ratio constraint) to exactly N vertices; a closed genus-g template gives
+ * 2N - 4 + 4g facets. Then it makes the control mesh enclose the template: while some template vertex is
+ * outside the control mesh (the sign of closest.h), the corners of the control facet closest to it move out
+ * along their vertex normals by its distance (plus a margin of 1e-3 of the template's bounding-box
+ * diagonal), weighted by its barycentric coordinates; a move that would fold two facets onto each other or
+ * make the control mesh intersect itself is halved, and after 4 halvings the push stops. The build report
+ * says how many template vertices were outside before and after. A user's own control mesh
+ * (lattice_from_control) is taken as given.
+ *
+ * Fit (lattice_fit). The energy, for control vertices x, of the deformed template M'(x) against the target
+ *   E(x) = w_f mean_q rho(n_q . (q'(x) - c_q))^2 + w_b mean_t rho(n_t . (y_t(x) - t))^2
+ *          + lambda mean_j |x_j - x0_j|^2
+ * where q runs over the template vertices with c_q their closest point on the target and n_q the target's
+ * normal there (interpolated vertex normals), t over the target vertices with y_t(x) their closest point on
+ * M'(x) written as the barycentric combination of deformed template vertices, n_t the target's vertex
+ * normal; rho is Huber (default) or Cauchy of scale loss_scale; x0 the control mesh at rest.
+ * Correspondences whose normals disagree (the two surfaces face away from each other) or farther than
+ * `reject` are dropped. Rounds alternate, as ICP does, between finding the closest points (Embree, in C) and
+ * minimising E with them fixed: method LATTICE_LSQ by Levenberg-Marquardt in Ceres with analytic Jacobians
+ * (src/shim/fit_solver.h), method LATTICE_DESCENT by the paper's steepest descent (gradient through
+ * tffd_adjoint, Armijo backtracking). Rounds stop after `rounds`, or when a round improves the mean
+ * template-to-target distance by less than `tolerance` (relative). */
+#ifndef BONELAB_LATTICE_H
+#define BONELAB_LATTICE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "mesh.h"
+#include "tffd.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct lattice_build_report {
+  int decimated;             /* 1 when the control mesh was made by decimation */
+  int stages;                /* decimation constraint stages used (decimate.h) */
+  double normal_bound;       /* the normal-deviation bound of the last stage, degrees */
+  size_t outside_before;     /* template vertices outside the decimated control mesh */
+  double max_outside_before; /* their largest distance to it */
+  size_t outside_after;      /* ... after pushing it outward */
+  double max_outside_after;
+  int push_rounds;
+  size_t folded;             /* pairs of adjacent control facets folded onto each other (normals < -0.95) */
+  long intersecting;         /* control edges that cross a control facet; -1 when not checked (> 4000 facets) */
+} lattice_build_report_t;
+
+typedef struct lattice {
+  mesh_t *control;           /* the control mesh at rest, owned */
+  tffd_t *map;               /* the template's vertices bound to it */
+  const mesh_t *tmpl;        /* the template, not owned: the caller keeps it alive and unchanged */
+  uint64_t tmpl_version;
+  size_t tmpl_nvertices, tmpl_nfaces;
+  lattice_build_report_t build;
+} lattice_t;
+
+/* Checks that m can be a template: closed, manifold, oriented, one component, finite. 0, or -1 with a
+ * message that says what is wrong and what to try. */
+int lattice_check_template(const mesh_t *m, char err[BL_ERRLEN]);
+
+/* Decimates the template to `vertices` (>= 4, <= its vertex count) and binds it with `beta` (> 0). */
+lattice_t *lattice_new(const mesh_t *tmpl, size_t vertices, double beta, char err[BL_ERRLEN]);
+/* Binds the template to a copy of the user's control mesh. */
+lattice_t *lattice_from_control(const mesh_t *tmpl, const mesh_t *control, double beta, char err[BL_ERRLEN]);
+void lattice_free(lattice_t *lat);
+
+/* A new mesh: the template's faces with its vertices moved by the control vertices `control`
+ * (lat->control->nvertices by 3). Fails when the template changed since the lattice was made. */
+mesh_t *lattice_deform(const lattice_t *lat, const double *control, char err[BL_ERRLEN]);
+
+typedef enum lattice_method { LATTICE_LSQ = 0, LATTICE_DESCENT = 1 } lattice_method_t;
+typedef enum lattice_loss { LATTICE_LOSS_NONE = 0, LATTICE_LOSS_HUBER = 1, LATTICE_LOSS_CAUCHY = 2 } lattice_loss_t;
+
+typedef struct lattice_fit_options {
+  lattice_method_t method;
+  int rounds;                /* correspondence rounds (default 10) */
+  int iterations;            /* solver iterations per round (default 10 for lsq, 50 for descent) */
+  double tolerance;          /* relative improvement of a round below which the fit stops (default 1e-3) */
+  lattice_loss_t loss;       /* default Huber */
+  double loss_scale;         /* mm; 0: 0.005 of the template's bounding-box diagonal */
+  double regularize;         /* lambda (default 1e-4) */
+  double backward_weight;    /* w_b, with w_f = 1 (default 1) */
+  double reject;             /* mm; 0: 0.1 of the diagonal */
+  double far;                /* the target is "not aligned" when its centroid is farther than far times the
+                                template's diagonal from the template's (default 0.25) */
+  int threads;               /* for the least-squares solve (default 2) */
+} lattice_fit_options_t;
+
+typedef struct lattice_fit_report {
+  double max, p95, mean;     /* symmetric deviation of the fitted template from the target (hausdorff.h) */
+  double start_mean;         /* the same mean before the fit */
+  int rounds, iterations;    /* rounds made, solver iterations summed over them */
+  double seconds;            /* wall time of the whole fit, the final deviation included */
+  double energy;             /* E at the end, with the last correspondences */
+} lattice_fit_report_t;
+
+void lattice_fit_defaults(lattice_fit_options_t *o, lattice_method_t method);
+/* Fits the control vertices to the target. x (lat->control->nvertices by 3) holds the start (usually the
+ * control mesh's vertices) and receives the result. The target receives its closest-point index. Fails on a
+ * target without faces, one far from the template (not aligned), a changed template, a solver failure. */
+int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, double *x,
+                lattice_fit_report_t *r, char err[BL_ERRLEN]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
