@@ -64,7 +64,12 @@ bonelab_target_options(bonelab_bind)
 
 add_executable(bonelab
   main.c
+  repl/args.c
+  repl/run.c
   repl/repl.c
+  repl/line.c
+  repl/histfile.c
+  repl/completion.c
 )
 target_include_directories(bonelab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${READLINE_INCLUDE_DIR})
 target_compile_definitions(bonelab PRIVATE BONELAB_VERSION="${PROJECT_VERSION}")
@@ -72,3 +77,8 @@ target_link_libraries(bonelab PRIVATE bonelab_bind ${READLINE_LIBRARY})
 set_target_properties(bonelab PROPERTIES LINKER_LANGUAGE CXX)
 bonelab_target_options(bonelab)
 install(TARGETS bonelab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# cmake --build build --target man: remakes man/man1/bonelab.1 from lua/bonelab/doc/ (see scripts/gen-man).
+add_custom_target(man
+  COMMAND sh -c "\"$<TARGET_FILE:bonelab>\" scripts/gen-man > man/man1/bonelab.1.new && mv man/man1/bonelab.1.new man/man1/bonelab.1"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DEPENDS bonelab VERBATIM)

@@ -1,15 +1,114 @@
-/* placeholder program: runs a script; replaced by the full lua.c-like driver */
+/* bonelab: the program. It behaves like lua (options -e -l -i -v -E -W -h, "-" for stdin, "--", the global
+ * arg, the REPL on a terminal) in a state that also has bonelab's modules, as globals and through
+ * require "bonelab". The pieces live in repl/: args (command line), run (chunks), repl (the loop). */
 #include <lauxlib.h>
 #include <lualib.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
 #include "bonelab.h"
-int main(int argc, char **argv) {
-  lua_State *L = luaL_newstate();
+#include "repl/args.h"
+#include "repl/repl.h"
+#include "repl/run.h"
+
+#define VERSION_LINE "bonelab " BONELAB_VERSION " (" LUA_VERSION ")"
+
+static void print_version(void) {
+  puts(VERSION_LINE);
+  fflush(stdout);
+}
+
+/* The usage text is made by help.usage from the same document as the man page's OPTIONS. */
+static void print_usage(lua_State *L, FILE *out) {
+  lua_getglobal(L, "require");
+  lua_pushliteral(L, "bonelab.help");
+  lua_call(L, 1, 1);
+  lua_getfield(L, -1, "usage");
+  lua_pushliteral(L, RUN_PROGNAME);
+  lua_call(L, 1, 1);
+  fputs(lua_tostring(L, -1), out);
+  fflush(out);
+  lua_pop(L, 2);
+}
+
+/* Everything a state of bonelab has, scripts and REPL alike. */
+static void open_state(lua_State *L, unsigned flags) {
+  if (flags & ARGS_NOENV) { /* the standard libraries then ignore LUA_PATH and LUA_CPATH */
+    lua_pushboolean(L, 1);
+    lua_setfield(L, LUA_REGISTRYINDEX, "LUA_NOENV");
+  }
   luaL_openlibs(L);
   bonelab_openlibs(L);
   bonelab_setglobals(L);
-  int st = luaL_dofile(L, argc > 1 ? argv[1] : NULL);
-  if (st != LUA_OK) fprintf(stderr, "bonelab: %s\n", lua_tostring(L, -1));
+  lua_pushliteral(L, BONELAB_VERSION);
+  lua_setglobal(L, "_BONELAB_VERSION");
+}
+
+/* The script at argv[script] ("-" alone is stdin, unless it follows "--") with its arguments as "...". */
+static int run_script(lua_State *L, char **argv, int script) {
+  const char *path = argv[script];
+  if (strcmp(path, "-") == 0 && strcmp(argv[script - 1], "--") != 0) path = NULL;
+  int status = luaL_loadfile(L, path);
+  if (status == LUA_OK) {
+    int n = args_push_script_args(L, argv, script);
+    status = run_call(L, n, LUA_MULTRET);
+  }
+  return run_report(L, status);
+}
+
+/* Without a script, -e or -v: a REPL on a terminal, else all of stdin as one script, silently. */
+static int run_default(lua_State *L) {
+  if (isatty(STDIN_FILENO)) {
+    print_version();
+    repl_run(L);
+    return LUA_OK;
+  }
+  return run_file(L, NULL);
+}
+
+/* Runs in protected mode, so that an error anywhere (even out of memory) is reported. */
+static int protected_main(lua_State *L) {
+  int argc = (int)lua_tointeger(L, 1);
+  char **argv = lua_touserdata(L, 2);
+  args a;
+  args_read(argv, &a);
+  open_state(L, a.flags);
+  lua_pushboolean(L, 0); /* the result until everything has succeeded */
+  if (a.error) {
+    run_message(a.error);
+    print_usage(L, stderr);
+    return 1;
+  }
+  if (a.flags & ARGS_HELP) {
+    print_usage(L, stdout);
+    lua_pushboolean(L, 1);
+    return 1;
+  }
+  args_set_global(L, argv, argc, a.script);
+  if (a.flags & ARGS_VERSION) print_version();
+  if (!(a.flags & ARGS_NOENV) && run_init(L) != LUA_OK) return 1;
+  if (!args_run(L, argv, &a)) return 1;
+  if (a.script && run_script(L, argv, a.script) != LUA_OK) return 1;
+  if (a.flags & ARGS_REPL) repl_run(L);
+  else if (!a.script && !(a.flags & (ARGS_EXEC | ARGS_VERSION)) && run_default(L) != LUA_OK) return 1;
+  lua_pushboolean(L, 1);
+  return 1;
+}
+
+int main(int argc, char **argv) {
+  lua_State *L = luaL_newstate();
+  if (L == NULL) {
+    run_message("cannot create state: not enough memory");
+    return EXIT_FAILURE;
+  }
+  lua_pushcfunction(L, protected_main);
+  lua_pushinteger(L, argc);
+  lua_pushlightuserdata(L, argv);
+  int status = lua_pcall(L, 2, 1, 0);
+  int ok = status == LUA_OK && lua_toboolean(L, -1);
+  run_report(L, status);
   lua_close(L);
-  return st == LUA_OK ? 0 : 1;
+  return ok ? EXIT_SUCCESS : EXIT_FAILURE;
 }

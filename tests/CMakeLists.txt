@@ -21,3 +21,6 @@ bonelab_c_test(test_mesh)
 bonelab_lua_spec(mesh_spec)
 bonelab_c_test(test_mesh_io)
 bonelab_lua_spec(mesh_real_spec)
+
+# The program: command line, REPL, help, man page (tests/program/CMakeLists.txt).
+add_subdirectory(program)

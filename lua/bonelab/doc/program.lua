@@ -1,0 +1,139 @@
+-- doc/program: the bonelab program itself: the first part of the man page, and help("program").
+--
+-- A document of lua/bonelab/doc/ is a table:
+--   name     the module it documents ("mesh"), or "program"
+--   summary  one line, for help() and for the man page
+--   text     paragraphs, separated by blank lines; a paragraph indented further than the text around it
+--            is shown as it is (code)
+--   entries  {name = "mesh.load" or "m:area" (a method), usage = "...", text = [[...]]}, one per function
+-- This one also has the program's own sections: before the modules in the man page, and after them.
+return {
+  name = "program",
+  summary = "the program: options, the REPL, errors, environment",
+  whatis = "a Lua laboratory for parametric bone models",
+  synopsis = "bonelab [options] [script [args]]",
+  text = [[
+bonelab runs Lua 5.4 scripts, or a REPL, in a Lua state that also holds bonelab's modules: triangle meshes,
+surface deviation, synthetic bone populations, alignment, measurements, free-form deformation lattices,
+regression and parametric bone models. The modules are globals (mesh, hausdorff, ...), and require "bonelab"
+returns them all in one table, so a script can also say local bonelab = require "bonelab".
+
+The command line is that of lua(1). A script runs with the global arg: arg[0] is the script, arg[1], arg[2],
+... its arguments, and the negative indices hold the program and the options before the script. The
+arguments are also the script's "...". Options run in the order they are given, then the script, then the
+REPL if -i asks for it. Without a script, -e or -v, bonelab starts the REPL when its input is a terminal,
+and otherwise runs the whole of its standard input as one script, with no prompt.
+
+The Lua library of bonelab (lua/bonelab/) is compiled into the program, so require "bonelab" works from any
+working directory.]],
+
+  options = {
+    {term = "-e stat", brief = "run the Lua statement stat",
+     text = [[Runs the Lua chunk stat. It may be given more than once.]]},
+    {term = "-l mod", brief = "require mod and set the global mod to it",
+     text = [[Calls require("mod") and sets the global mod to its result.]]},
+    {term = "-l g=mod", brief = "require mod and set the global g to it",
+     text = [[Calls require("mod") and sets the global g to its result, as in -l m=bonelab.mesh.]]},
+    {term = "-i", brief = "enter the REPL after running the script",
+     text = [[Enters the REPL after the other options and the script have run (and prints the version).]]},
+    {term = "-v", brief = "print the version",
+     text = [[Prints the version, as "bonelab 0.1.0 (Lua 5.4)".]]},
+    {term = "-E", brief = "ignore environment variables",
+     text = [[Ignores BONELAB_INIT, LUA_PATH and LUA_CPATH.]]},
+    {term = "-W", brief = "turn warnings on",
+     text = [[Turns Lua's warnings (warn) on.]]},
+    {term = "-h, --help", brief = "print this help",
+     text = [[Prints the options and exits.]]},
+    {term = "--", brief = "stop handling options",
+     text = [[Ends the options: the next argument is the script, even when it starts with "-".]]},
+    {term = "-", brief = "run standard input as the script",
+     text = [[Runs the standard input as the script, with the arguments that follow.]]},
+  },
+
+  before = {
+    {title = "THE REPL", text = [[
+On a terminal, bonelab reads Lua at the prompt "> " with readline editing and history. An expression typed
+alone prints its values (1 + 1 prints 2, mesh.box(1, 2, 3) prints the mesh). A chunk that is not finished
+yet, such as the first line of a function, continues on the next line at the prompt ">> ". An error prints
+its message and a traceback, and the session goes on. help() lists the modules, and help(x) documents a
+module, a function, an object or a name:
+
+  > help(mesh)
+  > help(mesh.load)
+  > m = mesh.box(1, 2, 3)
+  > help(m)
+  > help(m.area)
+  > help("mesh.load")
+
+When the input is not a terminal (bonelab -i < file), the prompts are still written but nothing is edited
+or kept in the history.]],
+     items = {
+       {term = "Tab", text = [[Completes the word at the cursor: globals and keywords (mes), fields of tables
+(mesh.lo), and the methods of an object (m:vo completes m:volume(), also for userdata, whose methods are
+in the __index table of their metatable). Inside a string it completes file names.]]},
+       {term = "Ctrl-C", text = [[While a chunk runs, stops it with the error "interrupted!" and returns to the
+prompt; at the prompt, clears the line or the unfinished chunk. A second Ctrl-C while a chunk is stuck in C
+code ends the program.]]},
+       {term = "Ctrl-D", text = [[At an empty prompt, ends the session.]]},
+       {term = "Up, Down, Ctrl-R", text = [[Walk and search the history, which is kept in the history file
+(see FILES).]]},
+     }},
+  },
+
+  after = {
+    {title = "ERRORS", text = [[
+bonelab's functions follow one convention, that of Lua's io library. A failure of the outside world, such
+as a file that is missing, unreadable or malformed, returns nil and a message that names the file and the
+problem, so a script can go on:
+
+  local m, err = mesh.load("femur.stl")
+  if not m then print(err) end
+
+Misuse, such as an argument of the wrong type, a value out of range or an unknown option, raises an error
+that names the function and the argument:
+
+  bad argument #1 to 'load' (string expected, got nil)
+
+Use assert(mesh.load(path)) to turn a failure into an error. An error that no script catches ends the
+program with exit status 1, after printing, on the standard error:
+
+  bonelab: script.lua:12: message
+  stack traceback:
+          ...]]},
+    {title = "FILES", items = {
+       {term = "~/.bonelab_history", text = [[The REPL's history, kept to its last 1000 entries.]]},
+    }},
+    {title = "ENVIRONMENT", items = {
+       {term = "BONELAB_INIT", text = [[Lua code run before the options and the script, or, when it starts
+with @, the name of a file to run. -E ignores it.]]},
+       {term = "BONELAB_HISTORY", text = [[The history file, instead of ~/.bonelab_history. When it is set
+and empty, no history file is read or written.]]},
+       {term = "LUA_PATH, LUA_CPATH", text = [[Where require looks for Lua and C modules after the ones built
+into bonelab, as in lua(1). -E ignores them.]]},
+       {term = "HOME", text = [[Where the history file is.]]},
+    }},
+    {title = "EXIT STATUS", text = [[
+0 when the options, the script and the REPL have run without an uncaught error; 1 after an uncaught error
+or a wrong command line; the status given to os.exit otherwise.]]},
+    {title = "SEE ALSO", text = [[lua(1), readline(3). The papers behind bonelab's method are in papers/ of its
+source tree.]]},
+  },
+
+  entries = {
+    {name = "help", usage = "help([x])", summary = "this help: modules, functions, objects",
+     text = [[Without an argument, lists the modules with a line about each. help(x) prints the
+documentation of x: a module (help(mesh)), a function (help(mesh.load), help(m.area)), an object, whose
+module is found from its type (help(m) for a mesh), or a name (help("mesh.load"), help("m:area"),
+help("program")).]]},
+    {name = "help.text", usage = "help.text([x]) -> string",
+     text = [[The text that help(x) prints.]]},
+    {name = "help.usage", usage = "help.usage(progname) -> string",
+     text = [[The text that bonelab -h prints.]]},
+    {name = "help.documents", usage = "help.documents() -> {doc, ...}",
+     text = [[The documents of lua/bonelab/doc/ that exist, in the order of the man page. scripts/gen-man
+makes the man page of them.]]},
+    {name = "help.paragraphs", usage = "help.paragraphs(text) -> {{verbatim = boolean, lines}, ...}",
+     text = [[Splits the text of a document into its paragraphs: blank lines separate them, and a paragraph
+indented further than the text is verbatim (code). The common indentation is removed.]]},
+  },
+}

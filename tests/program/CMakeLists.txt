@@ -1,0 +1,26 @@
+# The program: its command line (cli_test.sh), the REPL over a pseudo-terminal (repl_test.py, one ctest a
+# case), help (help_spec.lua), the man page (man_test.sh) and the documentation's coverage of the modules.
+set(PROGRAM_TESTS ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_test(NAME program/cli COMMAND sh ${PROGRAM_TESTS}/cli_test.sh $<TARGET_FILE:bonelab>)
+
+find_program(PYTHON3 python3)
+set(REPL_CASES expression continuation error complete_global complete_field complete_method
+    complete_mesh_method interrupt cancel_line history eof)
+foreach(case IN LISTS REPL_CASES)
+  if(PYTHON3)
+    add_test(NAME program/repl_${case}
+             COMMAND ${PYTHON3} ${PROGRAM_TESTS}/repl_test.py $<TARGET_FILE:bonelab> ${case})
+  else()
+    add_test(NAME program/repl_${case} COMMAND sh -c "echo 'skipped: python3 is not installed'; exit 77")
+  endif()
+  set_tests_properties(program/repl_${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+endforeach()
+
+add_test(NAME program/help COMMAND bonelab ${PROGRAM_TESTS}/help_spec.lua)
+add_test(NAME program/man_up_to_date
+         COMMAND sh ${PROGRAM_TESTS}/man_test.sh up_to_date $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR})
+add_test(NAME program/man_renders COMMAND sh ${PROGRAM_TESTS}/man_test.sh renders ${PROJECT_SOURCE_DIR})
+set_tests_properties(program/man_renders PROPERTIES SKIP_RETURN_CODE 77)
+# Separate, since it fails by design while a module is written ahead of its document.
+add_test(NAME program/doc_coverage COMMAND bonelab ${PROGRAM_TESTS}/doc_coverage.lua)

@@ -1,0 +1,174 @@
+#!/usr/bin/env python3
+"""repl_test: the REPL on a terminal, one case per run: repl_test.py BONELAB CASE.
+
+Each case types into bonelab over a pseudo-terminal, as a user would, and checks what the screen shows.
+Input is typed only once the prompt is up: keys typed earlier reach a terminal that is not yet in
+readline's mode (a Ctrl-D typed ahead, for instance, is read as a NUL byte).
+Exit status 0: passed; 1: failed; 77: skipped.
+"""
+import os
+import sys
+import tempfile
+
+import pty_session
+
+PROMPT = r"(?<!>)> $"  # at the end of what the screen shows: the program waits
+MORE = r">> $"
+
+
+def start(home):
+    env = dict(os.environ, HOME=home, TERM="dumb")
+    env.pop("BONELAB_HISTORY", None)
+    env.pop("BONELAB_INIT", None)
+    s = pty_session.Session(PROGRAM, env=env)
+    s.expect(r"bonelab \d+\.\d+\.\d+ \(Lua 5\.4\)")
+    s.expect(PROMPT)
+    return s
+
+
+def enter(s, line, then=PROMPT):
+    """Types line and Enter, and waits for the prompt that follows."""
+    s.send(line + "\n")
+    return s.expect(then)
+
+
+def result(s, line, value):
+    """Types line and checks that the line after it shows value, then the prompt."""
+    s.send(line + "\n")
+    s.expect(r"\n(\x1b\[\?2004l)?\r?" + value + r"\r?\n")  # the line after the typed one
+    s.expect(PROMPT)
+
+
+def quit_session(s):
+    s.send("\x04")
+    status = s.wait()
+    if status != 0:
+        raise pty_session.Failure("exit status %d after Ctrl-D:\n%s" % (status, s.screen()))
+
+
+def case_expression(s, home):
+    result(s, "1 + 1", "2")
+    result(s, "'a', 2, nil", "a\t2\tnil")
+    result(s, "=3*3", "9")
+    enter(s, "x = 5")  # a statement prints nothing
+    result(s, "x", "5")
+
+
+def case_continuation(s, home):
+    enter(s, "function twice(x)", MORE)
+    enter(s, "  return 2 * x", MORE)
+    enter(s, "end")
+    result(s, "twice(21)", "42")
+    enter(s, "t = {", MORE)
+    enter(s, "}")
+    result(s, "type(t)", "table")
+
+
+def case_error(s, home):
+    s.send("error('boom')\n")
+    s.expect(r"bonelab: stdin:1: boom\r?\nstack traceback:")
+    s.expect(PROMPT)
+    s.send("1 +* 2\n")
+    s.expect(r"bonelab: stdin:1: unexpected symbol near")
+    s.expect(PROMPT)
+    result(s, "'still here'", "still here")
+
+
+def case_complete_global(s, home):
+    enter(s, "a_long_global_name = 7")
+    result(s, "a_long_glo\t", "7")
+    result(s, "string.form\t'%d', 5)", "5")
+
+
+def case_complete_field(s, home):
+    enter(s, "tbl = {alpha = {beta = 5}}")
+    result(s, "tbl.alp\t.be\t", "5")
+
+
+def case_complete_method(s, home):
+    # A table whose methods are in its metatable's __index, like a bound object
+    enter(s, "obj = setmetatable({}, {__index = {volume = function() return 42 end}})")
+    result(s, "obj:vo\t)", "42")
+    # and a userdata: a file handle's methods
+    s.send("io.stdout:wri\t'hi', '\\n')\n")
+    s.expect(r"hi\r?\nfile \(0x")
+    s.expect(PROMPT)
+
+
+def case_complete_mesh_method(s, home):
+    s.send("mesh and mesh.box and 'yes' or 'no'\n")
+    if s.expect(r"(yes|no)\r?\n").group(1) == b"no":
+        print("skipped: mesh.box is not bound yet")
+        return 77
+    s.expect(PROMPT)
+    enter(s, "m = mesh.box(1, 2, 3)")
+    result(s, "m:vo\t)", r"6(\.0)?")
+
+
+def case_interrupt(s, home):
+    s.send("while true do end\n")
+    s.expect(r"while true do end\r?\n")
+    import time
+    time.sleep(0.3)
+    s.send("\x03")
+    s.expect(r"bonelab: interrupted!")
+    s.expect(PROMPT)
+    result(s, "'after'", "after")
+
+
+def case_cancel_line(s, home):
+    s.send("this is not lua")
+    s.expect("not lua")
+    s.send("\x03")
+    s.expect(PROMPT)
+    result(s, "2 + 3", "5")
+    enter(s, "for i = 1, 2 do", MORE)
+    s.send("\x03")
+    s.expect(PROMPT)
+    result(s, "'clean'", "clean")
+
+
+def case_history(s, home):
+    enter(s, "h = 1")
+    enter(s, "h = 1")
+    enter(s, "h = 2")
+    quit_session(s)
+    with open(os.path.join(home, ".bonelab_history")) as f:
+        lines = f.read().splitlines()
+    if lines != ["h = 1", "h = 2"]:
+        raise pty_session.Failure("history file holds %r" % lines)
+    # a second session sees the first one's history: Up recalls "h = 2"
+    s = start(home)
+    enter(s, "h = nil")
+    enter(s, "\x1b[A\x1b[A")  # Up twice: "h = 2"
+    result(s, "h", "2")
+    quit_session(s)
+    return "ended"
+
+
+def case_eof(s, home):
+    quit_session(s)
+    return "ended"
+
+
+def main():
+    global PROGRAM
+    PROGRAM, name = sys.argv[1], sys.argv[2]
+    case = globals()["case_" + name]
+    with tempfile.TemporaryDirectory() as home:
+        s = start(home)
+        try:
+            outcome = case(s, home)
+            if outcome == 77:
+                return 77
+            if outcome != "ended":
+                quit_session(s)
+        except pty_session.Failure as e:
+            print("FAIL %s: %s" % (name, e))
+            return 1
+    print("ok " + name)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
