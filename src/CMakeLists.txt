@@ -7,7 +7,7 @@ add_library(bonelab_shim STATIC
 )
 target_include_directories(bonelab_shim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/shim)
 target_link_libraries(bonelab_shim PRIVATE OpenMeshCore)
-target_link_libraries(bonelab_shim PRIVATE Ceres::ceres)
+target_link_libraries(bonelab_shim PRIVATE OpenMeshTools Ceres::ceres)
 set_target_properties(bonelab_shim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 bonelab_target_options(bonelab_shim)
 
