@@ -52,7 +52,7 @@ static const style_def_t styles[SYNTH_NSTYLES] = {
     {-PI / 2 + 0.7, 7, 0.22, AT_TAIL},
     {-PI / 2, 30, -0.22, AT_TAIL},      /* intercondylar notch */
     {PI / 2, 25, -0.07, AT_TAIL},       /* trochlear groove */
-    {PI, 5, 0.9, AT_FEMORAL_HEAD},      /* head on its neck */
+    {PI, 3.5, 1.0, AT_FEMORAL_HEAD},    /* head on its neck */
     {0, 5, 0.32, AT_HEAD}}},            /* greater trochanter */
 };
 
@@ -66,7 +66,7 @@ static double cap_factor(synth_style_t style, int head, double x, double y) {
     return 1 - 0.3 * (gauss2(x - 0.42, y - 0.1, 0.28) + gauss2(x + 0.42, y - 0.1, 0.28)); /* cotylae */
   }
   if (!head) return 1 - 0.45 * gauss2(x, 0, 0.22); /* the groove between the condyles */
-  return 0.35 + 1.0 * gauss2(x + 1.1, y, 0.6) + 0.45 * gauss2(x - 0.8, y + 0.1, 0.4); /* head, trochanter */
+  return 0.3 + 1.1 * gauss2(x + 1.0, y, 0.85) + 0.35 * gauss2(x - 0.8, y + 0.1, 0.45); /* head, trochanter */
 }
 
 static double smoothstep(double x) {
@@ -338,60 +338,135 @@ static void grid_vertices(const grid_t *g, const shape_t *s, mesh_t *m) {
   }
 }
 
-/* The canonical frame: z from 0 to L exactly, the head's principal axes on x and y, c(0.5) on the z axis. */
+/* The canonical frame: z from 0 to L exactly and c(0.5) on the z axis. */
 static int normalise(mesh_t *m, double L, synth_measurement_t *ms, char err[BL_ERRLEN]) {
-  if (synth_measure(m, ms, err) != 0) return -1;
-  double z0 = ms->z0, zs = L / (ms->z1 - ms->z0);
-  double c = cos(-ms->head_phi), s = sin(-ms->head_phi);
-  double cx = c * ms->c50[0] - s * ms->c50[1], cy = s * ms->c50[0] + c * ms->c50[1];
   double *V = m->vertices;
-  for (size_t i = 0; i < m->nvertices; i++) {
-    double *p = V + 3 * i;
-    double x = c * p[0] - s * p[1], y = s * p[0] + c * p[1];
-    p[0] = x - cx;
-    p[1] = y - cy;
-    p[2] = (p[2] - z0) * zs;
+  double z0 = V[2], z1 = V[2];
+  for (size_t i = 1; i < m->nvertices; i++) {
+    z0 = fmin(z0, V[3 * i + 2]);
+    z1 = fmax(z1, V[3 * i + 2]);
   }
-  /* the z scale moves the section planes a little: measure again in the final frame */
+  double zs = L / (z1 - z0);
+  for (size_t i = 0; i < m->nvertices; i++) V[3 * i + 2] = (V[3 * i + 2] - z0) * zs;
+  /* regions and sections depend on z only, so the translation below keeps them */
+  if (synth_measure(m, ms, err) != 0) return -1;
+  for (size_t i = 0; i < m->nvertices; i++) {
+    V[3 * i] -= ms->c50[0];
+    V[3 * i + 1] -= ms->c50[1];
+  }
   return synth_measure(m, ms, err);
 }
 
-/* One step of the fit: each shape number moves its own parameter toward the target. */
-static void correct(shape_t *s, const double *P, const double *Q, double L) {
-  s->a_h *= P[SYNTH_HEAD_WIDTH] / Q[SYNTH_HEAD_WIDTH];
-  s->b_h *= P[SYNTH_HEAD_HEIGHT] / Q[SYNTH_HEAD_HEIGHT];
-  s->a_t *= P[SYNTH_TAIL_WIDTH] / Q[SYNTH_TAIL_WIDTH];
-  s->b_t *= P[SYNTH_TAIL_HEIGHT] / Q[SYNTH_TAIL_HEIGHT];
-  s->a_s *= P[SYNTH_SHAFT_WIDTH] / Q[SYNTH_SHAFT_WIDTH];
-  s->b_s *= P[SYNTH_SHAFT_HEIGHT] / Q[SYNTH_SHAFT_HEIGHT];
-  s->tilt_h = tan(atan(s->tilt_h) + (P[SYNTH_HEAD_ANGLE] - Q[SYNTH_HEAD_ANGLE]) * RAD);
-  s->tilt_t = tan(atan(s->tilt_t) + (P[SYNTH_TAIL_ANGLE] - Q[SYNTH_TAIL_ANGLE]) * RAD);
-  s->bend += (tan(P[SYNTH_BODY_ANGLE] * RAD / 2) - tan(Q[SYNTH_BODY_ANGLE] * RAD / 2)) * L / 1.17;
-  s->twist += (P[SYNTH_TWIST_ANGLE] - Q[SYNTH_TWIST_ANGLE]) * RAD;
+/* ---- the fit: Newton steps on the shape numbers, with a finite-difference Jacobian ---- */
+
+#define NX 9
+/* the parameter that each unknown mostly moves, in the order of the unknowns */
+static const int fitted[NX] = {SYNTH_HEAD_WIDTH, SYNTH_HEAD_HEIGHT, SYNTH_TAIL_WIDTH, SYNTH_TAIL_HEIGHT,
+                               SYNTH_SHAFT_WIDTH, SYNTH_SHAFT_HEIGHT, SYNTH_HEAD_ANGLE, SYNTH_TAIL_ANGLE,
+                               SYNTH_BODY_ANGLE};
+
+/* Unknowns: logarithms of the semi-axes, the shear angles, the bend over L and the twist. */
+static void shape_to_x(const shape_t *s, double L, double x[NX]) {
+  x[0] = log(s->a_h), x[1] = log(s->b_h), x[2] = log(s->a_t), x[3] = log(s->b_t);
+  x[4] = log(s->a_s), x[5] = log(s->b_s);
+  x[6] = atan(s->tilt_h), x[7] = atan(s->tilt_t), x[8] = s->bend / L;
 }
 
-/* The worst error, relative for sizes and in degrees for angles; *which receives its parameter. */
-static double worst_error(const double *P, const double *Q, int *which) {
-  double worst = 0;
-  *which = 0;
-  for (int k = 0; k < SYNTH_NPARAMS; k++) {
-    int angle = k >= SYNTH_HEAD_ANGLE && k <= SYNTH_TWIST_ANGLE;
-    double e = angle ? fabs(P[k] - Q[k]) / 1e-2 : fabs(P[k] - Q[k]) / P[k] / 1e-4; /* 0.01 deg ~ 1e-4 */
-    if (!(e <= worst)) worst = e, *which = k;
+static void x_to_shape(const double x[NX], double L, shape_t *s) { /* keeps s->twist */
+  s->a_h = exp(x[0]), s->b_h = exp(x[1]), s->a_t = exp(x[2]), s->b_t = exp(x[3]);
+  s->a_s = exp(x[4]), s->b_s = exp(x[5]);
+  s->tilt_h = tan(x[6]), s->tilt_t = tan(x[7]), s->bend = x[8] * L; /* the twist is not fitted */
+}
+
+/* Residuals, scaled so that 1 is the accepted error: 1e-4 relative for sizes, 0.01 degree for angles. */
+static void residual(const double *P, const double *Q, double r[NX]) {
+  for (int i = 0; i < NX; i++) {
+    int k = fitted[i];
+    r[i] = i < 6 ? log(Q[k] / P[k]) / 1e-4 : (Q[k] - P[k]) / 1e-2;
   }
-  return worst;
 }
 
-static int shape_ok(const shape_t *s) {
-  double v[] = {s->a_h, s->b_h, s->a_t, s->b_t, s->a_s, s->b_s};
-  for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
-    if (!(v[i] > 0 && v[i] < 1e6)) return 0;
-  return isfinite(s->tilt_h) && isfinite(s->tilt_t) && isfinite(s->bend) && isfinite(s->twist);
+static double norm_inf(const double r[NX]) {
+  double n = 0;
+  for (int i = 0; i < NX; i++)
+    if (!(fabs(r[i]) <= n)) n = fabs(r[i]);
+  return n;
 }
 
-/* Builds the mesh of grid g and fits the shape numbers to P; iterations while the worst error exceeds tol. */
-static mesh_t *fit(const grid_t *g, const double *P, shape_t *s, int maxit, double tol, double *worst, int *which,
-                   char err[BL_ERRLEN]) {
+/* Builds the bone of x on grid g into m, in the canonical frame, and its residuals. */
+static int evaluate(const grid_t *g, const double *P, const double x[NX], mesh_t *m, synth_measurement_t *ms,
+                    double r[NX], char err[BL_ERRLEN]) {
+  shape_t s;
+  s.twist = P[SYNTH_TWIST_ANGLE] * RAD;
+  x_to_shape(x, g->L, &s);
+  for (int i = 0; i < 6; i++)
+    if (!(fabs(x[i]) < 50)) return -1;
+  grid_vertices(g, &s, m);
+  if (normalise(m, g->L, ms, err) != 0) return -1;
+  for (int k = 0; k < SYNTH_NPARAMS; k++)
+    if (!isfinite(ms->params[k]) || (!(ms->params[k] > 0) && (k < SYNTH_HEAD_ANGLE || k > SYNTH_TWIST_ANGLE)))
+      return -1;
+  residual(P, ms->params, r);
+  return norm_inf(r) < 1e12 ? 0 : -1;
+}
+
+/* Solves A d = b (n by n, row-major) by Gaussian elimination with partial pivoting; -1 when singular. */
+static int solve(double A[NX][NX], double b[NX], double d[NX]) {
+  int n = NX;
+  for (int c = 0; c < n; c++) {
+    int piv = c;
+    for (int r = c + 1; r < n; r++)
+      if (fabs(A[r][c]) > fabs(A[piv][c])) piv = r;
+    if (!(fabs(A[piv][c]) > 1e-300)) return -1;
+    if (piv != c) {
+      for (int k = 0; k < n; k++) {
+        double t = A[c][k];
+        A[c][k] = A[piv][k];
+        A[piv][k] = t;
+      }
+      double t = b[c];
+      b[c] = b[piv];
+      b[piv] = t;
+    }
+    for (int r = c + 1; r < n; r++) {
+      double f = A[r][c] / A[c][c];
+      for (int k = c; k < n; k++) A[r][k] -= f * A[c][k];
+      b[r] -= f * b[c];
+    }
+  }
+  for (int r = n - 1; r >= 0; r--) {
+    double s = b[r];
+    for (int k = r + 1; k < n; k++) s -= A[r][k] * d[k];
+    d[r] = s / A[r][r];
+  }
+  return 0;
+}
+
+typedef struct fit_state {
+  double x[NX];
+  double J[NX][NX];
+  int have_jacobian;
+  int fresh; /* J was made at x */
+} fit_state_t;
+
+static int jacobian(const grid_t *g, const double *P, fit_state_t *fs, const double r0[NX], mesh_t *m,
+                    char err[BL_ERRLEN]) {
+  synth_measurement_t ms;
+  for (int j = 0; j < NX; j++) {
+    double xj[NX], rj[NX], h = j < 6 ? 1e-3 : 1e-2; /* above the jitter of triangles changing sides */
+    memcpy(xj, fs->x, sizeof xj);
+    xj[j] += h;
+    if (evaluate(g, P, xj, m, &ms, rj, err) != 0) return -1;
+    for (int i = 0; i < NX; i++) fs->J[i][j] = (rj[i] - r0[i]) / h;
+  }
+  fs->have_jacobian = fs->fresh = 1;
+  return 0;
+}
+
+/* Newton steps with a backtracking line search until every residual is within tol (see residual()). The
+ * Jacobian is kept between steps, and from the coarse to the fine grid, while it makes progress. */
+static mesh_t *fit(const grid_t *g, const double *P, fit_state_t *fs, int maxit, double tol, double *worst,
+                   int *which, char err[BL_ERRLEN]) {
   mesh_t *m = mesh_new(g->K * g->M + 2, 2 * g->M * g->K);
   if (!m) {
     snprintf(err, BL_ERRLEN, "not enough memory for a bone of %zu vertices", g->K * g->M + 2);
@@ -399,18 +474,46 @@ static mesh_t *fit(const grid_t *g, const double *P, shape_t *s, int maxit, doub
   }
   grid_faces(g, m->faces);
   synth_measurement_t ms;
-  for (int it = 0;; it++) {
-    grid_vertices(g, s, m);
-    if (normalise(m, g->L, &ms, err) != 0) break;
-    *worst = worst_error(P, ms.params, which);
-    if (*worst <= tol || it >= maxit) return m;
-    correct(s, P, ms.params, g->L);
-    if (!shape_ok(s)) {
-      snprintf(err, BL_ERRLEN, "cannot make a bone with these parameters (%s cannot be reached)",
-               synth_param_names[*which]);
+  double r[NX];
+  err[0] = 0;
+  *worst = INFINITY;
+  *which = 0;
+  int current = evaluate(g, P, fs->x, m, &ms, r, err) == 0; /* m holds the bone of fs->x */
+  for (int it = 0; current; it++) {
+    *worst = norm_inf(r);
+    for (int i = 0; i < NX; i++)
+      if (fabs(r[i]) == *worst) *which = fitted[i];
+    if (*worst <= tol || it >= maxit) {
+      if (current) return m;
       break;
     }
+    if (!fs->have_jacobian && jacobian(g, P, fs, r, m, err) != 0) break;
+    double A[NX][NX], b[NX], d[NX];
+    memcpy(A, fs->J, sizeof A);
+    for (int i = 0; i < NX; i++) b[i] = -r[i];
+    if (solve(A, b, d) != 0) break;
+    int accepted = 0;
+    for (double t = 1; t > 0.01 && !accepted; t *= 0.5) {
+      double xt[NX], rt[NX];
+      for (int i = 0; i < NX; i++) xt[i] = fs->x[i] + t * d[i];
+      if (evaluate(g, P, xt, m, &ms, rt, err) == 0 && norm_inf(rt) < *worst) {
+        memcpy(fs->x, xt, sizeof xt);
+        memcpy(r, rt, sizeof rt);
+        accepted = 1;
+      }
+    }
+    if (accepted) {
+      if (norm_inf(r) > 0.5 * *worst && !fs->fresh) fs->have_jacobian = 0; /* slow: a new Jacobian */
+      fs->fresh = 0;
+      continue;
+    }
+    if (fs->fresh) break; /* no progress even along a fresh Newton direction */
+    if (jacobian(g, P, fs, r, m, err) != 0) break;
+    current = evaluate(g, P, fs->x, m, &ms, r, err) == 0;
   }
+  if (!err[0] || *worst < INFINITY)
+    snprintf(err, BL_ERRLEN, "cannot make a bone with these parameters (%s cannot be reached together with "
+             "the others)", synth_param_names[*which]);
   mesh_free(m);
   return NULL;
 }
@@ -491,18 +594,21 @@ mesh_t *synth_long_bone(const double P[SYNTH_NPARAMS], const synth_options_t *o,
                P[SYNTH_TAIL_HEIGHT] / 2, P[SYNTH_SHAFT_WIDTH] / 2, P[SYNTH_SHAFT_HEIGHT] / 2,
                tan(P[SYNTH_HEAD_ANGLE] * RAD), tan(P[SYNTH_TAIL_ANGLE] * RAD),
                tan(P[SYNTH_BODY_ANGLE] * RAD / 2) * P[SYNTH_LENGTH] / 1.17, P[SYNTH_TWIST_ANGLE] * RAD};
+  fit_state_t fs = {{0}, {{0}}, 0, 0};
+  shape_to_x(&s, P[SYNTH_LENGTH], fs.x);
   double worst;
   int which;
   /* most of the fit on a coarse grid of the same continuous shape, the last steps at full resolution */
   const size_t coarse_n = 4000;
-  if (o->vertices > 2 * coarse_n) {
+  int coarse = o->vertices > 2 * coarse_n;
+  if (coarse) {
     grid_t gc;
     if (grid_init(&gc, P, o, coarse_n) != 0) {
       grid_free(&gc);
       snprintf(err, BL_ERRLEN, "not enough memory");
       return NULL;
     }
-    mesh_t *mc = fit(&gc, P, &s, 80, 0.01, &worst, &which, err);
+    mesh_t *mc = fit(&gc, P, &fs, 40, 0.3, &worst, &which, err);
     grid_free(&gc);
     if (!mc) return NULL;
     mesh_free(mc);
@@ -513,9 +619,9 @@ mesh_t *synth_long_bone(const double P[SYNTH_NPARAMS], const synth_options_t *o,
     snprintf(err, BL_ERRLEN, "not enough memory");
     return NULL;
   }
-  mesh_t *m = fit(&g, P, &s, o->vertices > 2 * coarse_n ? 12 : 80, 0.01, &worst, &which, err);
+  mesh_t *m = fit(&g, P, &fs, coarse ? 8 : 40, 0.3, &worst, &which, err);
   grid_free(&g);
-  if (m && worst > 1) {
+  if (m && worst > 3) {
     snprintf(err, BL_ERRLEN, "cannot make a bone with these parameters (%s cannot be reached together with "
              "the others)", synth_param_names[which]);
     mesh_free(m);

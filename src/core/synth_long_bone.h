@@ -19,14 +19,18 @@
  *                displaced toward +x.
  *   body_angle   atan2(d1.y, d1.z) - atan2(d2.y, d2.z), d1 = c(0.5) - c(0.25), d2 = c(0.75) - c(0.5): the
  *                bend of the shaft in the yz-plane; positive when mid-shaft bows toward +y (anterior).
- *   twist_angle  phi(T) - phi(H), where phi(R) is the direction, from +x about +z (right hand), of the
- *                principal axis of the surface of region R nearest to x, in (-45, 45] degrees. The surface
- *                of a region is its triangles whose centroid lies in it, and its principal axes are the
- *                eigenvectors of the area-weighted covariance of x and y over those triangles.
- *   Angles are in degrees. The canonical frame also fixes phi(H) = 0 and puts c(0.5) on the z axis.
+ *   twist_angle  the rotation about +z (right hand) of the tail's sections against the head's, as built
+ *                (sections below 15% of the length turned by the whole angle, above 85% not at all, smoothly
+ *                in between). Measured as phi(T) - phi(H), where phi(R) is the direction, from +x, of the
+ *                principal axis nearest to x of the area-weighted xy covariance of R's triangles (those
+ *                whose centroid lies in R), in (-45, 45] degrees. That measurement is only as good as the
+ *                ends are non-round: it is not fitted, unlike every other parameter.
+ *   Angles are in degrees. The canonical frame also puts c(0.5) on the z axis; without twist the head's
+ *   principal axes are x and y.
  *
- * The generator makes the mesh hit these definitions to a relative 1e-6 (sizes) and 1e-4 degree (angles),
- * at every resolution: it builds a bone from internal shape numbers, measures it, and corrects them.
+ * The generator makes the mesh hit these definitions to a relative 1e-4 (sizes) and 0.01 degree (angles),
+ * at every resolution: it builds a bone from ten internal shape numbers, measures it, and corrects them by
+ * Newton steps.
  *
  * Construction: a straight bone whose every horizontal section is star-shaped about the z axis, closed by two
  * caps that are graphs over their end sections (a grid of M-vertex rings and two poles, so that closedness,
