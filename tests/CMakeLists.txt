@@ -24,3 +24,5 @@ bonelab_lua_spec(mesh_real_spec)
 
 # The program: command line, REPL, help, man page (tests/program/CMakeLists.txt).
 add_subdirectory(program)
+bonelab_c_test(test_closest)
+bonelab_c_test(test_hausdorff)

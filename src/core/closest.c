@@ -16,6 +16,7 @@ struct closest_index {
   double scale;             /* largest absolute coordinate: the size of float rounding in Embree */
   RTCScene faces;           /* one user primitive per face, or NULL */
   RTCScene vertices;        /* one user primitive per vertex, or NULL */
+  float *fvertices;         /* nvertices by 3 (+1 padding): the float copy Embree's triangle BVH is built on */
   double *face_normals;     /* nfaces by 3, unit (zero for a degenerate face) */
   double *edge_normals;     /* nfaces by 3 by 3: pseudo-normal of edge k of face f */
   double *vertex_normals;   /* nvertices by 3: angle-weighted pseudo-normals */
@@ -51,90 +52,119 @@ static inline void cross3(double r[3], const double a[3], const double b[3]) {
   r[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-static void set_hit(closest_hit_t *h, const double p[3], const double *const v[3], double u0, double u1,
-                    double u2, int feature, int local) {
-  h->bary[0] = u0; h->bary[1] = u1; h->bary[2] = u2;
-  for (int k = 0; k < 3; k++) h->point[k] = u0 * v[0][k] + u1 * v[1][k] + u2 * v[2][k];
-  /* Exact corners: no rounding from the weighted sum where a corner is the answer. */
-  if (feature == CLOSEST_VERTEX) memcpy(h->point, v[local], sizeof h->point);
+/* The feature of a triangle nearest p, its barycentric coordinates and the squared distance, without the
+ * point itself: cheap enough for every candidate of a query. */
+typedef struct near {
+  double d2;
+  double w[3];
+  int feature, local;
+} near_t;
+
+static inline double dist2(const double a[3], const double b[3]) {
   double d[3];
-  sub3(d, p, h->point);
-  h->distance = sqrt(dot3(d, d));
-  h->feature = (uint8_t)feature;
-  h->local = (uint8_t)local;
+  sub3(d, a, b);
+  return dot3(d, d);
+}
+
+static inline void near_vertex(near_t *r, const double p[3], const double *const v[3], int c) {
+  r->w[0] = r->w[1] = r->w[2] = 0;
+  r->w[c] = 1;
+  r->feature = CLOSEST_VERTEX;
+  r->local = c;
+  r->d2 = dist2(p, v[c]);
+}
+
+/* Point of edge e (from corner e to corner e + 1) at parameter t. */
+static inline void near_edge(near_t *r, const double p[3], const double *const v[3], int e, double t) {
+  int f = (e + 1) % 3;
+  r->w[0] = r->w[1] = r->w[2] = 0;
+  r->w[e] = 1 - t;
+  r->w[f] = t;
+  r->feature = CLOSEST_EDGE;
+  r->local = e;
+  double q[3];
+  for (int k = 0; k < 3; k++) q[k] = v[e][k] + t * (v[f][k] - v[e][k]);
+  r->d2 = dist2(p, q);
 }
 
 /* A degenerate triangle is its three edges (as segments). */
-static void closest_on_segments(const double p[3], const double *const v[3], closest_hit_t *hit) {
-  double best = INFINITY;
+static void near_segments(near_t *r, const double p[3], const double *const v[3]) {
+  r->d2 = INFINITY;
   for (int e = 0; e < 3; e++) {
     const double *a = v[e], *b = v[(e + 1) % 3];
     double ab[3], ap[3];
     sub3(ab, b, a);
     sub3(ap, p, a);
     double len2 = dot3(ab, ab), t = len2 > 0 ? dot3(ap, ab) / len2 : 0;
-    double w[3] = {0, 0, 0};
-    int feature = CLOSEST_EDGE, local = e;
-    if (t <= 0) { t = 0; feature = CLOSEST_VERTEX; }
-    else if (t >= 1) { t = 1; feature = CLOSEST_VERTEX; local = (e + 1) % 3; }
-    w[e] = 1 - t;
-    w[(e + 1) % 3] = t;
-    closest_hit_t h;
-    set_hit(&h, p, v, w[0], w[1], w[2], feature, local);
-    if (h.distance < best) { best = h.distance; *hit = h; }
+    near_t h;
+    if (t <= 0) near_vertex(&h, p, v, e);
+    else if (t >= 1) near_vertex(&h, p, v, (e + 1) % 3);
+    else near_edge(&h, p, v, e, t);
+    if (h.d2 < r->d2) *r = h;
   }
 }
 
 /* Voronoi regions of the triangle, after Ericson, Real-Time Collision Detection, 5.1.5. */
-void closest_on_triangle(const double p[3], const double a[3], const double b[3], const double c[3],
-                         closest_hit_t *hit) {
-  const double *v[3] = {a, b, c};
+static void near_triangle(near_t *r, const double p[3], const double *const v[3]) {
   double ab[3], ac[3], ap[3], bp[3], cp[3], n[3];
-  sub3(ab, b, a);
-  sub3(ac, c, a);
+  sub3(ab, v[1], v[0]);
+  sub3(ac, v[2], v[0]);
   cross3(n, ab, ac);
   double nn = dot3(n, n);
   if (!(nn > DBL_EPSILON * DBL_EPSILON * dot3(ab, ab) * dot3(ac, ac))) {
-    closest_on_segments(p, v, hit);
+    near_segments(r, p, v);
     return;
   }
-  sub3(ap, p, a);
+  sub3(ap, p, v[0]);
   double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
-  if (d1 <= 0 && d2 <= 0) { set_hit(hit, p, v, 1, 0, 0, CLOSEST_VERTEX, 0); return; }
-  sub3(bp, p, b);
+  if (d1 <= 0 && d2 <= 0) { near_vertex(r, p, v, 0); return; }
+  sub3(bp, p, v[1]);
   double d3 = dot3(ab, bp), d4 = dot3(ac, bp);
-  if (d3 >= 0 && d4 <= d3) { set_hit(hit, p, v, 0, 1, 0, CLOSEST_VERTEX, 1); return; }
+  if (d3 >= 0 && d4 <= d3) { near_vertex(r, p, v, 1); return; }
   double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    double t = d1 / (d1 - d3);
-    set_hit(hit, p, v, 1 - t, t, 0, CLOSEST_EDGE, 0);
-    return;
-  }
-  sub3(cp, p, c);
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) { near_edge(r, p, v, 0, d1 / (d1 - d3)); return; }
+  sub3(cp, p, v[2]);
   double d5 = dot3(ab, cp), d6 = dot3(ac, cp);
-  if (d6 >= 0 && d5 <= d6) { set_hit(hit, p, v, 0, 0, 1, CLOSEST_VERTEX, 2); return; }
+  if (d6 >= 0 && d5 <= d6) { near_vertex(r, p, v, 2); return; }
   double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    double t = d2 / (d2 - d6);
-    set_hit(hit, p, v, 1 - t, 0, t, CLOSEST_EDGE, 2);
-    return;
-  }
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) { near_edge(r, p, v, 2, 1 - d2 / (d2 - d6)); return; }
   double va = d3 * d6 - d5 * d4;
   if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
-    double t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    set_hit(hit, p, v, 0, 1 - t, t, CLOSEST_EDGE, 1);
+    near_edge(r, p, v, 1, (d4 - d3) / ((d4 - d3) + (d5 - d6)));
     return;
   }
   double s = va + vb + vc;
   if (!(s > 0)) { /* nearly degenerate: rounding put p in no region */
-    closest_on_segments(p, v, hit);
+    near_segments(r, p, v);
     return;
   }
-  double w1 = vb / s, w2 = vc / s;
-  set_hit(hit, p, v, 1 - w1 - w2, w1, w2, CLOSEST_FACE, 0);
-  /* In the face region the distance is the one to the plane: more accurate than |p - point|. */
-  double dist = fabs(dot3(ap, n)) / sqrt(nn);
-  if (dist < hit->distance) hit->distance = dist;
+  r->w[1] = vb / s;
+  r->w[2] = vc / s;
+  r->w[0] = 1 - r->w[1] - r->w[2];
+  r->feature = CLOSEST_FACE;
+  r->local = 0;
+  /* the distance to the plane: more accurate than |p - point| */
+  double h = dot3(ap, n);
+  r->d2 = h * h / nn;
+}
+
+static void fill_hit(closest_hit_t *h, const near_t *r, const double *const v[3]) {
+  memcpy(h->bary, r->w, sizeof h->bary);
+  if (r->feature == CLOSEST_VERTEX)
+    memcpy(h->point, v[r->local], sizeof h->point); /* exact, no rounding from the weighted sum */
+  else
+    for (int k = 0; k < 3; k++) h->point[k] = r->w[0] * v[0][k] + r->w[1] * v[1][k] + r->w[2] * v[2][k];
+  h->distance = sqrt(r->d2);
+  h->feature = (uint8_t)r->feature;
+  h->local = (uint8_t)r->local;
+}
+
+void closest_on_triangle(const double p[3], const double a[3], const double b[3], const double c[3],
+                         closest_hit_t *hit) {
+  const double *v[3] = {a, b, c};
+  near_t r;
+  near_triangle(&r, p, v);
+  fill_hit(hit, &r, v);
 }
 
 /* ---- Embree callbacks ---- */
@@ -164,20 +194,6 @@ static void round_box(struct RTCBounds *o, const double lo[3], const double hi[3
   o->upper_x = h[0]; o->upper_y = h[1]; o->upper_z = h[2];
 }
 
-static void face_bounds(const struct RTCBoundsFunctionArguments *args) {
-  const mesh_t *m = ((const closest_index_t *)args->geometryUserPtr)->mesh;
-  const uint32_t *f = m->faces + 3 * (size_t)args->primID;
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; k++) lo[k] = hi[k] = m->vertices[3 * (size_t)f[0] + k];
-  for (int j = 1; j < 3; j++)
-    for (int k = 0; k < 3; k++) {
-      double x = m->vertices[3 * (size_t)f[j] + k];
-      if (x < lo[k]) lo[k] = x;
-      if (x > hi[k]) hi[k] = x;
-    }
-  round_box(args->bounds_o, lo, hi);
-}
-
 static void vertex_bounds(const struct RTCBoundsFunctionArguments *args) {
   const mesh_t *m = ((const closest_index_t *)args->geometryUserPtr)->mesh;
   const double *x = m->vertices + 3 * (size_t)args->primID;
@@ -188,14 +204,27 @@ static bool face_query(struct RTCPointQueryFunctionArguments *args) {
   query_t *q = args->userPtr;
   const mesh_t *m = q->ix->mesh;
   const uint32_t *f = m->faces + 3 * (size_t)args->primID;
-  closest_hit_t h;
-  closest_on_triangle(q->p, m->vertices + 3 * (size_t)f[0], m->vertices + 3 * (size_t)f[1],
-                      m->vertices + 3 * (size_t)f[2], &h);
-  if (h.distance < q->best.distance ||
-      (h.distance == q->best.distance && args->primID < q->best.face)) {
-    h.face = args->primID;
-    q->best = h;
-    args->query->radius = radius_up(h.distance * (1 + 1e-6) + q->slack);
+  const double *v[3] = {m->vertices + 3 * (size_t)f[0], m->vertices + 3 * (size_t)f[1],
+                        m->vertices + 3 * (size_t)f[2]};
+  double best2 = q->best.distance * q->best.distance;
+  /* The triangle's box first: Embree hands over whole leaves, whose other triangles are often far. */
+  double box2 = 0;
+  for (int k = 0; k < 3; k++) {
+    double lo = v[0][k], hi = v[0][k];
+    if (v[1][k] < lo) lo = v[1][k];
+    if (v[1][k] > hi) hi = v[1][k];
+    if (v[2][k] < lo) lo = v[2][k];
+    if (v[2][k] > hi) hi = v[2][k];
+    double d = q->p[k] < lo ? lo - q->p[k] : q->p[k] > hi ? q->p[k] - hi : 0;
+    box2 += d * d;
+  }
+  if (box2 > best2) return false;
+  near_t r;
+  near_triangle(&r, q->p, v);
+  if (r.d2 < best2 || (r.d2 == best2 && args->primID < q->best.face)) {
+    fill_hit(&q->best, &r, v);
+    q->best.face = args->primID;
+    args->query->radius = radius_up(q->best.distance * (1 + 1e-6) + q->slack);
     return true;
   }
   return false;
@@ -220,22 +249,7 @@ static bool vertex_query(struct RTCPointQueryFunctionArguments *args) {
   return false;
 }
 
-static RTCScene build_scene(closest_index_t *ix, size_t count, RTCBoundsFunction bounds,
-                            RTCPointQueryFunction pq, char err[BL_ERRLEN]) {
-  device_error[0] = 0;
-  RTCScene scene = rtcNewScene(device);
-  RTCGeometry g = scene ? rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER) : NULL;
-  if (!g) {
-    if (scene) rtcReleaseScene(scene);
-    snprintf(err, BL_ERRLEN, "cannot build the closest-point index: %s",
-             device_error[0] ? device_error : "out of memory");
-    return NULL;
-  }
-  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
-  rtcSetGeometryUserPrimitiveCount(g, (unsigned)count);
-  rtcSetGeometryUserData(g, ix);
-  rtcSetGeometryBoundsFunction(g, bounds, ix);
-  rtcSetGeometryPointQueryFunction(g, pq);
+static RTCScene finish_scene(RTCScene scene, RTCGeometry g, char err[BL_ERRLEN]) {
   rtcCommitGeometry(g);
   rtcAttachGeometry(scene, g);
   rtcReleaseGeometry(g);
@@ -247,6 +261,54 @@ static RTCScene build_scene(closest_index_t *ix, size_t count, RTCBoundsFunction
     return NULL;
   }
   return scene;
+}
+
+static RTCScene new_scene(RTCGeometry *g, enum RTCGeometryType type, char err[BL_ERRLEN]) {
+  device_error[0] = 0;
+  RTCScene scene = rtcNewScene(device);
+  *g = scene ? rtcNewGeometry(device, type) : NULL;
+  if (!*g) {
+    if (scene) rtcReleaseScene(scene);
+    snprintf(err, BL_ERRLEN, "cannot build the closest-point index: %s",
+             device_error[0] ? device_error : "out of memory");
+    return NULL;
+  }
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+  return scene;
+}
+
+/* Faces: Embree's triangle BVH over a float copy of the vertices and the mesh's own index array. Float
+ * rounding moves a box by at most 2^-24 of the largest coordinate, far less than the query slack. */
+static RTCScene build_faces(closest_index_t *ix, char err[BL_ERRLEN]) {
+  const mesh_t *m = ix->mesh;
+  ix->fvertices = malloc((3 * m->nvertices + 1) * sizeof(float));
+  if (!ix->fvertices) {
+    snprintf(err, BL_ERRLEN, "cannot build the closest-point index: out of memory");
+    return NULL;
+  }
+  for (size_t i = 0; i < 3 * m->nvertices; i++) ix->fvertices[i] = (float)m->vertices[i];
+  RTCGeometry g;
+  RTCScene scene = new_scene(&g, RTC_GEOMETRY_TYPE_TRIANGLE, err);
+  if (!scene) return NULL;
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, ix->fvertices, 0,
+                             3 * sizeof(float), m->nvertices);
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, m->faces, 0,
+                             3 * sizeof(uint32_t), m->nfaces);
+  rtcSetGeometryUserData(g, ix);
+  rtcSetGeometryPointQueryFunction(g, face_query);
+  return finish_scene(scene, g, err);
+}
+
+/* Vertices: a user primitive per vertex, its box rounded outward. */
+static RTCScene build_vertices(closest_index_t *ix, char err[BL_ERRLEN]) {
+  RTCGeometry g;
+  RTCScene scene = new_scene(&g, RTC_GEOMETRY_TYPE_USER, err);
+  if (!scene) return NULL;
+  rtcSetGeometryUserPrimitiveCount(g, (unsigned)ix->mesh->nvertices);
+  rtcSetGeometryUserData(g, ix);
+  rtcSetGeometryBoundsFunction(g, vertex_bounds, ix);
+  rtcSetGeometryPointQueryFunction(g, vertex_query);
+  return finish_scene(scene, g, err);
 }
 
 /* ---- pseudo-normals for the sign ---- */
@@ -336,6 +398,7 @@ void closest_index_free(void *index) {
   if (!ix) return;
   if (ix->faces) rtcReleaseScene(ix->faces);
   if (ix->vertices) rtcReleaseScene(ix->vertices);
+  free(ix->fvertices);
   free(ix->face_normals);
   free(ix->edge_normals);
   free(ix->vertex_normals);
@@ -393,11 +456,11 @@ closest_index_t *closest_index_get(mesh_t *m, unsigned what, char err[BL_ERRLEN]
     m->index_free = closest_index_free;
   }
   if ((what & CLOSEST_FACES) && !ix->faces) {
-    ix->faces = build_scene(ix, m->nfaces, face_bounds, face_query, err);
+    ix->faces = build_faces(ix, err);
     if (!ix->faces) return NULL;
   }
   if ((what & CLOSEST_VERTICES) && !ix->vertices) {
-    ix->vertices = build_scene(ix, m->nvertices, vertex_bounds, vertex_query, err);
+    ix->vertices = build_vertices(ix, err);
     if (!ix->vertices) return NULL;
   }
   if ((what & CLOSEST_SIGNS) && !ix->face_normals) {
@@ -457,13 +520,90 @@ void closest_vertex(const closest_index_t *ix, const double p[3], closest_hit_t 
   query_one(ix, p, 1, NULL, hit);
 }
 
+/* Spreads the low 21 bits of x to every third bit. */
+static uint64_t spread3(uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffull;
+  x = (x | x << 16) & 0x1f0000ff0000ffull;
+  x = (x | x << 8) & 0x100f00f00f00f00full;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+  x = (x | x << 2) & 0x1249249249249249ull;
+  return x;
+}
+
+/* The order of the points along a Morton (Z-order) curve: nearby queries run one after another, so each
+ * starts from its predecessor's answer and finds the BVH nodes it needs in the cache. NULL when out of
+ * memory (then the given order is used). */
+static uint32_t *morton_order(const double *points, size_t n) {
+  uint64_t *key = malloc(2 * n * sizeof *key);
+  uint32_t *order = malloc(2 * n * sizeof *order);
+  if (!key || !order) {
+    free(key);
+    free(order);
+    return NULL;
+  }
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (size_t i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) {
+      double x = points[3 * i + k];
+      if (x < lo[k]) lo[k] = x;
+      if (x > hi[k]) hi[k] = x;
+    }
+  double ext = fmax(fmax(hi[0] - lo[0], hi[1] - lo[1]), hi[2] - lo[2]);
+  double sc = ext > 0 && isfinite(ext) ? 2097151.0 / ext : 0;
+  for (size_t i = 0; i < n; i++) {
+    uint64_t c = 0;
+    for (int k = 0; k < 3; k++) {
+      double u = (points[3 * i + k] - lo[k]) * sc;
+      c |= spread3(u > 0 && u < 2097152.0 ? (uint64_t)u : 0) << k;
+    }
+    key[i] = c;
+    order[i] = (uint32_t)i;
+  }
+  /* LSD radix sort of (key, index), 16 bits a pass over the 63-bit codes. */
+  uint64_t *k2 = key + n;
+  uint32_t *o2 = order + n;
+  size_t *count = malloc(65536 * sizeof *count);
+  if (!count) {
+    free(key);
+    return order;
+  }
+  for (int shift = 0; shift < 64; shift += 16) {
+    for (size_t b = 0; b < 65536; b++) count[b] = 0;
+    for (size_t i = 0; i < n; i++) count[(key[i] >> shift) & 0xffff]++;
+    size_t sum = 0;
+    for (size_t b = 0; b < 65536; b++) {
+      size_t c = count[b];
+      count[b] = sum;
+      sum += c;
+    }
+    for (size_t i = 0; i < n; i++) {
+      size_t d = count[(key[i] >> shift) & 0xffff]++;
+      k2[d] = key[i];
+      o2[d] = order[i];
+    }
+    uint64_t *tk = key; key = k2; k2 = tk;
+    uint32_t *to = order; order = o2; o2 = to;
+  }
+  free(count);
+  /* four passes: the sorted data is back in the first halves */
+  free(key);
+  return order;
+}
+
 void closest_batch(const closest_index_t *ix, const double *points, size_t n, int vertex,
                    closest_hit_t *hits) {
+  uint32_t *order = n > CHUNK && n <= UINT32_MAX ? morton_order(points, n) : NULL;
   long nchunks = (long)((n + CHUNK - 1) / CHUNK);
 #pragma omp parallel for schedule(dynamic, 1)
   for (long c = 0; c < nchunks; c++) {
     size_t lo = (size_t)c * CHUNK, hi = lo + CHUNK < n ? lo + CHUNK : n;
-    for (size_t i = lo; i < hi; i++)
-      query_one(ix, points + 3 * i, vertex, i > lo ? &hits[i - 1] : NULL, &hits[i]);
+    const closest_hit_t *prev = NULL;
+    for (size_t j = lo; j < hi; j++) {
+      size_t i = order ? order[j] : j;
+      query_one(ix, points + 3 * i, vertex, prev, &hits[i]);
+      prev = &hits[i];
+    }
   }
+  free(order);
 }
