@@ -54,6 +54,7 @@ add_library(bonelab_bind STATIC
   bind/bind_util.c
   bind/lbonelab.c
   bind/lmesh.c
+  bind/llattice.c
   bind/lsynth.c
   bind/lhausdorff.c
   ${BONELAB_EMBEDDED_C}

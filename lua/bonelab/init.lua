@@ -2,6 +2,7 @@
 local bonelab = {
   mesh = require "bonelab.mesh",
   hausdorff = require "bonelab.hausdorff",
+  lattice = require "bonelab.lattice",
   help = require "bonelab.help",
 }
 return bonelab

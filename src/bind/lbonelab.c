@@ -7,11 +7,13 @@
 
 #include "embedded_lua.h"
 #include "lhausdorff.h"
+#include "llattice.h"
 #include "lmesh.h"
 #include "lsynth.h"
 
 static const luaL_Reg c_modules[] = {
   {"bonelab.mesh", luaopen_bonelab_mesh},
+  {"bonelab.lattice", luaopen_bonelab_lattice},
   {"bonelab.hausdorff", luaopen_bonelab_hausdorff},
   {"bonelab.synth_core", luaopen_bonelab_synth_core},
   {NULL, NULL},

@@ -657,7 +657,6 @@ static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
   }
   for (size_t i = 0; i < c->nb; i++, k++) {
     const uint32_t *F = s->def->faces + 3 * c->bface[i];
-    size_t l0 = nl, w0 = nw;
     for (int v = 0; v < 3; v++) {
       size_t a, b, from = nl, wfrom = nw;
       tffd_point_terms(map, F[v], t->lin_index + nl, t->lin_coef + nl, &a, t->w_facet + nw, t->w_coef + nw, &b);
@@ -667,8 +666,6 @@ static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
       nl += a;
       nw += b;
     }
-    (void)l0;
-    (void)w0;
     t->lin_off[k + 1] = nl;
     t->w_off[k + 1] = nw;
     memcpy(t->normal + 3 * k, c->bn + 3 * i, 3 * sizeof(double));
@@ -784,7 +781,9 @@ int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, 
   double fmean = 0, prev = INFINITY, median = 0, e = 0;
   for (int round = 0; round < o->rounds; round++) {
     deform_into(&s, x, frames);
+    double tc = now();
     if (correspond(&s, &fmean, round == 0 ? &median : NULL, err) != 0) goto done;
+    r->correspond_seconds += now() - tc;
     if (round == 0) {
       r->start_mean = fmean;
       if (median > 0.1 * diag) {
@@ -800,11 +799,13 @@ int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, 
       goto done;
     }
     int its = 0;
+    double ts = now();
     if (o->method == LATTICE_DESCENT) {
       its = descent_round(&s, x, o->iterations, frames, &e);
     } else {
       if (lsq_round(&s, x, o, &its, err) != 0) goto done;
     }
+    r->solve_seconds += now() - ts;
     r->iterations += its;
     r->rounds++;
   }

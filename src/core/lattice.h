@@ -97,6 +97,8 @@ typedef struct lattice_fit_report {
   double start_mean;         /* the same mean before the fit */
   int rounds, iterations;    /* rounds made, solver iterations summed over them */
   double seconds;            /* wall time of the whole fit, the final deviation included */
+  double correspond_seconds; /* of which finding closest points */
+  double solve_seconds;      /* of which minimising */
   double energy;             /* E at the end, with the last correspondences */
 } lattice_fit_report_t;
 

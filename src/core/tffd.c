@@ -165,7 +165,8 @@ tffd_t *tffd_bind(const double *control, size_t ncontrol, const uint32_t *facets
   }
   /* pass 1: count the reaching facets of every point (1 for the fallback) */
   t->offsets[0] = 0;
-#pragma omp parallel for schedule(static)
+  int threaded = npoints * nfacets > 1000000;
+#pragma omp parallel for schedule(static) if (threaded)
   for (size_t p = 0; p < npoints; p++) {
     size_t n = 0;
     for (size_t f = 0; f < nfacets; f++)
@@ -179,7 +180,7 @@ tffd_t *tffd_bind(const double *control, size_t ncontrol, const uint32_t *facets
   if (!t->entry_facet || !t->entry_uvwk) goto oom;
   /* pass 2: the entries */
   size_t unreached = 0;
-#pragma omp parallel for schedule(static) reduction(+ : unreached)
+#pragma omp parallel for schedule(static) reduction(+ : unreached) if (threaded)
   for (size_t p = 0; p < npoints; p++) {
     const double *q = points + 3 * p;
     size_t e = t->offsets[p];
@@ -235,7 +236,8 @@ void tffd_deform_frames(const tffd_t *t, const double *control, const double *fr
   const size_t *off = t->offsets;
   const uint32_t *ef = t->entry_facet, *fa = t->facets;
   const double *c = t->entry_uvwk;
-#pragma omp parallel for schedule(static)
+  /* threads only pay off beyond a few hundred thousand entries: below, waking them costs more */
+#pragma omp parallel for schedule(static) if (t->offsets[t->npoints] > 200000)
   for (size_t p = 0; p < t->npoints; p++) {
     double x = 0, y = 0, z = 0;
     for (size_t e = off[p]; e < off[p + 1]; e++) {

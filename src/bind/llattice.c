@@ -1,0 +1,281 @@
+/* llattice: the bonelab.lattice userdata: a control mesh, the t-FFD binding of a template to it, deform
+ * and fit (src/core/lattice.h). The template mesh is kept alive by the userdata's user value; a lattice
+ * refuses to deform or fit once its template has changed. The module table is also the __index table. */
+#include <lauxlib.h>
+#include <lua.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bind_util.h"
+#include "lattice.h"
+#include "llattice.h"
+#include "lmesh.h"
+
+#define BL_LATTICE "bonelab.lattice"
+
+
+
+typedef struct llattice {
+  lattice_t *lat;
+} llattice_t;
+
+static lattice_t *check_lattice(lua_State *L, int arg) {
+  llattice_t *u = luaL_checkudata(L, arg, BL_LATTICE);
+  if (!u->lat) luaL_error(L, "attempt to use a closed lattice");
+  return u->lat;
+}
+
+/* Reads a table of n points {x, y, z} at arg into a new array (freed by the caller), or raises. The array
+ * is a Lua userdata on the stack, so that an error does not leak it. */
+static double *check_points(lua_State *L, int arg, size_t n, const char *what) {
+  luaL_checktype(L, arg, LUA_TTABLE);
+  lua_Integer len = luaL_len(L, arg);
+  if (len != (lua_Integer)n)
+    luaL_error(L, "%s expects %d points (one per control vertex), got %d", what, (int)n, (int)len);
+  double *x = lua_newuserdatauv(L, 3 * n * sizeof *x + 1, 0);
+  for (size_t i = 0; i < n; i++) {
+    if (lua_geti(L, arg, (lua_Integer)i + 1) != LUA_TTABLE)
+      luaL_error(L, "%s: point %d must be a table {x, y, z}, got %s", what, (int)i + 1, luaL_typename(L, -1));
+    for (int k = 0; k < 3; k++) {
+      lua_geti(L, -1, k + 1);
+      int ok;
+      double v = lua_tonumberx(L, -1, &ok);
+      if (!ok || !isfinite(v))
+        luaL_error(L, "%s: point %d must be {x, y, z} of finite numbers", what, (int)i + 1);
+      x[3 * i + k] = v;
+      lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+  }
+  return x;
+}
+
+static void push_points(lua_State *L, const double *x, size_t n) {
+  lua_createtable(L, (int)n, 0);
+  for (size_t i = 0; i < n; i++) {
+    bl_pushvec3(L, x + 3 * i);
+    lua_rawseti(L, -2, (lua_Integer)i + 1);
+  }
+}
+
+static const char *const new_options[] = {"vertices", "beta", "control", NULL};
+
+static int l_lattice_new(lua_State *L) {
+  const mesh_t *tmpl = lmesh_check(L, 1);
+  bl_checkoptions(L, 2, new_options);
+  double beta = bl_optnumber(L, 2, "beta", 2.0);
+  const mesh_t *control = NULL;
+  if (lua_istable(L, 2)) {
+    lua_getfield(L, 2, "control");
+    if (!lua_isnil(L, -1)) {
+      control = lmesh_test(L, -1);
+      if (!control) luaL_argerror(L, 2, "option 'control': mesh expected");
+    }
+    lua_pop(L, 1);
+  }
+  lua_Integer n = bl_optinteger(L, 2, "vertices", 0);
+  if (!control && n == 0) luaL_argerror(L, 2, "give the control mesh's size {vertices = N} or {control = mesh}");
+  if (control && n != 0) luaL_argerror(L, 2, "give either 'vertices' or 'control', not both");
+  if (n < 0) luaL_argerror(L, 2, lua_pushfstring(L, "a control mesh needs at least 4 vertices (got %I)", n));
+  llattice_t *u = lua_newuserdatauv(L, sizeof *u, 1); /* closed until the lattice is made */
+  u->lat = NULL;
+  luaL_setmetatable(L, BL_LATTICE);
+  lua_pushvalue(L, 1);
+  lua_setiuservalue(L, -2, 1);
+  char err[BL_ERRLEN];
+  u->lat = control ? lattice_from_control(tmpl, control, beta, err) : lattice_new(tmpl, (size_t)n, beta, err);
+  if (!u->lat) return luaL_error(L, "cannot make a lattice: %s", err);
+  return 1;
+}
+
+static int l_lattice_close(lua_State *L) {
+  llattice_t *u = luaL_checkudata(L, 1, BL_LATTICE);
+  lattice_free(u->lat);
+  u->lat = NULL;
+  return 0;
+}
+
+static int l_lattice_control(lua_State *L) {
+  lattice_t *lat = check_lattice(L, 1);
+  lmesh_push(L, mesh_copy(lat->control));
+  return 1;
+}
+
+static int l_lattice_template(lua_State *L) {
+  check_lattice(L, 1);
+  lua_getiuservalue(L, 1, 1);
+  return 1;
+}
+
+static int l_lattice_nvertices(lua_State *L) {
+  lua_pushinteger(L, (lua_Integer)check_lattice(L, 1)->control->nvertices);
+  return 1;
+}
+
+static int l_lattice_nfacets(lua_State *L) {
+  lua_pushinteger(L, (lua_Integer)check_lattice(L, 1)->control->nfaces);
+  return 1;
+}
+
+static int l_lattice_deform(lua_State *L) {
+  lattice_t *lat = check_lattice(L, 1);
+  const double *x = check_points(L, 2, lat->control->nvertices, "deform");
+  char err[BL_ERRLEN];
+  mesh_t *m = lattice_deform(lat, x, err);
+  if (!m) return luaL_error(L, "%s", err);
+  lmesh_push(L, m);
+  return 1;
+}
+
+static int l_lattice_weights(lua_State *L) {
+  lattice_t *lat = check_lattice(L, 1);
+  const tffd_t *t = lat->map;
+  lua_Integer i = luaL_checkinteger(L, 2);
+  luaL_argcheck(L, i >= 1 && (size_t)i <= t->npoints, 2, "template vertex index out of range");
+  size_t p = (size_t)i - 1;
+  lua_createtable(L, (int)(t->offsets[p + 1] - t->offsets[p]), 0);
+  for (size_t e = t->offsets[p]; e < t->offsets[p + 1]; e++) {
+    const double *c = t->entry_uvwk + 4 * e;
+    lua_createtable(L, 0, 6);
+    lua_pushinteger(L, (lua_Integer)t->entry_facet[e] + 1);
+    lua_setfield(L, -2, "facet");
+    lua_pushnumber(L, c[3] * t->ksum[p]);
+    lua_setfield(L, -2, "k");
+    lua_pushnumber(L, c[3]);
+    lua_setfield(L, -2, "weight");
+    lua_pushnumber(L, c[0]);
+    lua_setfield(L, -2, "u");
+    lua_pushnumber(L, c[1]);
+    lua_setfield(L, -2, "v");
+    lua_pushnumber(L, c[2]);
+    lua_setfield(L, -2, "w");
+    lua_rawseti(L, -2, (lua_Integer)(e - t->offsets[p]) + 1);
+  }
+  lua_pushboolean(L, t->ksum[p] == 0); /* bound by the fallback: no facet reaches it */
+  return 2;
+}
+
+static void setnum(lua_State *L, const char *k, double v) {
+  lua_pushnumber(L, v);
+  lua_setfield(L, -2, k);
+}
+static void setint(lua_State *L, const char *k, lua_Integer v) {
+  lua_pushinteger(L, v);
+  lua_setfield(L, -2, k);
+}
+
+static int l_lattice_info(lua_State *L) {
+  lattice_t *lat = check_lattice(L, 1);
+  const lattice_build_report_t *b = &lat->build;
+  lua_createtable(L, 0, 16);
+  lua_pushboolean(L, b->decimated);
+  lua_setfield(L, -2, "decimated");
+  setint(L, "stages", b->stages);
+  setnum(L, "normal_bound", b->normal_bound);
+  setint(L, "outside_before", (lua_Integer)b->outside_before);
+  setnum(L, "max_outside_before", b->max_outside_before);
+  setint(L, "outside", (lua_Integer)b->outside_after);
+  setnum(L, "max_outside", b->max_outside_after);
+  setint(L, "push_rounds", b->push_rounds);
+  setint(L, "folded", (lua_Integer)b->folded);
+  setint(L, "intersecting", b->intersecting);
+  setnum(L, "beta", lat->map->beta);
+  setint(L, "entries", (lua_Integer)tffd_nnz(lat->map));
+  setint(L, "bytes", (lua_Integer)tffd_bytes(lat->map));
+  setint(L, "unreached", (lua_Integer)lat->map->nunreached);
+  return 1;
+}
+
+static const char *const fit_options[] = {"method", "rounds", "iterations", "tolerance", "loss", "loss_scale",
+                                          "regularize", "backward_weight", "reject", "start", "threads", NULL};
+static const char *const methods[] = {"lsq", "descent", NULL};
+static const char *const losses[] = {"none", "huber", "cauchy", NULL};
+
+static int l_lattice_fit(lua_State *L) {
+  lattice_t *lat = check_lattice(L, 1);
+  mesh_t *target = lmesh_check(L, 2);
+  bl_checkoptions(L, 3, fit_options);
+  lattice_fit_options_t o;
+  lattice_fit_defaults(&o, (lattice_method_t)bl_optchoice(L, 3, "method", "lsq", methods));
+  o.rounds = (int)bl_optinteger(L, 3, "rounds", o.rounds);
+  o.iterations = (int)bl_optinteger(L, 3, "iterations", o.iterations);
+  o.tolerance = bl_optnumber(L, 3, "tolerance", o.tolerance);
+  o.loss = (lattice_loss_t)bl_optchoice(L, 3, "loss", "huber", losses);
+  o.loss_scale = bl_optnumber(L, 3, "loss_scale", o.loss_scale);
+  o.regularize = bl_optnumber(L, 3, "regularize", o.regularize);
+  o.backward_weight = bl_optnumber(L, 3, "backward_weight", o.backward_weight);
+  o.reject = bl_optnumber(L, 3, "reject", o.reject);
+  o.threads = (int)bl_optinteger(L, 3, "threads", o.threads);
+  luaL_argcheck(L, o.rounds >= 1 && o.iterations >= 1, 3, "rounds and iterations must be at least 1");
+  luaL_argcheck(L, o.regularize >= 0 && o.backward_weight >= 0 && o.loss_scale >= 0 && o.tolerance >= 0, 3,
+                "tolerance, loss_scale, regularize and backward_weight must not be negative");
+  size_t nc = lat->control->nvertices;
+  double *x;
+  if (lua_istable(L, 3) && lua_getfield(L, 3, "start") != LUA_TNIL) {
+    x = check_points(L, lua_gettop(L), nc, "fit (option 'start')");
+  } else {
+    x = lua_newuserdatauv(L, 3 * nc * sizeof *x, 0);
+    memcpy(x, lat->control->vertices, 3 * nc * sizeof *x);
+  }
+  lattice_fit_report_t r;
+  char err[BL_ERRLEN];
+  if (lattice_fit(lat, target, &o, x, &r, err) != 0) return luaL_error(L, "cannot fit the lattice: %s", err);
+  push_points(L, x, nc);
+  lua_createtable(L, 0, 12);
+  setnum(L, "max", r.max);
+  setnum(L, "p95", r.p95);
+  setnum(L, "mean", r.mean);
+  setnum(L, "start_mean", r.start_mean);
+  setint(L, "rounds", r.rounds);
+  setint(L, "iterations", r.iterations);
+  setnum(L, "time", r.seconds);
+  setnum(L, "closest_time", r.correspond_seconds);
+  setnum(L, "solve_time", r.solve_seconds);
+  setnum(L, "energy", r.energy);
+  lua_pushstring(L, methods[o.method]);
+  lua_setfield(L, -2, "method");
+  return 2;
+}
+
+static int l_lattice_tostring(lua_State *L) {
+  llattice_t *u = luaL_checkudata(L, 1, BL_LATTICE);
+  if (!u->lat) {
+    lua_pushliteral(L, "lattice (closed)");
+  } else {
+    lua_pushfstring(L, "lattice (%d control vertices, %d facets, template of %d vertices)",
+                    (int)u->lat->control->nvertices, (int)u->lat->control->nfaces, (int)u->lat->tmpl_nvertices);
+  }
+  return 1;
+}
+
+static const luaL_Reg functions[] = {
+  {"new", l_lattice_new},
+  {"control", l_lattice_control},
+  {"template", l_lattice_template},
+  {"nvertices", l_lattice_nvertices},
+  {"nfacets", l_lattice_nfacets},
+  {"deform", l_lattice_deform},
+  {"weights", l_lattice_weights},
+  {"info", l_lattice_info},
+  {"fit", l_lattice_fit},
+  {"close", l_lattice_close},
+  {NULL, NULL},
+};
+
+static const luaL_Reg metamethods[] = {
+  {"__gc", l_lattice_close},
+  {"__close", l_lattice_close},
+  {"__tostring", l_lattice_tostring},
+  {NULL, NULL},
+};
+
+int luaopen_bonelab_lattice(lua_State *L) {
+  luaL_newlib(L, functions);
+  luaL_newmetatable(L, BL_LATTICE);
+  luaL_setfuncs(L, metamethods, 0);
+  lua_pushvalue(L, -2);
+  lua_setfield(L, -2, "__index");
+  lua_pop(L, 1);
+  return 1;
+}
