@@ -2,6 +2,8 @@
 local bonelab = {
   mesh = require "bonelab.mesh",
   hausdorff = require "bonelab.hausdorff",
+  synth = require "bonelab.synth",
+  dataset = require "bonelab.dataset",
   lattice = require "bonelab.lattice",
   help = require "bonelab.help",
 }

@@ -1,0 +1,198 @@
+-- dataset: a list of bone samples, each with a name, a scan-like mesh and, where known, the clean mesh in
+-- the canonical frame, the pose that maps clean to mesh, and a table of parameters. Saved as a folder of STL
+-- files with params.csv and manifest.csv; any folder of scans with an optional params.csv loads as one.
+local mesh = require "bonelab.mesh"
+
+local dataset = {}
+local methods = {}
+local meta = {__name = "bonelab.dataset"}
+
+meta.__index = function(ds, k)
+  if math.type(k) == "integer" then return rawget(ds, "samples")[k] end
+  return methods[k]
+end
+meta.__len = function(ds) return #rawget(ds, "samples") end
+meta.__tostring = function(ds) return string.format("dataset: %d samples", #ds) end
+
+-- dataset.new(samples) -> ds; samples is a list of {name =, mesh =, clean =, pose =, params =}
+function dataset.new(samples)
+  if type(samples) ~= "table" then error("bad argument #1 to 'new' (table of samples expected)", 2) end
+  for i, s in ipairs(samples) do
+    if type(s.name) ~= "string" or s.mesh == nil then
+      error(string.format("bad argument #1 to 'new' (sample %d needs a name and a mesh)", i), 2)
+    end
+  end
+  return setmetatable({samples = samples}, meta)
+end
+
+local function quote(path) return "'" .. path:gsub("'", "'\\''") .. "'" end
+
+local function mkdir(dir)
+  local ok = os.execute("mkdir -p " .. quote(dir))
+  return ok
+end
+
+-- The parameter names of the dataset, in the order of synth.param_names first, then the rest sorted.
+local function param_names(ds)
+  local seen, out = {}, {}
+  local ok, core = pcall(require, "bonelab.synth_core")
+  local order = ok and core.param_names or {}
+  local all = {}
+  for i = 1, #ds do
+    for k in pairs(ds[i].params or {}) do all[k] = true end
+  end
+  for _, k in ipairs(order) do
+    if all[k] then out[#out + 1] = k; seen[k] = true end
+  end
+  local rest = {}
+  for k in pairs(all) do if not seen[k] then rest[#rest + 1] = k end end
+  table.sort(rest)
+  for _, k in ipairs(rest) do out[#out + 1] = k end
+  return out
+end
+
+local function fmt(x) return string.format("%.17g", x) end
+
+-- ds:save(dir) -> true, or nil and a message
+function methods.save(ds, dir)
+  if type(dir) ~= "string" then error("bad argument #1 to 'save' (directory name expected)", 2) end
+  if not mkdir(dir .. "/clean") then return nil, string.format("cannot create directory '%s'", dir) end
+  local names = param_names(ds)
+  local pf = io.open(dir .. "/params.csv", "w")
+  local mf = io.open(dir .. "/manifest.csv", "w")
+  if not pf or not mf then return nil, string.format("cannot write in directory '%s'", dir) end
+  pf:write("name,", table.concat(names, ","), "\n")
+  mf:write("name,file,clean,pose\n")
+  for i = 1, #ds do
+    local s = ds[i]
+    local file = s.name .. ".stl"
+    local ok, err = s.mesh:save(dir .. "/" .. file)
+    if not ok then pf:close(); mf:close(); return nil, err end
+    local clean = ""
+    if s.clean then
+      clean = "clean/" .. file
+      ok, err = s.clean:save(dir .. "/" .. clean)
+      if not ok then pf:close(); mf:close(); return nil, err end
+    end
+    local pose = {}
+    for r = 1, 4 do for c = 1, 4 do pose[#pose + 1] = fmt((s.pose or {})[r] and s.pose[r][c] or (r == c and 1 or 0)) end end
+    mf:write(s.name, ",", file, ",", clean, ",", table.concat(pose, " "), "\n")
+    local row = {s.name}
+    for _, k in ipairs(names) do
+      local v = (s.params or {})[k]
+      row[#row + 1] = v and fmt(v) or ""
+    end
+    pf:write(table.concat(row, ","), "\n")
+  end
+  pf:close()
+  mf:close()
+  return true
+end
+
+local function split(line)
+  local out = {}
+  for field in (line .. ","):gmatch("([^,]*),") do out[#out + 1] = field:match("^%s*(.-)%s*$") end
+  return out
+end
+
+-- params.csv: first column the file name (with or without extension), one column per parameter.
+local function read_params(path)
+  local f = io.open(path, "r")
+  if not f then return {} end
+  local header
+  local byname = {}
+  local lineno = 0
+  for line in f:lines() do
+    lineno = lineno + 1
+    line = line:gsub("\r$", "")
+    if line ~= "" then
+      local row = split(line)
+      if not header then
+        header = row
+      else
+        local p = {}
+        for c = 2, #header do
+          if row[c] and row[c] ~= "" then
+            local v = tonumber(row[c])
+            if not v then
+              f:close()
+              return nil, string.format("%s:%d: column '%s' is not a number ('%s')", path, lineno, header[c], row[c])
+            end
+            p[header[c]] = v
+          end
+        end
+        byname[row[1]] = p
+        byname[(row[1]:gsub("%.%w+$", ""))] = p
+      end
+    end
+  end
+  f:close()
+  return byname
+end
+
+local scan_ext = {stl = true, ply = true, obj = true, off = true}
+
+local function list_scans(dir)
+  local p = io.popen("ls -1 " .. quote(dir) .. " 2>/dev/null")
+  if not p then return nil end
+  local files = {}
+  for name in p:lines() do
+    local ext = name:match("%.(%w+)$")
+    if ext and scan_ext[ext:lower()] then files[#files + 1] = name end
+  end
+  p:close()
+  table.sort(files)
+  return files
+end
+
+-- dataset.load(dir [, opts]) -> ds, or nil and a message. opts are passed to mesh.load (e.g. units).
+function dataset.load(dir, opts)
+  if type(dir) ~= "string" then error("bad argument #1 to 'load' (directory name expected)", 2) end
+  local params, perr = read_params(dir .. "/params.csv")
+  if not params then return nil, perr end
+  local samples = {}
+  local mf = io.open(dir .. "/manifest.csv", "r")
+  if mf then
+    local first = true
+    for line in mf:lines() do
+      if first then
+        first = false
+      elseif line ~= "" then
+        local row = split(line)
+        local m, err = mesh.load(dir .. "/" .. row[2], opts)
+        if not m then mf:close(); return nil, err end
+        local clean
+        if row[3] ~= "" then
+          clean, err = mesh.load(dir .. "/" .. row[3], opts)
+          if not clean then mf:close(); return nil, err end
+        end
+        local v = {}
+        for x in (row[4] or ""):gmatch("%S+") do v[#v + 1] = tonumber(x) end
+        local pose
+        if #v == 16 then pose = {{v[1], v[2], v[3], v[4]}, {v[5], v[6], v[7], v[8]}, {v[9], v[10], v[11], v[12]}, {v[13], v[14], v[15], v[16]}} end
+        samples[#samples + 1] = {name = row[1], mesh = m, clean = clean, pose = pose, params = params[row[1]] or {}}
+      end
+    end
+    mf:close()
+  else
+    local files = list_scans(dir)
+    if not files then return nil, string.format("cannot read directory '%s'", dir) end
+    if #files == 0 then return nil, string.format("no scans (.stl, .ply, .obj, .off) in '%s'", dir) end
+    for _, file in ipairs(files) do
+      local m, err = mesh.load(dir .. "/" .. file, opts)
+      if not m then return nil, err end
+      local name = file:gsub("%.%w+$", "")
+      samples[#samples + 1] = {name = name, mesh = m, params = params[file] or params[name] or {}}
+    end
+  end
+  return dataset.new(samples)
+end
+
+-- ds:params(name) -> list of the values of one parameter, in sample order (nil where unknown)
+function methods.column(ds, name)
+  local out = {}
+  for i = 1, #ds do out[i] = (ds[i].params or {})[name] end
+  return out
+end
+
+return dataset

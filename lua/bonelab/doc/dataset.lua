@@ -1,0 +1,28 @@
+-- Documentation of the dataset module: the source of help(dataset) and of the man page's DATASET section.
+return {
+  name = "dataset",
+  summary = "lists of bone samples: synthetic populations and folders of scans",
+  text = [[
+A dataset is a list of samples: #ds, and for each ds[i].name, ds[i].mesh (the scan-like mesh),
+ds[i].clean (the noise-free mesh in the canonical frame, when known), ds[i].pose (the 4x4 that maps
+clean to mesh, when known) and ds[i].params (a table by parameter name; empty when unknown).
+
+On disk a dataset is a folder: NAME.stl for each mesh, clean/NAME.stl, params.csv (first column the name,
+then one column per parameter) and manifest.csv (name, file, clean file, the pose as 16 numbers). Any folder
+of scans (.stl, .ply, .obj, .off) with an optional params.csv loads as a dataset too: that is how real data
+comes in. In params.csv the first column may give the file name with or without its extension, and an empty
+cell is an unknown value.]],
+  entries = {
+    {name = "dataset.new", usage = "dataset.new(samples) -> ds",
+     text = [[A dataset of a list of {name =, mesh =, clean =, pose =, params =} tables.]]},
+    {name = "dataset.load", usage = "dataset.load(dir [, mesh_load_opts]) -> ds | nil, message",
+     text = [[
+Reads a folder written by ds:save, or any folder of scans with an optional params.csv, in file-name order.
+Fails, returning nil and a message, on an unreadable or empty folder, a mesh that does not load, or a
+params.csv cell that is not a number.]]},
+    {name = "ds:save", usage = "ds:save(dir) -> true | nil, message",
+     text = [[Writes the meshes as binary STL (single precision), params.csv and manifest.csv into dir (created).]]},
+    {name = "ds:column", usage = "ds:column(name) -> values",
+     text = [[The values of one parameter in sample order (nil where unknown).]]},
+  },
+}

@@ -1,0 +1,84 @@
+-- Documentation of the synth module: the source of help(synth) and of the man page's SYNTH section.
+return {
+  name = "synth",
+  summary = "synthetic long bones and populations with known ground-truth parameters",
+  text = [[
+synth makes the project's own data: closed, manifold, outward-oriented meshes of long bones from named
+parameters, and populations of them like the first paper's 13 chicken metatarsi and 10 pig femurs, with
+the scan defects that real samples have. The same parameters and seed give the same mesh, bit for bit.
+
+The canonical frame: long axis +z with the proximal end (head) up, x medio-lateral, y antero-posterior
+(+y anterior); the femur's head lies toward -x and its greater trochanter toward +x. Lengths are in mm,
+angles in degrees. Every parameter is a measurement of the mesh, with these definitions:
+
+  z0, z1        least and greatest z of the vertices; L = z1 - z0. A generated bone has z0 = 0.
+  H, T          head region: vertices with z >= z0 + 0.85 L; tail region: z <= z0 + 0.15 L.
+  S(f), c(f)    the section of the surface by the plane z = z0 + f L, and the centroid of the area it
+                encloses (x, y).
+  length        L.
+  head_width    x-extent (max x - min x) of the vertices of H; head_height: their y-extent.
+  tail_width    x-extent of the vertices of T; tail_height: their y-extent.
+  shaft_width   x-extent of S(0.5); shaft_height: its y-extent.
+  head_angle    atan2(e.x, e.z) - atan2(s.x, s.z) with e = c(0.95) - c(0.85) and s = c(0.75) - c(0.25):
+                tilt of the head against the shaft axis in the xz-plane; positive when the proximal tip
+                leans toward +x.
+  tail_angle    atan2(s.x, s.z) - atan2(e.x, e.z) with e = c(0.15) - c(0.05): positive when the distal tip
+                is displaced toward +x.
+  body_angle    atan2(d1.y, d1.z) - atan2(d2.y, d2.z) with d1 = c(0.5) - c(0.25), d2 = c(0.75) - c(0.5):
+                bend of the shaft in the yz-plane; positive when mid-shaft bows toward +y.
+  twist_angle   rotation about +z (right hand) of the tail's sections against the head's, as built: the
+                sections below 0.15 L turn by the whole angle, those above 0.85 L not at all, smoothly in
+                between. Measured as phi(T) - phi(H), phi(R) the direction from +x of the principal axis
+                nearest to x of the area-weighted xy covariance of the triangles whose centroid lies in
+                R. That measurement follows the built twist to about 0.1 degree for bones without
+                variation; with variation it is only as good as the ends are non-round.
+
+The generator fits its internal shape to these definitions: every parameter but the twist is hit to a
+relative 3e-4 (sizes) or 0.03 degree (angles), at every resolution; the length exactly. The frame also
+puts c(0.5) on the z axis. synth.measure implements the definitions, as the reference for measure.
+
+Construction: every horizontal section of the straight bone is star-shaped about the z axis (a
+superellipse with lobes: condyles, notch and grooves, hypotarsus, femoral head, trochanter), the ends are
+caps that are graphs over their end sections (trochleae, cotylae, condyles and a head dome), a grid of rings
+and two poles. Then a twist about z and shears in x and y that depend on z only: one-to-one maps of space,
+so the bone cannot intersect itself. The femoral head is a simplification: no section can be wider at the
+head than at its neck in y.]],
+  entries = {
+    {name = "synth.long_bone", usage = "synth.long_bone(params [, {vertices =, style =, variation =, seed =}]) -> m",
+     text = [[
+A bone with the given parameters (a table by name; unknown names raise). Missing parameters take the
+style's typical bone scaled to the given length (synth.defaults). vertices (default 20000, 500 to
+4000000) is met within 1%. style is "metatarsus" (default: chicken tarsometatarsus) or "femur" (pig).
+variation (default 0, at most 0.2) is the standard deviation, relative to the local radius, of a smooth
+random shape variation drawn from seed (default 1); the parameters are still hit. Raises on NaN, non-positive
+sizes, a width or height over half the length, a shaft wider than an end, angles beyond 30 degrees (twist
+40), or parameters that cannot be reached together. A 200000-vertex bone takes about 0.4 s.]]},
+    {name = "synth.defaults", usage = "synth.defaults([style [, length]]) -> params",
+     text = [[The typical bone of a style (an 80 mm chicken metatarsus, a 200 mm pig femur) scaled to length.]]},
+    {name = "synth.measure", usage = "synth.measure(m) -> params | nil, message",
+     text = [[
+Measures a closed mesh in the canonical frame by the definitions above; nil and a message for an empty or
+flat mesh or one without sections.]]},
+    {name = "synth.param_names", usage = "synth.param_names",
+     text = [[The parameter names in their usual order: length, head_width, ... shaft_height.]]},
+    {name = "synth.noise", usage = "synth.noise(m, sigma [, seed]) -> m",
+     text = [[Moves every vertex along its normal by a normal deviate of standard deviation sigma mm, in place.]]},
+    {name = "synth.holes", usage = "synth.holes(m [, {count = 3, radius = 1, seed = 1}]) -> m2",
+     text = [[
+A copy of m without the faces within radius mm of count centres drawn uniformly over the surface: the
+missing patches of a scan. Raises when the holes would remove every face.]]},
+    {name = "synth.rng", usage = "synth.rng([seed]) -> r",
+     text = [=[
+A reproducible random generator (xoshiro256** seeded by splitmix64: the same numbers on every platform).
+r:uniform([a, b]), r:normal([mean [, sd]]), r:integer([a,] b), r:seed() (a fresh seed for a sub-stream).]=]},
+    {name = "synth.population", usage = "synth.population(preset [, {n =, seed =, vertices =, variation =, pose =, noise =, holes =}]) -> ds",
+     text = [[
+A dataset of n bones of a preset: "chicken-metatarsus" (13 by default, length 80 +- 5 mm) or "pig-femur"
+(10, 205 +- 12 mm). Parameters are drawn from a multivariate normal (synth.presets[preset].mean and .sd;
+sizes correlate 0.8 with length and 0.7 with each other, angles are independent), each bone gets its own
+smooth shape variation (variation, default 0.03). vertices is a number or a range {min, max} (samples not
+in correspondence). pose = true gives each mesh a random rigid pose (ds[i].pose maps clean to mesh);
+noise = sigma adds surface noise; holes = true, a count or {count =, radius =} punches holes. ds[i].clean
+is always the noise-free canonical mesh, and ds[i].params its ground truth.]]},
+  },
+}

@@ -1,0 +1,176 @@
+-- synth: synthetic long bones and populations of them with known ground truth. The generator, its
+-- measurement, the scan defects and the random generator are C (bonelab.synth_core); this file draws
+-- populations: parameters from a multivariate normal, individual shape variation, scan-like defects.
+local core = require "bonelab.synth_core"
+local dataset = require "bonelab.dataset"
+
+local synth = {}
+for k, v in pairs(core) do synth[k] = v end
+
+local names = core.param_names
+local sizes = {length = true, head_width = true, head_height = true, tail_width = true, tail_height = true,
+               shaft_width = true, shaft_height = true}
+
+-- Means and standard deviations like the first paper's bones (13 chicken metatarsi of 70-90 mm, 10 pig femurs
+-- of 180-230 mm). Sizes correlate with length (0.8) and with each other (0.7): bigger bones are wider.
+synth.presets = {
+  ["chicken-metatarsus"] = {
+    style = "metatarsus", n = 13,
+    mean = {length = 80, head_width = 14, head_height = 11.5, tail_width = 15.2, tail_height = 9.2,
+            head_angle = 0, tail_angle = 0, body_angle = 3, twist_angle = 5, shaft_width = 7.6,
+            shaft_height = 6.4},
+    sd = {length = 5, head_width = 0.8, head_height = 0.6, tail_width = 0.9, tail_height = 0.5, head_angle = 2,
+          tail_angle = 2, body_angle = 1.5, twist_angle = 3, shaft_width = 0.5, shaft_height = 0.4},
+  },
+  ["pig-femur"] = {
+    style = "femur", n = 10,
+    mean = {length = 205, head_width = 61.5, head_height = 35, tail_width = 51, tail_height = 59.5,
+            head_angle = -10, tail_angle = 0, body_angle = 6, twist_angle = 8, shaft_width = 22.5,
+            shaft_height = 24.6},
+    sd = {length = 12, head_width = 3.5, head_height = 2, tail_width = 3, tail_height = 3.2, head_angle = 2.5,
+          tail_angle = 2, body_angle = 2, twist_angle = 3, shaft_width = 1.6, shaft_height = 1.7},
+  },
+}
+
+local function correlation(a, b)
+  if a == b then return 1 end
+  if not (sizes[a] and sizes[b]) then return 0 end
+  if a == "length" or b == "length" then return 0.8 end
+  return 0.7
+end
+
+-- Lower-triangular L with L L^T = C (C symmetric positive definite, n by n, tables of rows).
+local function cholesky(C, n)
+  local L = {}
+  for i = 1, n do
+    L[i] = {}
+    for j = 1, n do L[i][j] = 0 end
+  end
+  for i = 1, n do
+    for j = 1, i do
+      local s = C[i][j]
+      for k = 1, j - 1 do s = s - L[i][k] * L[j][k] end
+      if i == j then
+        assert(s > 0, "covariance of the preset is not positive definite")
+        L[i][i] = math.sqrt(s)
+      else
+        L[i][j] = s / L[j][j]
+      end
+    end
+  end
+  return L
+end
+
+local function draw_params(preset, rng, L)
+  local n = #names
+  local z = {}
+  for i = 1, n do z[i] = rng:normal() end
+  local p = {}
+  for i = 1, n do
+    local s = 0
+    for k = 1, i do s = s + L[i][k] * z[k] end
+    p[names[i]] = preset.mean[names[i]] + s
+  end
+  return p
+end
+
+local function valid(p)
+  return p.shaft_width < math.min(p.head_width, p.tail_width) and
+         p.shaft_height < math.min(p.head_height, p.tail_height)
+end
+
+-- A rotation uniform over directions (axis from a normal vector, angle uniform) and a shift of up to 50 mm.
+local function random_pose(rng)
+  local ax, ay, az
+  repeat
+    ax, ay, az = rng:normal(), rng:normal(), rng:normal()
+  until ax * ax + ay * ay + az * az > 1e-12
+  local len = math.sqrt(ax * ax + ay * ay + az * az)
+  ax, ay, az = ax / len, ay / len, az / len
+  local t = rng:uniform(0, 2 * math.pi)
+  local c, s, C = math.cos(t), math.sin(t), 1 - math.cos(t)
+  return {
+    {c + ax * ax * C, ax * ay * C - az * s, ax * az * C + ay * s, rng:uniform(-50, 50)},
+    {ay * ax * C + az * s, c + ay * ay * C, ay * az * C - ax * s, rng:uniform(-50, 50)},
+    {az * ax * C - ay * s, az * ay * C + ax * s, c + az * az * C, rng:uniform(-50, 50)},
+    {0, 0, 0, 1},
+  }
+end
+
+local identity = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}
+
+local known = {n = true, seed = true, vertices = true, variation = true, pose = true, noise = true, holes = true}
+
+local function range_of(v, what)
+  if type(v) == "number" then return v, v end
+  if type(v) == "table" and type(v[1]) == "number" and type(v[2]) == "number" and v[1] <= v[2] then
+    return v[1], v[2]
+  end
+  error(string.format("bad option '%s' to 'population' (number or {min, max} expected)", what), 3)
+end
+
+-- synth.population(preset [, opts]) -> dataset
+function synth.population(preset_name, opts)
+  local preset = synth.presets[preset_name]
+  if not preset then
+    local list = {}
+    for k in pairs(synth.presets) do list[#list + 1] = k end
+    table.sort(list)
+    error(string.format("unknown preset '%s' (known: %s)", tostring(preset_name), table.concat(list, ", ")), 2)
+  end
+  opts = opts or {}
+  for k in pairs(opts) do
+    if not known[k] then error(string.format("bad option to 'population' (unknown option '%s')", tostring(k)), 2) end
+  end
+  local n = opts.n or preset.n
+  if math.type(n) ~= "integer" or n < 1 then error("bad option 'n' to 'population' (positive integer expected)", 2) end
+  local seed = opts.seed or 1
+  if math.type(seed) ~= "integer" then error("bad option 'seed' to 'population' (integer expected)", 2) end
+  local vlo, vhi = range_of(opts.vertices or 20000, "vertices")
+  local variation = opts.variation or 0.03
+  local noise = opts.noise or 0
+  if type(noise) ~= "number" or noise < 0 then error("bad option 'noise' to 'population' (sigma in mm expected)", 2) end
+  local holes = opts.holes
+  if holes == true then holes = {} end
+  if type(holes) == "number" then holes = {count = holes} end
+  if holes ~= nil and holes ~= false and type(holes) ~= "table" then
+    error("bad option 'holes' to 'population' (true, a count or {count =, radius =} expected)", 2)
+  end
+
+  local C = {}
+  for i = 1, #names do
+    C[i] = {}
+    for j = 1, #names do
+      C[i][j] = correlation(names[i], names[j]) * preset.sd[names[i]] * preset.sd[names[j]]
+    end
+  end
+  local L = cholesky(C, #names)
+  local rng = core.rng(seed)
+  local samples = {}
+  local width = #tostring(n)
+  for i = 1, n do
+    local p
+    for _ = 1, 1000 do
+      p = draw_params(preset, rng, L)
+      if valid(p) then break end
+    end
+    local nv = vlo == vhi and vlo or rng:integer(vlo, vhi)
+    local clean = core.long_bone(p, {style = preset.style, vertices = nv, variation = variation, seed = rng:seed()})
+    local m = clean:copy()
+    if noise > 0 then core.noise(m, noise, rng:seed()) end
+    if holes then
+      local radius = holes.radius or 0.04 * p.tail_width
+      m = core.holes(m, {count = holes.count or 3, radius = radius, seed = rng:seed()})
+    end
+    local pose = identity
+    if opts.pose then
+      pose = random_pose(rng)
+      m:transform(pose)
+    end
+    samples[i] = {name = string.format("%s-%0" .. width .. "d", preset_name, i), mesh = m, clean = clean,
+                  pose = pose, params = p}
+  end
+  return dataset.new(samples)
+end
+
+return synth
