@@ -23,9 +23,6 @@ bonelab_c_test(test_mesh_io)
 bonelab_c_test(test_synth)
 bonelab_lua_spec(synth_spec)
 bonelab_lua_spec(dataset_spec)
-bonelab_c_test(test_synth)
-bonelab_lua_spec(synth_spec)
-bonelab_lua_spec(dataset_spec)
 bonelab_lua_spec(mesh_real_spec)
 
 # The program: command line, REPL, help, man page (tests/program/CMakeLists.txt).
