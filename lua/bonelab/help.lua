@@ -92,38 +92,51 @@ end
 
 -- The entry of doc that the name s stands for: its own name, or "mesh.area" / "mesh:area" for "m:area".
 local function entry_named(doc, s)
-  local module, sep, fname = s:match("^([%w_]+)([.:])([%w_]+)$")
+  local module, fname = s:match("^([%w_]+)[.:]([%w_]+)$")
   for _, e in ipairs(doc.entries or {}) do
     if e.name == s then return e end
     local method = e.name:match("^[%w_]+:([%w_]+)$")
-    if method and module == doc.name and fname == method and sep then return e end
+    if method and module == doc.name and fname == method then return e end
   end
 end
 
--- What x is about: {doc = d} for a module or program, {entry = e, doc = d} for a function, or nil.
-local function topic_of(x)
-  local docs, modules = help.documents(), require "bonelab"
+-- What x is about: {doc = d} for a module or the program, {entry = e, doc = d} for a function, or nil.
+local function topic_by_name(docs, s)
   for _, doc in ipairs(docs) do
-    if type(x) == "string" then
-      if doc.name == x then return {doc = doc} end
-      local e = entry_named(doc, x)
-      if e then return {entry = e, doc = doc} end
-    elseif x ~= nil and rawget(modules, doc.name) == x then
-      return {doc = doc}
-    end
+    if doc.name == s then return {doc = doc} end
+    local e = entry_named(doc, s)
+    if e then return {entry = e, doc = doc} end
   end
-  if x == nil or type(x) == "string" then return nil end
+end
+
+local function topic_by_value(docs, x)
+  local modules = require "bonelab"
+  for _, doc in ipairs(docs) do
+    if rawget(modules, doc.name) == x then return {doc = doc} end
+  end
   for _, doc in ipairs(docs) do
     for _, e in ipairs(doc.entries or {}) do
       if resolve(doc, e.name) == x then return {entry = e, doc = doc} end
     end
   end
+end
+
+-- An object of a bound type: its metatable's __name "bonelab.mesh" names the module "mesh"; a type of a
+-- module, such as "bonelab.hausdorff.result", names its module too.
+local function topic_by_type(docs, x)
   local mt = debug.getmetatable(x)
   local tname = mt and rawget(mt, "__name")
-  local module = type(tname) == "string" and tname:match("^bonelab%.(.+)$")
+  local module = type(tname) == "string" and tname:match("^bonelab%.([%w_]+)")
   for _, doc in ipairs(docs) do
     if doc.name == module then return {doc = doc} end
   end
+end
+
+local function topic_of(x)
+  local docs = help.documents()
+  if type(x) == "string" then return topic_by_name(docs, x) end
+  if x == nil then return nil end
+  return topic_by_value(docs, x) or topic_by_type(docs, x)
 end
 
 -- Text ----------------------------------------------------------------------------------------------------
@@ -156,8 +169,13 @@ local function document_text(doc)
     out[#out + 1] = "OPTIONS"
     add_items(out, doc.options)
   end
-  for _, s in ipairs(doc.before or {}) do out[#out + 1] = s.title; add_paragraphs(out, s.text, "  "); add_items(out, s.items) end
-  for _, s in ipairs(doc.after or {}) do out[#out + 1] = s.title; add_paragraphs(out, s.text, "  "); add_items(out, s.items) end
+  for _, sections in ipairs {doc.before or {}, doc.after or {}} do
+    for _, section in ipairs(sections) do
+      out[#out + 1] = section.title
+      add_paragraphs(out, section.text, "  ")
+      add_items(out, section.items)
+    end
+  end
   if doc.entries and #doc.entries > 0 then
     out[#out + 1] = "Functions (help(\"name\") for one of them):"
     for _, e in ipairs(doc.entries) do out[#out + 1] = "  " .. (e.usage or e.name) end

@@ -23,4 +23,5 @@ add_test(NAME program/man_up_to_date
 add_test(NAME program/man_renders COMMAND sh ${PROGRAM_TESTS}/man_test.sh renders ${PROJECT_SOURCE_DIR})
 set_tests_properties(program/man_renders PROPERTIES SKIP_RETURN_CODE 77)
 # Separate, since it fails by design while a module is written ahead of its document.
-add_test(NAME program/doc_coverage COMMAND bonelab ${PROGRAM_TESTS}/doc_coverage.lua)
+add_test(NAME program/doc_coverage
+         COMMAND bonelab ${PROGRAM_TESTS}/doc_coverage.lua ${PROJECT_SOURCE_DIR}/lua/bonelab/doc)

@@ -22,11 +22,23 @@ local function resolve(doc, name)
   return v
 end
 
+-- Whether an entry's name can be checked: a path from the module ("mesh.load", "hausdorff"), or a method
+-- of a type whose metatable has an __index table. Fields and methods of other objects ("r.max", a method
+-- behind an __index function) can be documented, but nothing can look them up without an object.
+local function checkable(doc, name)
+  if name:match("^[%w_]+:") then
+    local mt = debug.getregistry()["bonelab." .. doc.name]
+    return type(mt) == "table" and type(rawget(mt, "__index")) == "table"
+  end
+  return name == doc.name or name:sub(1, #doc.name + 1) == doc.name .. "."
+end
+
 local documented, stale = {}, {}
 for _, doc in ipairs(help.documents()) do
   for _, e in ipairs(doc.entries or {}) do
     local v = resolve(doc, e.name)
-    if v == nil then stale[#stale + 1] = doc.name .. ": " .. e.name else documented[v] = true end
+    if v ~= nil then documented[v] = true
+    elseif checkable(doc, e.name) then stale[#stale + 1] = doc.name .. ": " .. e.name end
   end
 end
 
@@ -63,9 +75,24 @@ for name, module in pairs(modules) do
   end
 end
 
+-- Every document file of the source tree (arg[1]: lua/bonelab/doc) is in the list of doc/init.lua: the
+-- embedded library cannot be listed, so a file left out of it would silently vanish from help and man.
+local unlisted = {}
+if arg[1] then
+  local listed = {init = true}
+  for _, name in ipairs(require "bonelab.doc") do listed[name] = true end
+  local files = assert(io.popen("ls '" .. arg[1] .. "'"))
+  for file in files:lines() do
+    local name = file:match("^(.*)%.lua$")
+    if name and not listed[name] then unlisted[#unlisted + 1] = file end
+  end
+  files:close()
+end
+
 table.sort(missing)
 table.sort(stale)
 if #missing > 0 then print("undocumented (add an entry to lua/bonelab/doc/<module>.lua):\n  " .. table.concat(missing, "\n  ")) end
 if #stale > 0 then print("documented but not found:\n  " .. table.concat(stale, "\n  ")) end
-if #missing > 0 or #stale > 0 then os.exit(1) end
+if #unlisted > 0 then print("not listed in lua/bonelab/doc/init.lua:\n  " .. table.concat(unlisted, "\n  ")) end
+if #missing > 0 or #stale > 0 or #unlisted > 0 then os.exit(1) end
 print("every function of every module is documented")

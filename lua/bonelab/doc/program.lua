@@ -6,6 +6,10 @@
 --   text     paragraphs, separated by blank lines; a paragraph indented further than the text around it
 --            is shown as it is (code)
 --   entries  {name = "mesh.load" or "m:area" (a method), usage = "...", text = [[...]]}, one per function
+-- help(f) finds the entry of a function f by its name: "mesh.load" is a path from require "bonelab", and a
+-- method "m:area" is looked up in the module table, then in the __index table of the metatable named
+-- "bonelab.mesh". Entries for data fields ("r.max") are fine: help("r.max") finds them by name.
+-- tests/program/doc_coverage.lua checks that every function of every module has an entry.
 -- This one also has the program's own sections: before the modules in the man page, and after them.
 return {
   name = "program",
