@@ -4,6 +4,7 @@ add_library(bonelab_shim STATIC
   shim/meshio.cpp
   shim/decimate.cpp
   shim/fit_solver.cpp
+  shim/icp_solver.cpp
 )
 target_include_directories(bonelab_shim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/shim)
 target_link_libraries(bonelab_shim PRIVATE OpenMeshCore)
@@ -33,6 +34,9 @@ add_library(bonelab_core STATIC
   core/surface_sampling.c
   core/tffd.c
   core/lattice.c
+  core/align_pca.c
+  core/align_icp.c
+  core/measure.c
 )
 target_include_directories(bonelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(bonelab_core PRIVATE bonelab_shim PUBLIC OpenMP::OpenMP_C ${MATH_LIBRARY})
@@ -57,6 +61,8 @@ add_library(bonelab_bind STATIC
   bind/llattice.c
   bind/lsynth.c
   bind/lhausdorff.c
+  bind/lalign.c
+  bind/lmeasure.c
   ${BONELAB_EMBEDDED_C}
 )
 target_include_directories(bonelab_bind PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bind)

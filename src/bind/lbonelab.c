@@ -6,8 +6,10 @@
 #include <string.h>
 
 #include "embedded_lua.h"
+#include "lalign.h"
 #include "lhausdorff.h"
 #include "llattice.h"
+#include "lmeasure.h"
 #include "lmesh.h"
 #include "lsynth.h"
 
@@ -16,6 +18,8 @@ static const luaL_Reg c_modules[] = {
   {"bonelab.lattice", luaopen_bonelab_lattice},
   {"bonelab.hausdorff", luaopen_bonelab_hausdorff},
   {"bonelab.synth_core", luaopen_bonelab_synth_core},
+  {"bonelab.align_core", luaopen_bonelab_align_core},
+  {"bonelab.measure_core", luaopen_bonelab_measure_core},
   {NULL, NULL},
 };
 

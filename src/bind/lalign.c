@@ -1,0 +1,144 @@
+/* lalign: the bonelab.align_core C module: principal-axes frames and ICP (src/core/align_pca.h,
+ * align_icp.h). The dataset step (align.dataset) is Lua, in lua/bonelab/align.lua. */
+#include <lauxlib.h>
+#include <lua.h>
+#include <math.h>
+
+#include "align_icp.h"
+#include "align_pca.h"
+#include "bind_util.h"
+#include "lalign.h"
+#include "lmesh.h"
+
+/* A 4x4 as 4 rows of 4, the shape mesh:transform takes. */
+static void push_matrix(lua_State *L, const double M[16]) {
+  lua_createtable(L, 4, 0);
+  for (int r = 0; r < 4; r++) {
+    lua_createtable(L, 4, 0);
+    for (int c = 0; c < 4; c++) {
+      lua_pushnumber(L, M[4 * r + c]);
+      lua_rawseti(L, -2, c + 1);
+    }
+    lua_rawseti(L, -2, r + 1);
+  }
+}
+
+/* Reads 4 rows of 4 (or 16 numbers) from the value at idx; the last row must be 0 0 0 1. */
+static void check_matrix(lua_State *L, int idx, int arg, const char *what, double M[16]) {
+  int ok = lua_type(L, idx) == LUA_TTABLE;
+  if (ok) {
+    int nested = lua_rawgeti(L, idx, 1) == LUA_TTABLE;
+    lua_pop(L, 1);
+    for (int k = 0; k < 16 && ok; k++) {
+      if (nested) {
+        ok = lua_rawgeti(L, idx, k / 4 + 1) == LUA_TTABLE;
+        if (ok) {
+          ok = lua_rawgeti(L, -1, k % 4 + 1) == LUA_TNUMBER;
+          M[k] = lua_tonumber(L, -1);
+          lua_pop(L, 1);
+        }
+      } else {
+        ok = lua_rawgeti(L, idx, k + 1) == LUA_TNUMBER;
+        M[k] = lua_tonumber(L, -1);
+      }
+      lua_pop(L, 1);
+      ok = ok && isfinite(M[k]);
+    }
+  }
+  if (!ok) luaL_argerror(L, arg, lua_pushfstring(L, "%s: 4x4 matrix expected (4 rows of 4 finite numbers)", what));
+  if (M[12] != 0 || M[13] != 0 || M[14] != 0 || M[15] != 1)
+    luaL_argerror(L, arg, lua_pushfstring(L, "%s: the last row of a transform must be 0 0 0 1", what));
+}
+
+/* align.pca(m) -> M, frame */
+static int l_align_pca(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  align_frame_t f;
+  char err[BL_ERRLEN];
+  if (align_pca_frame(m, &f, err) != 0) return luaL_error(L, "align.pca: %s", err);
+  double M[16];
+  align_frame_matrix(&f, M);
+  push_matrix(L, M);
+  lua_createtable(L, 0, 6);
+  bl_pushvec3(L, f.centroid);
+  lua_setfield(L, -2, "centroid");
+  static const char *const names[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; a++) {
+    bl_pushvec3(L, f.axes[a]);
+    lua_setfield(L, -2, names[a]);
+  }
+  bl_pushvec3(L, f.variance);
+  lua_setfield(L, -2, "variance");
+  lua_createtable(L, 0, 2);
+  lua_pushboolean(L, f.ambiguous & 1);
+  lua_setfield(L, -2, "x");
+  lua_pushboolean(L, f.ambiguous & 4);
+  lua_setfield(L, -2, "z");
+  lua_setfield(L, -2, "ambiguous");
+  return 2;
+}
+
+/* align.icp(moving, fixed [, opts]) -> M, rms, iterations, info */
+static int l_align_icp(lua_State *L) {
+  static const char *const known[] = {"scale", "mirror", "margin", "flips", "trim", "iterations", "samples",
+                                      "tolerance", "init", NULL};
+  mesh_t *moving = lmesh_check(L, 1), *fixed = lmesh_check(L, 2);
+  bl_checkoptions(L, 3, known);
+  align_icp_options_t o;
+  align_icp_defaults(&o);
+  o.scale = bl_optboolean(L, 3, "scale", 0);
+  o.mirror = bl_optboolean(L, 3, "mirror", 0);
+  o.flips = bl_optboolean(L, 3, "flips", 1);
+  o.mirror_margin = bl_optnumber(L, 3, "margin", o.mirror_margin);
+  luaL_argcheck(L, o.mirror_margin >= 0 && o.mirror_margin < 1, 3, "option 'margin' must be in [0, 1)");
+  o.trim = bl_optnumber(L, 3, "trim", o.trim);
+  luaL_argcheck(L, o.trim >= 0 && o.trim <= 0.9, 3, "option 'trim' must be between 0 and 0.9");
+  lua_Integer it = bl_optinteger(L, 3, "iterations", o.max_iterations);
+  luaL_argcheck(L, it >= 1 && it <= 100000, 3, "option 'iterations' must be between 1 and 100000");
+  o.max_iterations = (int)it;
+  lua_Integer ns = bl_optinteger(L, 3, "samples", (lua_Integer)o.samples);
+  luaL_argcheck(L, ns >= 100 && ns <= 10000000, 3, "option 'samples' must be between 100 and 10000000");
+  o.samples = (size_t)ns;
+  if (o.coarse_samples > o.samples) o.coarse_samples = o.samples;
+  o.tolerance = bl_optnumber(L, 3, "tolerance", o.tolerance);
+  luaL_argcheck(L, o.tolerance > 0, 3, "option 'tolerance' must be positive");
+  double init[16];
+  if (lua_istable(L, 3) && lua_getfield(L, 3, "init") != LUA_TNIL) {
+    check_matrix(L, lua_gettop(L), 3, "option 'init'", init);
+    o.init = init;
+  }
+  align_icp_result_t r;
+  char err[BL_ERRLEN];
+  if (align_icp(moving, fixed, &o, &r, err) != 0) return luaL_error(L, "align.icp: %s", err);
+  push_matrix(L, r.transform);
+  lua_pushnumber(L, r.rms);
+  lua_pushinteger(L, r.iterations);
+  lua_createtable(L, 0, 6);
+  lua_pushnumber(L, r.rms_all);
+  lua_setfield(L, -2, "rms_all");
+  lua_pushnumber(L, r.scale);
+  lua_setfield(L, -2, "scale");
+  lua_pushboolean(L, r.mirrored);
+  lua_setfield(L, -2, "mirrored");
+  lua_pushinteger(L, r.start + 1);
+  lua_setfield(L, -2, "start");
+  lua_createtable(L, 8, 0);
+  for (int k = 0; k < 8 && !o.init; k++) {
+    if ((k & 3) >= (o.flips ? 4 : 1) || (k >= 4 && !o.mirror)) continue;
+    lua_pushnumber(L, r.start_rms[k]); /* by start number: 1-4 proper, 5-8 reflected */
+    lua_rawseti(L, -2, k + 1);
+  }
+  lua_setfield(L, -2, "start_rms");
+  return 4;
+}
+
+static const luaL_Reg functions[] = {
+  {"pca", l_align_pca},
+  {"icp", l_align_icp},
+  {NULL, NULL},
+};
+
+int luaopen_bonelab_align_core(lua_State *L) {
+  luaL_newlib(L, functions);
+  return 1;
+}

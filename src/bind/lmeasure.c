@@ -1,0 +1,95 @@
+/* lmeasure: the bonelab.measure_core C module: long-bone parameters of a mesh in a bone frame
+ * (src/core/measure.h, by the definitions of synth_long_bone.h). measure.params is Lua (measure.lua). */
+#include <lauxlib.h>
+#include <lua.h>
+#include <string.h>
+
+#include "bind_util.h"
+#include "lmesh.h"
+#include "lmeasure.h"
+#include "measure.h"
+#include "synth_long_bone.h"
+
+static int param_index(const char *name) {
+  for (int k = 0; synth_param_names[k]; k++)
+    if (strcmp(synth_param_names[k], name) == 0) return k;
+  return -1;
+}
+
+static void push_known(lua_State *L) {
+  luaL_Buffer b;
+  luaL_buffinit(L, &b);
+  for (int k = 0; synth_param_names[k]; k++) {
+    if (k) luaL_addstring(&b, ", ");
+    luaL_addstring(&b, synth_param_names[k]);
+  }
+  luaL_pushresult(&b);
+}
+
+/* Reads the names argument (nil: all; a string; a list of strings) into want[]. */
+static void check_names(lua_State *L, int arg, int want[SYNTH_NPARAMS]) {
+  if (lua_isnoneornil(L, arg)) {
+    for (int k = 0; k < SYNTH_NPARAMS; k++) want[k] = 1;
+    return;
+  }
+  for (int k = 0; k < SYNTH_NPARAMS; k++) want[k] = 0;
+  int single = lua_type(L, arg) == LUA_TSTRING;
+  if (!single) luaL_checktype(L, arg, LUA_TTABLE);
+  lua_Integer n = single ? 1 : (lua_Integer)luaL_len(L, arg);
+  for (lua_Integer i = 1; i <= n; i++) {
+    if (single) lua_pushvalue(L, arg);
+    else lua_geti(L, arg, i);
+    if (lua_type(L, -1) != LUA_TSTRING)
+      luaL_argerror(L, arg, lua_pushfstring(L, "parameter names must be strings, got %s", luaL_typename(L, -1)));
+    const char *name = lua_tostring(L, -1);
+    int k = param_index(name);
+    if (k < 0) {
+      push_known(L);
+      luaL_argerror(L, arg, lua_pushfstring(L, "unknown parameter '%s' (known: %s)", name, lua_tostring(L, -1)));
+    }
+    want[k] = 1;
+    lua_pop(L, 1);
+  }
+}
+
+/* measure.long_bone(m [, names]) -> table by name */
+static int l_measure_long_bone(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  int want[SYNTH_NPARAMS];
+  check_names(L, 2, want);
+  double P[SYNTH_NPARAMS];
+  char err[BL_ERRLEN];
+  if (measure_long_bone(m, P, err) != 0) return luaL_error(L, "measure.long_bone: %s", err);
+  lua_createtable(L, 0, SYNTH_NPARAMS);
+  for (int k = 0; k < SYNTH_NPARAMS; k++) {
+    if (!want[k]) continue;
+    lua_pushnumber(L, P[k]);
+    lua_setfield(L, -2, synth_param_names[k]);
+  }
+  return 1;
+}
+
+/* measure_core.check(m) -> true | nil, why */
+static int l_measure_check(lua_State *L) {
+  char err[BL_ERRLEN];
+  if (measure_check_bone_frame(lmesh_check(L, 1), err) != 0) return bl_fail(L, err);
+  lua_pushboolean(L, 1);
+  return 1;
+}
+
+static const luaL_Reg functions[] = {
+  {"long_bone", l_measure_long_bone},
+  {"check", l_measure_check},
+  {NULL, NULL},
+};
+
+int luaopen_bonelab_measure_core(lua_State *L) {
+  luaL_newlib(L, functions);
+  lua_createtable(L, SYNTH_NPARAMS, 0);
+  for (int k = 0; k < SYNTH_NPARAMS; k++) {
+    lua_pushstring(L, synth_param_names[k]);
+    lua_rawseti(L, -2, k + 1);
+  }
+  lua_setfield(L, -2, "names");
+  return 1;
+}

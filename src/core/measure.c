@@ -1,0 +1,61 @@
+/* measure: long-bone parameters in a bone frame; see measure.h. */
+#include "measure.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#include "align_pca.h"
+#include "mesh_check.h"
+#include "synth_measure.h"
+
+int measure_check_bone_frame(const mesh_t *m, char err[BL_ERRLEN]) {
+  if (m->nfaces < MEASURE_MIN_FACES) {
+    snprintf(err, BL_ERRLEN, "the mesh is too small to measure (%zu faces, at least %d needed)", m->nfaces,
+             MEASURE_MIN_FACES);
+    return -1;
+  }
+  mesh_report_t r;
+  if (mesh_check(m, &r, err) != 0) return -1;
+  if (!r.closed) {
+    snprintf(err, BL_ERRLEN, "the mesh is open (%zu boundary edges in %zu loops): sections cannot be measured; "
+                             "close its holes first", r.boundary_edges, r.boundary_loops);
+    return -1;
+  }
+  align_frame_t f;
+  if (align_pca_frame(m, &f, err) != 0) return -1;
+  double tilt = acos(fmin(1, fabs(f.axes[2][2]))) * 180 / M_PI;
+  if (tilt > MEASURE_MAX_TILT) {
+    snprintf(err, BL_ERRLEN, "the mesh is not in a bone frame: its long axis is %.0f degrees from z "
+                             "(align it first: m:transform(align.pca(m)), or align.dataset)", tilt);
+    return -1;
+  }
+  return 0;
+}
+
+int measure_long_bone(const mesh_t *m, double params[SYNTH_NPARAMS], char err[BL_ERRLEN]) {
+  if (measure_check_bone_frame(m, err) != 0) return -1;
+  mesh_t *c = mesh_copy(m);
+  if (!c) {
+    snprintf(err, BL_ERRLEN, "not enough memory for a copy of the mesh (%zu vertices)", m->nvertices);
+    return -1;
+  }
+  synth_measurement_t ms;
+  int status = -1;
+  /* phi(H) = 0: the split of the head at its mean x moves a little with the turn, hence a few rounds */
+  for (int round = 0; round < 6; round++) {
+    if (synth_measure(c, &ms, err) != 0) goto done;
+    if (fabs(ms.head_phi) < 1e-10) break;
+    double co = cos(-ms.head_phi), si = sin(-ms.head_phi);
+    for (size_t i = 0; i < c->nvertices; i++) {
+      double *p = c->vertices + 3 * i, x = co * p[0] - si * p[1], y = si * p[0] + co * p[1];
+      p[0] = x;
+      p[1] = y;
+    }
+  }
+  if (synth_measure(c, &ms, err) != 0) goto done;
+  for (int k = 0; k < SYNTH_NPARAMS; k++) params[k] = ms.params[k];
+  status = 0;
+done:
+  mesh_free(c);
+  return status;
+}
