@@ -18,12 +18,13 @@
 #include "repl/histfile.h"
 
 static int on_terminal;
-static volatile sig_atomic_t got_sigint, got_sigwinch;
+static volatile sig_atomic_t got_sigint, got_sigwinch, got_sigtstp;
 static char *typed;  /* the line readline handed over */
 static int finished; /* readline has handed over a line, or NULL for Ctrl-D */
 
 static void on_signal(int sig) {
   if (sig == SIGINT) got_sigint = 1;
+  else if (sig == SIGTSTP) got_sigtstp = 1;
   else got_sigwinch = 1;
 }
 
@@ -75,16 +76,43 @@ static void cancel_line(void) {
   rl_crlf();
 }
 
-/* Feeds readline the characters of stdin until it has a line, Ctrl-D or Ctrl-C. SIGINT is blocked except
- * inside pselect, so a Ctrl-C cannot slip in between the check of got_sigint and the wait. A Ctrl-C typed
+/* Ctrl-Z at the prompt: give the terminal back as it was before stopping, and take it again on fg. */
+static void suspend(void) {
+  sigset_t tstp;
+  sigemptyset(&tstp);
+  sigaddset(&tstp, SIGTSTP);
+  got_sigtstp = 0;
+  rl_cleanup_after_signal();
+  set_handler(SIGTSTP, SIG_DFL);
+  raise(SIGTSTP); /* pending while blocked: the unblock stops the program */
+  sigprocmask(SIG_UNBLOCK, &tstp, NULL);
+  sigprocmask(SIG_BLOCK, &tstp, NULL);
+  set_handler(SIGTSTP, on_signal);
+  rl_reset_after_signal();
+  rl_forced_update_display();
+}
+
+/* What the signals that interrupted pselect ask for, other than Ctrl-C. */
+static void handle_signals(void) {
+  if (got_sigwinch) {
+    got_sigwinch = 0;
+    rl_resize_terminal();
+  }
+  if (got_sigtstp) suspend();
+}
+
+/* Feeds readline the characters of stdin until it has a line, Ctrl-D or Ctrl-C. The signals are blocked
+ * except inside pselect, so that none slips in between the check of its flag and the wait. A Ctrl-C typed
  * while no chunk ran and no prompt was up is forgotten. */
 static line_status read_terminal(const char *prompt, char **out) {
   sigset_t block, old;
   sigemptyset(&block);
   sigaddset(&block, SIGINT);
   sigaddset(&block, SIGWINCH);
+  sigaddset(&block, SIGTSTP);
   sigprocmask(SIG_BLOCK, &block, &old);
-  got_sigint = finished = 0;
+  set_handler(SIGTSTP, on_signal);
+  got_sigint = got_sigtstp = finished = 0;
   typed = NULL;
   rl_callback_handler_install(prompt, on_line);
   while (!finished && !got_sigint) {
@@ -92,15 +120,14 @@ static line_status read_terminal(const char *prompt, char **out) {
     FD_ZERO(&fds);
     FD_SET(STDIN_FILENO, &fds);
     int r = pselect(STDIN_FILENO + 1, &fds, NULL, NULL, NULL, &old);
-    if (got_sigwinch) {
-      got_sigwinch = 0;
-      rl_resize_terminal();
-    }
+    int interrupted = r < 0 && errno == EINTR; /* before the handlers' calls change errno */
+    handle_signals();
     if (r > 0) rl_callback_read_char();
-    else if (r < 0 && errno != EINTR) break;
+    else if (r < 0 && !interrupted) break;
   }
   if (got_sigint && !finished) cancel_line();
   rl_callback_handler_remove();
+  set_handler(SIGTSTP, SIG_DFL); /* a running chunk stops as any program does */
   sigprocmask(SIG_SETMASK, &old, NULL);
   if (!finished) return got_sigint ? LINE_CANCEL : LINE_EOF;
   *out = typed;

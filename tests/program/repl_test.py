@@ -74,6 +74,16 @@ def case_error(s, home):
     result(s, "'still here'", "still here")
 
 
+def case_help(s, home):
+    s.send("help()\n")
+    s.expect(r"bonelab's modules")
+    s.expect(r"\n  mesh +triangle meshes")
+    s.expect(PROMPT)
+    s.send("help(help)\n")
+    s.expect(r"\nhelp\(\[x\]\)\r?\n")
+    s.expect(PROMPT)
+
+
 def case_complete_global(s, home):
     enter(s, "a_long_global_name = 7")
     result(s, "a_long_glo\t", "7")
@@ -143,6 +153,37 @@ def case_history(s, home):
     enter(s, "\x1b[A\x1b[A")  # Up twice: "h = 2"
     result(s, "h", "2")
     quit_session(s)
+    return "ended"
+
+
+def case_suspend(s, home):
+    """Ctrl-Z at the prompt under a job-control shell: the terminal is the shell's while stopped."""
+    quit_session(s)
+    if not os.path.exists("/bin/bash"):
+        print("skipped: no /bin/bash for job control")
+        return 77
+    env = dict(os.environ, HOME=home, TERM="dumb", PS1="SH$ ")
+    sh = pty_session.Session("/bin/bash", ["--norc", "--noprofile", "-i"], env=env)
+    sh.expect(r"SH\$ $")
+    sh.send(PROGRAM + "\n")
+    sh.expect(PROMPT)
+    sh.send("1 +")
+    sh.expect(r"1 \+$")
+    sh.send("\x1a")
+    sh.expect(r"Stopped")
+    sh.expect(r"SH\$ $")
+    sh.send("stty -a | grep -c -- ' icanon'\n")  # canonical mode: readline gave the terminal back
+    sh.expect(r"\n1\r?\n")
+    sh.expect(r"SH\$ $")
+    sh.send("fg\n")
+    sh.expect(r"> 1 \+$")  # the line is drawn again
+    sh.send(" 2\n")
+    sh.expect(r"\n3\r?\n")
+    sh.expect(PROMPT)
+    sh.send("\x04")
+    sh.expect(r"SH\$ $")
+    sh.send("exit\n")
+    sh.wait()
     return "ended"
 
 
