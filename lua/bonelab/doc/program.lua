@@ -79,6 +79,8 @@ in the __index table of their metatable). Inside a string it completes file name
 prompt; at the prompt, clears the line or the unfinished chunk. A second Ctrl-C while a chunk is stuck in C
 code ends the program.]]},
        {term = "Ctrl-D", text = [[At an empty prompt, ends the session.]]},
+       {term = "Ctrl-Z", text = [[Stops bonelab as a shell job, with the terminal as it was; fg brings back the
+prompt and the line being typed.]]},
        {term = "Up, Down, Ctrl-R", text = [[Walk and search the history, which is kept in the history file
 (see FILES).]]},
      }},
