@@ -188,7 +188,7 @@ static int l_lattice_info(lua_State *L) {
 }
 
 static const char *const fit_options[] = {"method", "rounds", "iterations", "tolerance", "loss", "loss_scale",
-                                          "regularize", "backward_weight", "reject", "start", "threads", NULL};
+                                          "regularize", "backward_weight", "reject", "start", "threads", "samples", NULL};
 static const char *const methods[] = {"lsq", "descent", NULL};
 static const char *const losses[] = {"none", "huber", "cauchy", NULL};
 
@@ -207,6 +207,9 @@ static int l_lattice_fit(lua_State *L) {
   o.backward_weight = bl_optnumber(L, 3, "backward_weight", o.backward_weight);
   o.reject = bl_optnumber(L, 3, "reject", o.reject);
   o.threads = (int)bl_optinteger(L, 3, "threads", o.threads);
+  lua_Integer samples = bl_optinteger(L, 3, "samples", (lua_Integer)o.samples);
+  luaL_argcheck(L, samples >= 0, 3, "samples must not be negative (0: every vertex)");
+  o.samples = (size_t)samples;
   luaL_argcheck(L, o.rounds >= 1 && o.iterations >= 1, 3, "rounds and iterations must be at least 1");
   luaL_argcheck(L, o.regularize >= 0 && o.backward_weight >= 0 && o.loss_scale >= 0 && o.tolerance >= 0, 3,
                 "tolerance, loss_scale, regularize and backward_weight must not be negative");

@@ -392,11 +392,12 @@ void lattice_fit_defaults(lattice_fit_options_t *o, lattice_method_t method) {
   o->tolerance = 1e-3;
   o->loss = LATTICE_LOSS_HUBER;
   o->loss_scale = 0;
-  o->regularize = 1e-4;
+  o->regularize = 1e-6;
   o->backward_weight = 1;
   o->reject = 0;
   o->far = 0.25;
   o->threads = 2;
+  o->samples = 5000;
 }
 
 /* Correspondences of one round: forward (template vertex p to a point c of the target) and backward
@@ -417,6 +418,7 @@ typedef struct fit_state {
   closest_hit_t *fh, *bh;
   corr_t c;
   double wf, wb, lambda, delta, reject;
+  size_t samples;
   int loss;
   double *lambda_p, *scratch, *grad; /* descent */
   double *xtry;
@@ -460,7 +462,7 @@ static void deform_into(fit_state_t *s, const double *x, double *frames) {
 }
 
 /* Finds the correspondences for the current s->def; returns the mean forward distance through fmean. */
-static int correspond(fit_state_t *s, double *fmean, double *fmedian, char err[BL_ERRLEN]) {
+static int correspond(fit_state_t *s, int round, double *fmean, double *fmedian, char err[BL_ERRLEN]) {
   mesh_t *def = s->def, *tg = s->target;
   closest_batch(s->tix, def->vertices, def->nvertices, 0, s->fh);
   closest_index_t *dix = closest_index_get(def, CLOSEST_FACES, err);
@@ -470,9 +472,12 @@ static int correspond(fit_state_t *s, double *fmean, double *fmedian, char err[B
   corr_t *c = &s->c;
   c->nf = c->nb = 0;
   double sum = 0;
-  for (size_t p = 0; p < def->nvertices; p++) {
+  for (size_t p = 0; p < def->nvertices; p++) sum += s->fh[p].distance;
+  /* the terms of a round: every stride-th correspondence, from an offset that changes with the round */
+  size_t fstride = s->samples && def->nvertices > s->samples ? (def->nvertices + s->samples - 1) / s->samples : 1;
+  size_t bstride = s->samples && tg->nvertices > s->samples ? (tg->nvertices + s->samples - 1) / s->samples : 1;
+  for (size_t p = (size_t)round % fstride; p < def->nvertices; p += fstride) {
     const closest_hit_t *h = s->fh + p;
-    sum += h->distance;
     double n[3];
     normal_at(tg, s->tnormals, h, n);
     if (dot3(n, s->dnormals + 3 * p) <= 0 || h->distance > s->reject) continue;
@@ -495,7 +500,7 @@ static int correspond(fit_state_t *s, double *fmean, double *fmedian, char err[B
       }
     *fmedian = k ? sample[k / 2] : 0;
   }
-  for (size_t t = 0; t < tg->nvertices; t++) {
+  for (size_t t = (size_t)round % bstride; t < tg->nvertices; t += bstride) {
     const closest_hit_t *h = s->bh + t;
     double n[3];
     normal_at(def, s->dnormals, h, n);
@@ -606,6 +611,22 @@ static void terms_free(terms_t *t) {
   free(t->weight);
 }
 
+/* Sums the coefficients of equal indices in place; returns the new count. */
+static size_t merge_entries(uint32_t *index, double *coef, size_t n) {
+  size_t m = 0;
+  for (size_t i = 0; i < n; i++) {
+    size_t j = 0;
+    while (j < m && index[j] != index[i]) j++;
+    if (j == m) {
+      index[m] = index[i];
+      coef[m++] = coef[i];
+    } else {
+      coef[j] += coef[i];
+    }
+  }
+  return m;
+}
+
 static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
   const tffd_t *map = s->lat->map;
   const corr_t *c = &s->c;
@@ -657,6 +678,7 @@ static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
   }
   for (size_t i = 0; i < c->nb; i++, k++) {
     const uint32_t *F = s->def->faces + 3 * c->bface[i];
+    size_t l0 = nl, w0 = nw;
     for (int v = 0; v < 3; v++) {
       size_t a, b, from = nl, wfrom = nw;
       tffd_point_terms(map, F[v], t->lin_index + nl, t->lin_coef + nl, &a, t->w_facet + nw, t->w_coef + nw, &b);
@@ -666,6 +688,9 @@ static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
       nl += a;
       nw += b;
     }
+    /* the three corners share most of their facets: merge the entries by index */
+    nl = l0 + merge_entries(t->lin_index + l0, t->lin_coef + l0, nl - l0);
+    nw = w0 + merge_entries(t->w_facet + w0, t->w_coef + w0, nw - w0);
     t->lin_off[k + 1] = nl;
     t->w_off[k + 1] = nw;
     memcpy(t->normal + 3 * k, c->bn + 3 * i, 3 * sizeof(double));
@@ -751,6 +776,7 @@ int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, 
   s.loss = o->loss;
   s.delta = o->loss_scale > 0 ? o->loss_scale : 0.005 * diag;
   s.reject = o->reject > 0 ? o->reject : 0.1 * diag;
+  s.samples = o->samples;
   s.def = mesh_new(np, tm->nfaces);
   s.tnormals = malloc(3 * nt * sizeof *s.tnormals);
   s.dnormals = malloc(3 * np * sizeof *s.dnormals);
@@ -782,7 +808,7 @@ int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, 
   for (int round = 0; round < o->rounds; round++) {
     deform_into(&s, x, frames);
     double tc = now();
-    if (correspond(&s, &fmean, round == 0 ? &median : NULL, err) != 0) goto done;
+    if (correspond(&s, round, &fmean, round == 0 ? &median : NULL, err) != 0) goto done;
     r->correspond_seconds += now() - tc;
     if (round == 0) {
       r->start_mean = fmean;

@@ -84,12 +84,14 @@ typedef struct lattice_fit_options {
   double tolerance;          /* relative improvement of a round below which the fit stops (default 1e-3) */
   lattice_loss_t loss;       /* default Huber */
   double loss_scale;         /* mm; 0: 0.005 of the template's bounding-box diagonal */
-  double regularize;         /* lambda (default 1e-4) */
+  double regularize;         /* lambda (default 1e-6) */
   double backward_weight;    /* w_b, with w_f = 1 (default 1) */
   double reject;             /* mm; 0: 0.1 of the diagonal */
   double far;                /* the target is "not aligned" when its centroid is farther than far times the
                                 template's diagonal from the template's (default 0.25) */
   int threads;               /* for the least-squares solve (default 2) */
+  size_t samples;            /* correspondences per direction and round, every k-th vertex from an offset
+                                that changes with the round (default 5000; 0: all) */
 } lattice_fit_options_t;
 
 typedef struct lattice_fit_report {

@@ -1,0 +1,200 @@
+/* test_lattice: control meshes by decimation (counts, validity, enclosure), template checks, deform, and
+ * fits that must recover a known deformation. */
+#include "lattice.h"
+
+#include <stdlib.h>
+
+#include "closest.h"
+#include "mesh_check.h"
+#include "mesh_primitives.h"
+#include "mesh_transform.h"
+#include "synth_long_bone.h"
+#include "test.h"
+
+static mesh_t *bone(size_t vertices, double length) {
+  double params[SYNTH_NPARAMS];
+  synth_options_t o;
+  synth_options_defaults(&o);
+  o.vertices = vertices;
+  synth_long_bone_defaults(SYNTH_STYLE_FEMUR, length, params);
+  char err[BL_ERRLEN];
+  mesh_t *m = synth_long_bone(params, &o, err);
+  if (!m) fprintf(stderr, "synth_long_bone: %s\n", err);
+  return m;
+}
+
+static void controlMeshesHaveTwoNMinusFourFacets(void) {
+  mesh_t *t = bone(3000, 100);
+  if (!t) return;
+  const size_t ns[] = {4, 5, 6, 9, 17, 53};
+  for (size_t i = 0; i < sizeof ns / sizeof *ns; i++) {
+    char err[BL_ERRLEN];
+    lattice_t *lat = lattice_new(t, ns[i], 2.0, err);
+    CHECK(lat != NULL);
+    if (!lat) {
+      fprintf(stderr, "N = %zu: %s\n", ns[i], err);
+      continue;
+    }
+    CHECK(lat->control->nvertices == ns[i]);
+    CHECK(lat->control->nfaces == 2 * ns[i] - 4);
+    mesh_report_t r;
+    mesh_check(lat->control, &r, err);
+    CHECK(r.closed && r.oriented && r.nonmanifold_edges == 0 && r.nonmanifold_vertices == 0);
+    CHECK(r.degenerate_faces == 0);
+    if (ns[i] >= 6) {
+      CHECK(lat->build.folded == 0);
+      CHECK(lat->build.intersecting == 0);
+      CHECK(lat->build.outside_after == 0);
+      if (lat->build.folded || lat->build.intersecting || lat->build.outside_after)
+        fprintf(stderr, "N = %zu: folded %zu, intersecting %ld, outside %zu (max %g)\n", ns[i], lat->build.folded,
+                lat->build.intersecting, lat->build.outside_after, lat->build.max_outside_after);
+    }
+    lattice_free(lat);
+  }
+  mesh_free(t);
+}
+
+static void deformAtRestReturnsTheTemplate(void) {
+  mesh_t *t = bone(3000, 100);
+  if (!t) return;
+  char err[BL_ERRLEN];
+  lattice_t *lat = lattice_new(t, 17, 2.0, err);
+  CHECK(lat != NULL);
+  if (lat) {
+    mesh_t *d = lattice_deform(lat, lat->control->vertices, err);
+    double worst = 0;
+    for (size_t i = 0; i < 3 * t->nvertices; i++) worst = fmax(worst, fabs(d->vertices[i] - t->vertices[i]));
+    CHECK_NEAR(worst, 0, 1e-9);
+    mesh_free(d);
+    /* a changed template is refused */
+    mesh_translate(t, 1, 0, 0);
+    CHECK(lattice_deform(lat, lat->control->vertices, err) == NULL);
+    CHECK_CONTAINS(err, "the template changed since the lattice was made");
+    lattice_free(lat);
+  }
+  mesh_free(t);
+}
+
+static void badTemplatesAndCountsAreRefused(void) {
+  char err[BL_ERRLEN];
+  mesh_t *s = mesh_icosphere(10, 2);
+  CHECK(lattice_new(s, 3, 2.0, err) == NULL);
+  CHECK_CONTAINS(err, "at least 4 vertices (got 3)");
+  CHECK(lattice_new(s, s->nvertices + 1, 2.0, err) == NULL);
+  CHECK_CONTAINS(err, "more vertices (163) than the template (162)");
+  mesh_t *open = mesh_copy(s);
+  open->nfaces -= 1;
+  CHECK(lattice_new(open, 10, 2.0, err) == NULL);
+  CHECK_CONTAINS(err, "the template is open (3 boundary edges in 1 loops)");
+  CHECK_CONTAINS(err, "m:repair()");
+  /* a non-manifold edge: one face repeated with the other orientation */
+  mesh_t *nm = mesh_new(s->nvertices, s->nfaces + 1);
+  memcpy(nm->vertices, s->vertices, 3 * s->nvertices * sizeof(double));
+  memcpy(nm->faces, s->faces, 3 * s->nfaces * sizeof(uint32_t));
+  uint32_t *F = nm->faces + 3 * s->nfaces;
+  F[0] = s->faces[0];
+  F[1] = s->faces[2];
+  F[2] = s->faces[1];
+  CHECK(lattice_new(nm, 10, 2.0, err) == NULL);
+  CHECK_CONTAINS(err, "not manifold");
+  CHECK(lattice_new(s, 10, 0.0, err) == NULL);
+  CHECK_CONTAINS(err, "beta must be a positive number");
+  mesh_free(nm);
+  mesh_free(open);
+  mesh_free(s);
+}
+
+static void userControlMeshesAreBound(void) {
+  char err[BL_ERRLEN];
+  mesh_t *s = mesh_icosphere(1, 3), *c = mesh_icosphere(1.4, 0);
+  lattice_t *lat = lattice_from_control(s, c, 2.0, err);
+  CHECK(lat != NULL);
+  if (lat) {
+    CHECK(lat->control->nvertices == 12 && lat->build.outside_before == 0 && !lat->build.decimated);
+    lattice_free(lat);
+  }
+  mesh_free(s);
+  mesh_free(c);
+}
+
+/* A known deformation: move the control vertices smoothly, deform, and fit the result from rest. */
+static void fitRecoversAKnownDeformation(void) {
+  mesh_t *t = bone(4000, 100);
+  if (!t) return;
+  char err[BL_ERRLEN];
+  lattice_t *lat = lattice_new(t, 17, 2.0, err);
+  CHECK(lat != NULL);
+  if (!lat) {
+    mesh_free(t);
+    return;
+  }
+  size_t nc = lat->control->nvertices;
+  double *truth = malloc(3 * nc * sizeof *truth), *x = malloc(3 * nc * sizeof *x);
+  for (size_t j = 0; j < nc; j++) {
+    const double *v = lat->control->vertices + 3 * j;
+    truth[3 * j] = v[0] * (1.0 + 0.08 * v[2] / 100.0) + 1.0;
+    truth[3 * j + 1] = v[1] * 1.05 + 0.5 * sin((double)j);
+    truth[3 * j + 2] = v[2] * 1.03;
+  }
+  mesh_t *target = lattice_deform(lat, truth, err);
+  double prev_p95 = 0, prev_time = 0;
+  for (int method = 0; method < 2; method++) {
+    lattice_fit_options_t o;
+    lattice_fit_defaults(&o, method == 0 ? LATTICE_LSQ : LATTICE_DESCENT);
+    memcpy(x, lat->control->vertices, 3 * nc * sizeof *x);
+    lattice_fit_report_t r;
+    int rc = lattice_fit(lat, target, &o, x, &r, err);
+    CHECK(rc == 0);
+    if (rc != 0) {
+      fprintf(stderr, "fit: %s\n", err);
+      continue;
+    }
+    fprintf(stderr, "%s: start mean %.4g, mean %.4g p95 %.4g max %.4g, %d rounds, %d iterations, %.3f s (closest %.3f, solve %.3f)\n",
+            method == 0 ? "lsq" : "descent", r.start_mean, r.mean, r.p95, r.max, r.rounds, r.iterations, r.seconds,
+            r.correspond_seconds, r.solve_seconds);
+    CHECK(r.mean < 0.1 * r.start_mean);
+    if (method == 0) {
+      CHECK(r.p95 < 0.05); /* mm, on a 100 mm bone */
+      prev_p95 = r.p95;
+      prev_time = r.seconds;
+    } else {
+      CHECK(prev_p95 < r.p95);
+      (void)prev_time;
+    }
+  }
+  mesh_free(target);
+  free(truth);
+  free(x);
+  lattice_free(lat);
+  mesh_free(t);
+}
+
+static void farTargetsAreRefused(void) {
+  mesh_t *t = bone(2000, 100);
+  if (!t) return;
+  char err[BL_ERRLEN];
+  lattice_t *lat = lattice_new(t, 9, 2.0, err);
+  mesh_t *far = mesh_copy(t);
+  mesh_translate(far, 300, 0, 0);
+  lattice_fit_options_t o;
+  lattice_fit_defaults(&o, LATTICE_LSQ);
+  double *x = malloc(3 * lat->control->nvertices * sizeof *x);
+  memcpy(x, lat->control->vertices, 3 * lat->control->nvertices * sizeof *x);
+  lattice_fit_report_t r;
+  CHECK(lattice_fit(lat, far, &o, x, &r, err) == -1);
+  CHECK_CONTAINS(err, "not aligned");
+  free(x);
+  mesh_free(far);
+  lattice_free(lat);
+  mesh_free(t);
+}
+
+int main(void) {
+  RUN(controlMeshesHaveTwoNMinusFourFacets);
+  RUN(deformAtRestReturnsTheTemplate);
+  RUN(badTemplatesAndCountsAreRefused);
+  RUN(userControlMeshesAreBound);
+  RUN(fitRecoversAKnownDeformation);
+  RUN(farTargetsAreRefused);
+  return TEST_SUMMARY();
+}
