@@ -188,10 +188,27 @@ static char **complete(const char *text, int start, int end) {
   return matches;
 }
 
+/* '.' and ':' are not word breaks, so "a.b.c" and "m:vo" are one word. */
+static char lua_breaks[] = " \t\n\"'`@$><=;|&{}()[],+-*/%^~#";
+static char string_breaks[] = " \t\n";
+
+/* Inside a string only the quote starts the word, so a path ("/data/femur.stl", "~/scans") stays whole
+ * though '/' and '~' are Lua operators: readline would skip such a first character as a word break. */
+static char *word_breaks(void) {
+  char quote = 0;
+  for (int i = 0; i < rl_point && rl_line_buffer[i]; i++) {
+    char c = rl_line_buffer[i];
+    if (quote && c == '\\') i++;
+    else if (quote && c == quote) quote = 0;
+    else if (!quote && (c == '"' || c == '\'')) quote = c;
+  }
+  return quote ? string_breaks : lua_breaks;
+}
+
 void completion_install(lua_State *L) {
   state = L;
   rl_attempted_completion_function = complete;
-  /* '.' and ':' are not word breaks, so "a.b.c" and "m:vo" are one word; quotes start a file name. */
-  rl_completer_word_break_characters = " \t\n\"'`@$><=;|&{}()[],+-*/%^~#";
+  rl_completion_word_break_hook = word_breaks;
+  rl_completer_word_break_characters = lua_breaks;
   rl_completer_quote_characters = "\"'";
 }

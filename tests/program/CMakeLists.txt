@@ -5,7 +5,7 @@ set(PROGRAM_TESTS ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME program/cli COMMAND sh ${PROGRAM_TESTS}/cli_test.sh $<TARGET_FILE:bonelab>)
 
 find_program(PYTHON3 python3)
-set(REPL_CASES expression continuation error help complete_global complete_field complete_method
+set(REPL_CASES expression continuation error help complete_global complete_filename complete_field complete_method
     complete_mesh_method interrupt cancel_line suspend history eof)
 foreach(case IN LISTS REPL_CASES)
   if(PYTHON3)

@@ -90,6 +90,11 @@ def case_complete_global(s, home):
     result(s, "string.form\t'%d', 5)", "5")
 
 
+def case_complete_filename(s, home):
+    open(os.path.join(home, "unique_scan.stl"), "w").close()
+    result(s, "'%s/uniq\t" % home, "%s/unique_scan.stl" % home)
+
+
 def case_complete_field(s, home):
     enter(s, "tbl = {alpha = {beta = 5}}")
     result(s, "tbl.alp\t.be\t", "5")
