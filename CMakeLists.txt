@@ -34,6 +34,7 @@ endfunction()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 find_package(OpenMesh REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C CXX)

@@ -34,6 +34,7 @@ add_library(bonelab_core STATIC
   core/surface_sampling.c
   core/tffd.c
   core/lattice.c
+  core/regression.c
   core/align_pca.c
   core/align_icp.c
   core/measure.c
@@ -41,6 +42,7 @@ add_library(bonelab_core STATIC
 target_include_directories(bonelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(bonelab_core PRIVATE bonelab_shim PUBLIC OpenMP::OpenMP_C ${MATH_LIBRARY})
 target_link_libraries(bonelab_core PRIVATE embree)
+target_link_libraries(bonelab_core PRIVATE PkgConfig::LAPACKE)
 set_target_properties(bonelab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 bonelab_target_options(bonelab_core)
 
@@ -61,6 +63,7 @@ add_library(bonelab_bind STATIC
   bind/llattice.c
   bind/lsynth.c
   bind/lhausdorff.c
+  bind/lregression.c
   bind/lalign.c
   bind/lmeasure.c
   ${BONELAB_EMBEDDED_C}

@@ -4,6 +4,7 @@ local bonelab = {
   hausdorff = require "bonelab.hausdorff",
   synth = require "bonelab.synth",
   dataset = require "bonelab.dataset",
+  regression = require "bonelab.regression",
   lattice = require "bonelab.lattice",
   help = require "bonelab.help",
 }

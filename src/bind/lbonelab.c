@@ -11,12 +11,14 @@
 #include "llattice.h"
 #include "lmeasure.h"
 #include "lmesh.h"
+#include "lregression.h"
 #include "lsynth.h"
 
 static const luaL_Reg c_modules[] = {
   {"bonelab.mesh", luaopen_bonelab_mesh},
   {"bonelab.lattice", luaopen_bonelab_lattice},
   {"bonelab.hausdorff", luaopen_bonelab_hausdorff},
+  {"bonelab.regression", luaopen_bonelab_regression},
   {"bonelab.synth_core", luaopen_bonelab_synth_core},
   {"bonelab.align_core", luaopen_bonelab_align_core},
   {"bonelab.measure_core", luaopen_bonelab_measure_core},
