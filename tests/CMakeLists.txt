@@ -39,3 +39,8 @@ target_link_libraries(bench_tffd PRIVATE bonelab_core)
 bonelab_target_options(bench_tffd)
 bonelab_c_test(test_regression)
 bonelab_lua_spec(regression_spec)
+
+bonelab_c_test(test_align)
+bonelab_lua_spec(align_spec)
+bonelab_lua_spec(align_real_spec)
+bonelab_lua_spec(measure_spec)

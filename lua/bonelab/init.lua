@@ -6,6 +6,8 @@ local bonelab = {
   dataset = require "bonelab.dataset",
   regression = require "bonelab.regression",
   lattice = require "bonelab.lattice",
+  align = require "bonelab.align",
+  measure = require "bonelab.measure",
   help = require "bonelab.help",
 }
 return bonelab

@@ -18,9 +18,9 @@ void align_icp_defaults(align_icp_options_t *o) {
   o->flips = 1;
   o->trim = 0.1;
   o->max_iterations = 100;
-  o->coarse_iterations = 15;
-  o->samples = 5000;
-  o->coarse_samples = 1000;
+  o->coarse_iterations = 10;
+  o->samples = 3000;
+  o->coarse_samples = 600;
   o->tolerance = 1e-7;
   o->threads = 1;
 }

@@ -32,9 +32,9 @@ typedef struct align_icp_options {
   int flips;              /* try the 4 axis flips (1); 0: only the frames as they are */
   double trim;            /* fraction of correspondences dropped, in [0, 0.9]: 0.1 */
   int max_iterations;     /* of the refinement: 100 */
-  int coarse_iterations;  /* per start: 15 */
-  size_t samples;         /* 5000 */
-  size_t coarse_samples;  /* 1000 */
+  int coarse_iterations;  /* per start: 10 */
+  size_t samples;         /* 3000 */
+  size_t coarse_samples;  /* 600 */
   double tolerance;       /* 1e-7 */
   const double *init;     /* 4 by 4: a start to use instead of the PCA starts, or NULL */
   int threads;            /* of the Ceres solve; closest-point queries use OpenMP */

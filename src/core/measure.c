@@ -34,28 +34,8 @@ int measure_check_bone_frame(const mesh_t *m, char err[BL_ERRLEN]) {
 
 int measure_long_bone(const mesh_t *m, double params[SYNTH_NPARAMS], char err[BL_ERRLEN]) {
   if (measure_check_bone_frame(m, err) != 0) return -1;
-  mesh_t *c = mesh_copy(m);
-  if (!c) {
-    snprintf(err, BL_ERRLEN, "not enough memory for a copy of the mesh (%zu vertices)", m->nvertices);
-    return -1;
-  }
   synth_measurement_t ms;
-  int status = -1;
-  /* phi(H) = 0: the split of the head at its mean x moves a little with the turn, hence a few rounds */
-  for (int round = 0; round < 6; round++) {
-    if (synth_measure(c, &ms, err) != 0) goto done;
-    if (fabs(ms.head_phi) < 1e-10) break;
-    double co = cos(-ms.head_phi), si = sin(-ms.head_phi);
-    for (size_t i = 0; i < c->nvertices; i++) {
-      double *p = c->vertices + 3 * i, x = co * p[0] - si * p[1], y = si * p[0] + co * p[1];
-      p[0] = x;
-      p[1] = y;
-    }
-  }
-  if (synth_measure(c, &ms, err) != 0) goto done;
+  if (synth_measure(m, &ms, err) != 0) return -1;
   for (int k = 0; k < SYNTH_NPARAMS; k++) params[k] = ms.params[k];
-  status = 0;
-done:
-  mesh_free(c);
-  return status;
+  return 0;
 }

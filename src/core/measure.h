@@ -3,10 +3,10 @@
  * what their names say.
  *
  * A bone frame: the long axis along z (the proximal end up), x medio-lateral, y antero-posterior, as
- * align_pca.h or an alignment onto a bone in such a frame leaves it. The definitions also fix the rotation
- * about z (the head's medio-lateral line along +x, phi(H) = 0): measure_long_bone makes that rotation itself
- * (on a copy), so a mesh aligned up to a turn about its long axis measures the same. Everything else of the
- * frame is taken as given: a tilt of z changes the lengths and angles. */
+ * align_pca.h or an alignment onto a bone in such a frame leaves it. The frame is taken as given, as the
+ * definitions are: widths are x-extents, so a turn about z changes them, and a tilt of z changes lengths and
+ * angles. To measure the generator's parameters, align onto a bone in the canonical frame (a synthetic bone
+ * of the same style); the principal-axes frame of align_pca.h is a bone frame but not the canonical one. */
 #ifndef BONELAB_MEASURE_H
 #define BONELAB_MEASURE_H
 

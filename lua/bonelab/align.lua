@@ -1,0 +1,84 @@
+-- align: a common frame for bone samples, the first step of the first paper's method. The reference goes
+-- into its principal-axes frame (align.pca) and every other sample is aligned onto it by ICP (align.icp),
+-- mirrored when it is the other side's bone.
+local core = require "bonelab.align_core"
+local mesh = require "bonelab.mesh"
+local dataset = require "bonelab.dataset"
+
+local align = {pca = core.pca, icp = core.icp}
+
+local function matmul(A, B)
+  local C = {}
+  for r = 1, 4 do
+    C[r] = {}
+    for c = 1, 4 do
+      local s = 0
+      for k = 1, 4 do s = s + A[r][k] * B[k][c] end
+      C[r][c] = s
+    end
+  end
+  return C
+end
+align.compose = matmul
+
+local icp_options = {trim = true, samples = true, iterations = true, tolerance = true, scale = true, margin = true}
+
+-- align.dataset(ds [, {reference = 1 | mesh, mirror = "auto" | false, ...icp options}]) -> aligned, report
+function align.dataset(ds, opts)
+  if type(ds) ~= "table" then error("bad argument #1 to 'dataset' (dataset expected, got " .. type(ds) .. ")", 2) end
+  opts = opts or {}
+  if type(opts) ~= "table" then error("bad argument #2 to 'dataset' (options table expected)", 2) end
+  local icp = {}
+  for k, v in pairs(opts) do
+    if icp_options[k] then icp[k] = v
+    elseif k ~= "reference" and k ~= "mirror" then
+      error(string.format("bad argument #2 to 'dataset' (unknown option '%s')", tostring(k)), 2)
+    end
+  end
+  local n = #ds
+  if n == 0 then error("bad argument #1 to 'dataset' (the dataset has no samples)", 2) end
+  local mirror = opts.mirror
+  if mirror == nil then mirror = "auto" end
+  if mirror ~= "auto" and mirror ~= false then
+    error("bad argument #2 to 'dataset' (option 'mirror' must be \"auto\" or false)", 2)
+  end
+  icp.mirror = mirror == "auto"
+  local ref, refidx = opts.reference or 1, nil
+  local fixed
+  if math.type(ref) == "integer" then
+    if ref < 1 or ref > n then
+      error(string.format("bad argument #2 to 'dataset' (reference %d is not a sample: the dataset has %d)", ref, n), 2)
+    end
+    refidx = ref
+    fixed = ds[ref].mesh:copy()
+    fixed:transform((align.pca(fixed)))
+  elseif getmetatable(ref) == getmetatable(ds[1].mesh) then
+    fixed = ref
+  else
+    error("bad argument #2 to 'dataset' (option 'reference' must be a sample index or a mesh)", 2)
+  end
+  local samples, report = {}, {}
+  for i = 1, n do
+    local s = ds[i]
+    local M, rms, iterations, info
+    if i == refidx then
+      M, rms, iterations, info = align.pca(s.mesh), 0, 0, {mirrored = false}
+    else
+      local ok, a, b, c, d = pcall(core.icp, s.mesh, fixed, icp)
+      if not ok then error(string.format("cannot align sample '%s': %s", tostring(s.name), a), 2) end
+      M, rms, iterations, info = a, b, c, d
+    end
+    local m = s.mesh:copy():transform(M)
+    local copy = {}
+    for k, v in pairs(s) do copy[k] = v end
+    copy.mesh = m
+    if s.pose then copy.pose = matmul(M, s.pose) end
+    copy.alignment = {transform = M, rms = rms, iterations = iterations, mirrored = info.mirrored}
+    samples[i] = copy
+    report[i] = copy.alignment
+  end
+  if refidx == nil then fixed = nil end
+  return dataset.new(samples), report
+end
+
+return align

@@ -1,0 +1,37 @@
+-- Documentation of the measure module: the source of help(measure) and of the man page's MEASURE section.
+return {
+  name = "measure",
+  summary = "long-bone parameters of meshes and datasets, measured or given",
+  text = [[
+measure.long_bone measures a mesh in a bone frame by exactly the definitions of the synth module's
+parameters (see synth.long_bone): length, head_width, head_height, tail_width, tail_height, head_angle,
+tail_angle, body_angle, twist_angle, shaft_width, shaft_height, in mm and degrees. It is the same code that
+the generator uses to hit its parameters, so a synthetic bone in its canonical frame measures as made.
+
+The frame is taken as given, as the definitions are: widths are x-extents and heights y-extents, so a turn
+about z changes them, and a tilt of z changes lengths and angles. The principal-axes frame of align.pca is
+a bone frame but not the canonical one (its x is the direction of the middle variance): to measure the
+generator's parameters, align onto a bone in the canonical frame, align.dataset(ds, {reference =
+synth.long_bone({}, {style = ...})}). On synthetic populations with random poses aligned that way, every
+sample is within 1% (length), 3% (widths, heights) and 2 degrees (angles) of its truth.
+
+measure.params gives the parameter table of a dataset: measured, or the user's own values (the dataset's
+params.csv, as ds[i].params), or a mix: the first paper measured by hand, and both are first-class.]],
+  entries = {
+    {name = "measure.long_bone", usage = "measure.long_bone(m [, names]) -> table by name",
+     text = [[
+The parameters of m (names: a list of names, or one name; default all). Raises on a mesh with fewer than
+100 faces, an open mesh (sections need a closed surface), a mesh whose principal long axis is more than 20
+degrees from z ("not in a bone frame", with the fix: m:transform(align.pca(m))), and unknown names.]]},
+    {name = "measure.params", usage = "measure.params(ds [, names [, {given = true | {names}}]]) -> rows, names",
+     text = [[
+rows[i] is the table by name of sample i; names the list asked, in order (default measure.names). Names
+in given are read from ds[i].params instead of measured (given = true: all of them); a given name may be
+any column of params.csv, a measured one must be a long-bone parameter. Raises "cannot measure sample
+'name': why", or "sample 'name' has no given value of 'p'".]]},
+    {name = "measure.check", usage = "measure.check(m) -> true | nil, why",
+     text = [[Whether measure.long_bone can measure m, and if not why.]]},
+    {name = "measure.names", usage = "measure.names",
+     text = [[The list of the long-bone parameter names, in the generator's order.]]},
+  },
+}

@@ -1,0 +1,77 @@
+-- measure: the parameters of long bones in a bone frame, by the definitions of the synth module's
+-- parameters (measure.long_bone), and the parameter table of a dataset: measured, given (the dataset's own
+-- values, from params.csv), or a mix of both (measure.params).
+local core = require "bonelab.measure_core"
+
+local measure = {long_bone = core.long_bone, check = core.check, names = core.names}
+
+local known = {}
+for _, k in ipairs(core.names) do known[k] = true end
+
+local function set_of(list, what)
+  local s = {}
+  for i, v in ipairs(list) do
+    if type(v) ~= "string" then
+      error(string.format("bad argument #%s to 'params' (%s %d: string expected, got %s)", what[1], what[2], i, type(v)), 3)
+    end
+    s[v] = true
+  end
+  return s
+end
+
+-- measure.params(ds [, names [, {given = true | {names}}]]) -> rows, names
+function measure.params(ds, names, opts)
+  if type(ds) ~= "table" then error("bad argument #1 to 'params' (dataset expected, got " .. type(ds) .. ")", 2) end
+  if names == nil then names = core.names end
+  if type(names) == "string" then names = {names} end
+  if type(names) ~= "table" then error("bad argument #2 to 'params' (list of parameter names expected)", 2) end
+  opts = opts or {}
+  if type(opts) ~= "table" then error("bad argument #3 to 'params' (options table expected)", 2) end
+  for k in pairs(opts) do
+    if k ~= "given" then error(string.format("bad argument #3 to 'params' (unknown option '%s')", tostring(k)), 2) end
+  end
+  local given = opts.given
+  if given == true then given = set_of(names, {2, "name"})
+  elseif given == nil or given == false then given = {}
+  elseif type(given) == "table" then given = set_of(given, {3, "option 'given', name"})
+  else error("bad argument #3 to 'params' (option 'given' must be true or a list of names)", 2) end
+  local wanted = set_of(names, {2, "name"})
+  for k in pairs(given) do
+    if not wanted[k] then
+      error(string.format("bad argument #3 to 'params' (given parameter '%s' is not among the names asked)", k), 2)
+    end
+  end
+  local measured = {}
+  for _, k in ipairs(names) do
+    if not given[k] then
+      if not known[k] then
+        error(string.format("bad argument #2 to 'params' (unknown parameter '%s': it can be given, not measured; known: %s)",
+                            k, table.concat(core.names, ", ")), 2)
+      end
+      measured[#measured + 1] = k
+    end
+  end
+  local rows = {}
+  for i = 1, #ds do
+    local s = ds[i]
+    local row = {}
+    if #measured > 0 then
+      local ok, p = pcall(core.long_bone, s.mesh, measured)
+      if not ok then error(string.format("cannot measure sample '%s': %s", tostring(s.name), p), 2) end
+      row = p
+    end
+    for k in pairs(given) do
+      local v = (s.params or {})[k]
+      if type(v) ~= "number" then
+        error(string.format("sample '%s' has no given value of '%s' (params.csv)", tostring(s.name), k), 2)
+      end
+      row[k] = v
+    end
+    rows[i] = row
+  end
+  local order = {}
+  for i, k in ipairs(names) do order[i] = k end
+  return rows, order
+end
+
+return measure
