@@ -607,3 +607,22 @@ void closest_batch(const closest_index_t *ix, const double *points, size_t n, in
   }
   free(order);
 }
+
+void closest_distances(const closest_index_t *ix, const double *points, size_t n, int vertex, int sign,
+                       double *distances) {
+  uint32_t *order = n > CHUNK && n <= UINT32_MAX ? morton_order(points, n) : NULL;
+  long nchunks = (long)((n + CHUNK - 1) / CHUNK);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long c = 0; c < nchunks; c++) {
+    size_t lo = (size_t)c * CHUNK, hi = lo + CHUNK < n ? lo + CHUNK : n;
+    closest_hit_t hit[2];
+    for (size_t j = lo; j < hi; j++) {
+      size_t i = order ? order[j] : j;
+      const double *p = points + 3 * i;
+      closest_hit_t *h = &hit[j & 1], *prev = j > lo ? &hit[(j - 1) & 1] : NULL;
+      query_one(ix, p, vertex, prev, h);
+      distances[i] = sign && closest_sign(ix, p, h) < 0 ? -h->distance : h->distance;
+    }
+  }
+  free(order);
+}

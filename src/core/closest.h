@@ -57,10 +57,15 @@ void closest_point(const closest_index_t *ix, const double p[3], closest_hit_t *
 void closest_vertex(const closest_index_t *ix, const double p[3], closest_hit_t *hit);
 
 /* Batch queries: points is n by 3, hits receives n results. `vertex` selects nearest-vertex queries.
- * Runs in parallel (OpenMP); nearby consecutive points are faster (each query starts from the radius of
- * its predecessor's answer). */
+ * Runs in parallel (OpenMP), in Morton order of the points, so that each query starts from the radius of
+ * its neighbour's answer. */
 void closest_batch(const closest_index_t *ix, const double *points, size_t n, int vertex,
                    closest_hit_t *hits);
+
+/* The distances alone: distances receives n values, negative inside with `sign` (closest_sign; the index
+ * must have CLOSEST_SIGNS). Same order and parallelism as closest_batch, without the memory of the hits. */
+void closest_distances(const closest_index_t *ix, const double *points, size_t n, int vertex, int sign,
+                       double *distances);
 
 /* Sign of p relative to the surface at its closest point hit (from closest_point): +1 outside, -1 inside,
  * 0 on the surface. Inside is decided by the dot product of p - hit->point with the angle-weighted

@@ -10,7 +10,6 @@
 #include "closest.h"
 #include "surface_sampling.h"
 
-#define BLOCK 65536           /* queries per batch: bounds the memory of the hits */
 #define MAX_SAMPLES 1000000000u
 
 /* The sample points of one mesh, with their weights and labels. */
@@ -145,23 +144,7 @@ static int measure(const double *points, const double *weights, size_t n, mesh_t
     return -1;
   }
   int vertex = o->mode == HD_MODE_VERTEX;
-  size_t block = n < BLOCK ? n : BLOCK;
-  closest_hit_t *hits = malloc((block ? block : 1) * sizeof *hits);
-  if (!hits) return nomem(err);
-  for (size_t lo = 0; lo < n; lo += BLOCK) {
-    long m = (long)(n - lo < BLOCK ? n - lo : BLOCK);
-    closest_batch(ix, points + 3 * lo, (size_t)m, vertex, hits);
-    double *v = side->values + lo;
-    if (o->signed_distance) {
-#pragma omp parallel for schedule(static)
-      for (long i = 0; i < m; i++)
-        v[i] = closest_sign(ix, points + 3 * (lo + (size_t)i), &hits[i]) < 0 ? -hits[i].distance
-                                                                            : hits[i].distance;
-    } else {
-      for (long i = 0; i < m; i++) v[i] = hits[i].distance;
-    }
-  }
-  free(hits);
+  closest_distances(ix, points, n, vertex, o->signed_distance, side->values);
   stats_segment_t seg = {side->values, side->weights, n};
   stats_summarize(&seg, 1, 1, &side->summary);
   stats_summarize(&seg, 1, 0, &side->signed_summary);

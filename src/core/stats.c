@@ -2,7 +2,9 @@
 #include "stats.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 struct stats_sorted {
   size_t n;
@@ -46,18 +48,54 @@ void stats_merge(const stats_summary_t *a, const stats_summary_t *b, stats_summa
   *out = s;
 }
 
-typedef struct pair {
-  double v, w;
-} pair_t;
-
-static int cmp_pair(const void *x, const void *y) {
-  double a = ((const pair_t *)x)->v, b = ((const pair_t *)y)->v;
-  return a < b ? -1 : a > b ? 1 : 0;
+/* Doubles as unsigned keys in the same order (the sign bit flipped for positives, every bit for
+ * negatives), so that a radix sort orders them: 4 passes of 16 bits, linear in n. */
+static inline uint64_t key_of(double x) {
+  uint64_t u;
+  memcpy(&u, &x, sizeof u);
+  return u >> 63 ? ~u : u | 0x8000000000000000ull;
 }
 
-static int cmp_double(const void *x, const void *y) {
-  double a = *(const double *)x, b = *(const double *)y;
-  return a < b ? -1 : a > b ? 1 : 0;
+static inline double double_of(uint64_t u) {
+  u = u >> 63 ? u & 0x7fffffffffffffffull : ~u;
+  double x;
+  memcpy(&x, &u, sizeof x);
+  return x;
+}
+
+/* Sorts key[0..n) ascending, carrying idx (may be NULL) along. */
+static int radix_sort(uint64_t *key, uint32_t *idx, size_t n) {
+  uint64_t *tk = malloc((n ? n : 1) * sizeof *tk);
+  uint32_t *ti = idx ? malloc((n ? n : 1) * sizeof *ti) : NULL;
+  size_t *count = malloc(65536 * sizeof *count);
+  if (!tk || (idx && !ti) || !count) {
+    free(tk);
+    free(ti);
+    free(count);
+    return -1;
+  }
+  for (int shift = 0; shift < 64; shift += 16) {
+    memset(count, 0, 65536 * sizeof *count);
+    for (size_t i = 0; i < n; i++) count[(key[i] >> shift) & 0xffff]++;
+    size_t sum = 0;
+    for (size_t b = 0; b < 65536; b++) {
+      size_t c = count[b];
+      count[b] = sum;
+      sum += c;
+    }
+    for (size_t i = 0; i < n; i++) {
+      size_t d = count[(key[i] >> shift) & 0xffff]++;
+      tk[d] = key[i];
+      if (idx) ti[d] = idx[i];
+    }
+    uint64_t *sk = key; key = tk; tk = sk;
+    uint32_t *si = idx; idx = ti; ti = si;
+  }
+  /* an even number of passes: the result is back in the caller's arrays */
+  free(tk);
+  free(ti);
+  free(count);
+  return 0;
 }
 
 stats_sorted_t *stats_sort(const stats_segment_t *seg, size_t nseg, int absolute) {
@@ -68,42 +106,47 @@ stats_sorted_t *stats_sort(const stats_segment_t *seg, size_t nseg, int absolute
     if (seg[k].weights) weighted = 1;
   }
   stats_sorted_t *s = calloc(1, sizeof *s);
-  if (!s) return NULL;
-  s->values = malloc((n ? n : 1) * sizeof(double));
-  s->cumw = malloc((n ? n : 1) * sizeof(double));
-  if (!s->values || !s->cumw) {
+  uint64_t *key = malloc((n ? n : 1) * sizeof *key);
+  uint32_t *idx = weighted && n <= UINT32_MAX ? malloc((n ? n : 1) * sizeof *idx) : NULL;
+  double *w = weighted ? malloc((n ? n : 1) * sizeof *w) : NULL;
+  if (s) {
+    s->values = malloc((n ? n : 1) * sizeof(double));
+    s->cumw = malloc((n ? n : 1) * sizeof(double));
+  }
+  if (!s || !key || (weighted && (!idx || !w)) || !s->values || !s->cumw) {
+    free(key);
+    free(idx);
+    free(w);
     stats_sorted_free(s);
     return NULL;
   }
-  if (!weighted) { /* the common case: sort plain doubles, cumulative weights are ranks */
-    size_t j = 0;
-    for (size_t k = 0; k < nseg; k++)
-      for (size_t i = 0; i < seg[k].n; i++) s->values[j++] = get(&seg[k], i, absolute);
-    qsort(s->values, n, sizeof(double), cmp_double);
-    for (size_t i = 0; i < n; i++) s->cumw[i] = (double)(i + 1);
-    s->n = n;
-    return s;
-  }
-  pair_t *p = malloc((n ? n : 1) * sizeof *p);
-  if (!p) {
-    stats_sorted_free(s);
-    return NULL;
-  }
-  size_t j = 0;
+  size_t m = 0; /* samples of weight 0 count for no percentile */
   for (size_t k = 0; k < nseg; k++)
     for (size_t i = 0; i < seg[k].n; i++) {
-      double w = seg[k].weights ? seg[k].weights[i] : 1;
-      if (w > 0) p[j++] = (pair_t){get(&seg[k], i, absolute), w};
+      double wi = seg[k].weights ? seg[k].weights[i] : 1;
+      if (!(wi > 0)) continue;
+      if (weighted) {
+        w[m] = wi;
+        idx[m] = (uint32_t)m;
+      }
+      key[m++] = key_of(get(&seg[k], i, absolute));
     }
-  qsort(p, j, sizeof *p, cmp_pair);
-  double c = 0;
-  for (size_t i = 0; i < j; i++) {
-    c += p[i].w;
-    s->values[i] = p[i].v;
-    s->cumw[i] = c;
+  if (radix_sort(key, idx, m) != 0) {
+    free(key);
+    free(idx);
+    free(w);
+    stats_sorted_free(s);
+    return NULL;
   }
-  s->n = j;
-  free(p);
+  double c = 0;
+  for (size_t i = 0; i < m; i++) {
+    s->values[i] = double_of(key[i]);
+    s->cumw[i] = weighted ? (c += w[idx[i]]) : (double)(i + 1);
+  }
+  s->n = m;
+  free(key);
+  free(idx);
+  free(w);
   return s;
 }
 
