@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "lattice.h"
 #include "synth_long_bone.h"
@@ -21,7 +22,9 @@ static int cmp(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
-/* Read bandwidth: the best of several parallel sums over an array far larger than the caches. */
+/* Read bandwidth: the best of several parallel sums over an array of `bytes`. This machine's L3 can be
+ * hundreds of MB (getconf LEVEL3_CACHE_SIZE), so the DRAM figure needs an array well beyond it, and the
+ * binding of a 100k-vertex template (about 70 MB) may well stay in L3 between deforms: both are measured. */
 static double read_bandwidth(size_t bytes) {
   size_t n = bytes / sizeof(double);
   double *a = malloc(n * sizeof *a), best = 0, sink = 0;
@@ -81,19 +84,25 @@ int main(int argc, char **argv) {
   mesh_t *m = lattice_deform(lat, x, err);
   tmesh = now() - tmesh;
   mesh_free(m);
-  double bw = read_bandwidth((size_t)512 << 20);
-  double bound = (double)bytes / bw, bound_rw = (double)(bytes + out_bytes) / bw;
+  long l3 = sysconf(_SC_LEVEL3_CACHE_SIZE);
+  size_t big = (size_t)4 << 30;
+  if (l3 > 0 && (size_t)l3 * 4 > big) big = (size_t)l3 * 4;
+  double bw = read_bandwidth(big), bw_same = read_bandwidth(bytes);
+  double bound = (double)bytes / bw, bound_rw = (double)(bytes + out_bytes) / bw, bound_same = (double)bytes / bw_same;
   printf("template %zu vertices, %zu control vertices, %zu facets; lattice.new %.2f s\n", map->npoints, nc,
          lat->control->nfaces, tnew);
   printf("binding: %zu entries (%.1f facets per vertex), %zu unreached, %.1f MB stored\n", tffd_nnz(map),
          (double)tffd_nnz(map) / (double)map->npoints, map->nunreached, (double)bytes / 1e6);
-  printf("threads %d; read bandwidth %.2f GB/s (parallel sum over 512 MB, best of 10)\n", omp_get_max_threads(),
-         bw / 1e9);
+  printf("threads %d; L3 %.0f MB; read bandwidth %.2f GB/s over %.0f MB (DRAM), %.2f GB/s over %.1f MB (the "
+         "binding's size)\n", omp_get_max_threads(), (double)l3 / 1e6, bw / 1e9, (double)big / 1e6, bw_same / 1e9,
+         (double)bytes / 1e6);
   printf("deform: best %.3f ms, median %.3f ms (of %d); with a new mesh %.3f ms\n", 1e3 * times[0],
          1e3 * times[REPS / 2], REPS, 1e3 * tmesh);
   printf("bound (reading the binding once): %.3f ms; with writing the output too: %.3f ms\n", 1e3 * bound,
          1e3 * bound_rw);
   printf("ratio best / bound = %.2f (median %.2f)\n", times[0] / bound, times[REPS / 2] / bound);
+  printf("bound at the binding-sized bandwidth: %.3f ms; ratio best / that = %.2f (median %.2f)\n", 1e3 * bound_same,
+         times[0] / bound_same, times[REPS / 2] / bound_same);
   free(x);
   free(frames);
   free(out);

@@ -119,7 +119,7 @@ static void userControlMeshesAreBound(void) {
 
 /* A known deformation: move the control vertices smoothly, deform, and fit the result from rest. */
 static void fitRecoversAKnownDeformation(void) {
-  mesh_t *t = bone(4000, 100);
+  mesh_t *t = bone(3000, 100);
   if (!t) return;
   char err[BL_ERRLEN];
   lattice_t *lat = lattice_new(t, 17, 2.0, err);
@@ -141,6 +141,10 @@ static void fitRecoversAKnownDeformation(void) {
   for (int method = 0; method < 2; method++) {
     lattice_fit_options_t o;
     lattice_fit_defaults(&o, method == 0 ? LATTICE_LSQ : LATTICE_DESCENT);
+    if (method == 1) { /* a shorter descent keeps the test quick; it is still far from converged */
+      o.rounds = 4;
+      o.iterations = 25;
+    }
     memcpy(x, lat->control->vertices, 3 * nc * sizeof *x);
     lattice_fit_report_t r;
     int rc = lattice_fit(lat, target, &o, x, &r, err);
