@@ -40,6 +40,8 @@ static void make_device(void) {
 
 /* ---- the exact closest point on a triangle ---- */
 
+static inline double dmin(double a, double b) { return a < b ? a : b; }
+static inline double dmax(double a, double b) { return a > b ? a : b; }
 static inline double dot3(const double a[3], const double b[3]) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
@@ -207,15 +209,12 @@ static bool face_query(struct RTCPointQueryFunctionArguments *args) {
   const double *v[3] = {m->vertices + 3 * (size_t)f[0], m->vertices + 3 * (size_t)f[1],
                         m->vertices + 3 * (size_t)f[2]};
   double best2 = q->best.distance * q->best.distance;
-  /* The triangle's box first: Embree hands over whole leaves, whose other triangles are often far. */
+  /* The triangle's box first: Embree hands over whole leaves, whose other triangles are often far.
+   * Branch-free (maxsd, minsd): which side of the box p is on is not predictable. */
   double box2 = 0;
   for (int k = 0; k < 3; k++) {
-    double lo = v[0][k], hi = v[0][k];
-    if (v[1][k] < lo) lo = v[1][k];
-    if (v[1][k] > hi) hi = v[1][k];
-    if (v[2][k] < lo) lo = v[2][k];
-    if (v[2][k] > hi) hi = v[2][k];
-    double d = q->p[k] < lo ? lo - q->p[k] : q->p[k] > hi ? q->p[k] - hi : 0;
+    double lo = dmin(dmin(v[0][k], v[1][k]), v[2][k]), hi = dmax(dmax(v[0][k], v[1][k]), v[2][k]);
+    double d = dmax(dmax(lo - q->p[k], q->p[k] - hi), 0);
     box2 += d * d;
   }
   if (box2 > best2) return false;
