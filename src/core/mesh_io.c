@@ -23,6 +23,7 @@
 
 #include "colormap.h"
 #include "meshio.h"
+#include "mesh_precheck.h"
 #include "mesh_stl.h"
 #include "mesh_vtp.h"
 
@@ -67,256 +68,6 @@ const char *mesh_format_of(const char *path) {
   for (size_t i = 0; i < sizeof formats / sizeof formats[0]; i++)
     if (same_word(ext, formats[i])) return formats[i];
   return NULL;
-}
-
-/* ---------------------------------------------------------------------------------------------------------
- * Header checks. Each returns 0, or -1 with a problem in `problem`. `head` is the first `nhead` bytes of the
- * file (NUL-terminated by the caller), `size` the whole file's size. */
-
-static uint32_t le_u32(const unsigned char *b) {
-  return (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24;
-}
-
-enum stl_kind { STL_ASCII, STL_BINARY };
-
-static int starts_with_solid(const char *head, size_t nhead) {
-  size_t i = 0;
-  while (i < nhead && isspace((unsigned char)head[i])) i++;
-  return nhead - i >= 5 && strncmp(head + i, "solid", 5) == 0;
-}
-
-static int check_stl(const char *head, size_t nhead, size_t size, enum stl_kind *kind, uint32_t *ntri,
-                     char *problem) {
-  if (size >= 84) {
-    *ntri = le_u32((const unsigned char *)head + 80);
-    if (size == 84 + 50 * (unsigned long long)*ntri) {
-      *kind = STL_BINARY;
-      return 0;
-    }
-  }
-  /* "solid" and text: ASCII. Binary files whose exporter wrote "solid" in the header (many do) show NUL or
-   * other control bytes after it, in the triangle records. */
-  if (starts_with_solid(head, nhead)) {
-    int text = 1;
-    for (size_t i = 0; i < nhead && text; i++) {
-      unsigned char c = (unsigned char)head[i];
-      if (c < 32 && c != '\n' && c != '\r' && c != '\t' && c != '\f' && c != '\v') text = 0;
-    }
-    if (text) {
-      *kind = STL_ASCII;
-      return 0;
-    }
-  }
-  if (size < 84) {
-    snprintf(problem, BL_ERRLEN, "truncated binary STL (84 bytes expected, %zu found)", size);
-    return -1;
-  }
-  unsigned long long expected = 84 + 50 * (unsigned long long)*ntri;
-  if (size < expected)
-    snprintf(problem, BL_ERRLEN, "truncated binary STL (%llu bytes expected, %zu found)", expected, size);
-  else
-    snprintf(problem, BL_ERRLEN, "binary STL of %lu triangles should be %llu bytes, but it is %zu",
-             (unsigned long)*ntri, expected, size);
-  return -1;
-}
-
-static const char *plural_of(const char *element) {
-  if (strcmp(element, "vertex") == 0) return "vertices";
-  if (strcmp(element, "face") == 0) return "faces";
-  return NULL;
-}
-
-/* A count as the header has it: anything but a plain non-negative decimal is reported verbatim. */
-static int declared_count(const char *what, const char *text, size_t len, size_t size, size_t min_bytes,
-                          const char *format, char *problem) {
-  char word[32];
-  if (len >= sizeof word) len = sizeof word - 1;
-  memcpy(word, text, len);
-  word[len] = '\0';
-  char *end;
-  errno = 0;
-  long long n = strtoll(word, &end, 10);
-  if (len == 0 || *end || n < 0 || errno) {
-    snprintf(problem, BL_ERRLEN, "%s header declares %s %s", format, word, what);
-    return -1;
-  }
-  if ((unsigned long long)n > size / min_bytes) {
-    snprintf(problem, BL_ERRLEN, "%s header declares %lld %s, more than %zu bytes can hold", format, n, what,
-             size);
-    return -1;
-  }
-  return 0;
-}
-
-static int check_ply(const char *head, size_t nhead, size_t size, char *problem) {
-  if (!(nhead >= 4 && strncmp(head, "ply", 3) == 0 && (head[3] == '\n' || head[3] == '\r'))) {
-    snprintf(problem, BL_ERRLEN, "not a PLY file (it does not start with 'ply')");
-    return -1;
-  }
-  const char *end = strstr(head, "end_header");
-  if (!end) {
-    snprintf(problem, BL_ERRLEN, "PLY header does not end (no end_header)");
-    return -1;
-  }
-  for (const char *line = head; line < end;) {
-    const char *next = strchr(line, '\n');
-    if (!next || next > end) next = end;
-    if (strncmp(line, "element", 7) == 0 && (line[7] == ' ' || line[7] == '\t')) {
-      /* element <name> <count> */
-      const char *p = line + 7, *name, *count;
-      while (p < next && (*p == ' ' || *p == '\t')) p++;
-      name = p;
-      while (p < next && !isspace((unsigned char)*p)) p++;
-      size_t name_len = (size_t)(p - name);
-      while (p < next && (*p == ' ' || *p == '\t')) p++;
-      count = p;
-      while (p < next && !isspace((unsigned char)*p)) p++;
-      char what[64];
-      char element[32];
-      snprintf(element, sizeof element, "%.*s", (int)(name_len < 31 ? name_len : 31), name);
-      const char *plural = plural_of(element);
-      if (plural) snprintf(what, sizeof what, "%s", plural);
-      else snprintf(what, sizeof what, "'%s' elements", element);
-      /* a vertex takes at least 3 bytes (three 1-byte properties), anything else at least one */
-      if (declared_count(what, count, (size_t)(p - count), size, plural && plural[0] == 'v' ? 3 : 1, "PLY",
-                         problem) != 0)
-        return -1;
-    }
-    line = next + 1;
-  }
-  return 0;
-}
-
-/* OFF: [ST][C][N][4][n]OFF [BINARY], counts, then (ASCII) one vertex a line and one face a line, as every
- * writer lays it out. OpenMesh reads it with `>>` and does not look at the stream's state: a file cut in a
- * face, or a line of garbage, would come back as faces of zeros. So ASCII OFF is scanned here first, line by
- * line: every vertex line has at least 3 numbers, every face line its count k and k integers. */
-typedef struct off_scan {
-  FILE *f;
-  char *line;
-  size_t cap;
-  size_t ntok;
-  char *tok[8]; /* the first tokens of the current line (all of them counted in ntok) */
-} off_scan_t;
-
-/* Next line with content (comments removed); 0 at the end of the file */
-static int off_next_line(off_scan_t *s) {
-  for (;;) {
-    ssize_t n = getline(&s->line, &s->cap, s->f);
-    if (n < 0) return 0;
-    char *hash = memchr(s->line, '#', (size_t)n);
-    if (hash) *hash = '\0';
-    s->ntok = 0;
-    for (char *p = s->line;;) {
-      while (*p && isspace((unsigned char)*p)) p++;
-      if (!*p) break;
-      if (s->ntok < 8) s->tok[s->ntok] = p;
-      s->ntok++;
-      while (*p && !isspace((unsigned char)*p)) p++;
-      if (*p) *p++ = '\0';
-    }
-    if (s->ntok) return 1;
-  }
-}
-
-static int is_number(const char *t) {
-  char *end;
-  strtod(t, &end);
-  return end != t && *end == '\0';
-}
-
-static int is_integer(const char *t, long long *v) {
-  char *end;
-  errno = 0;
-  *v = strtoll(t, &end, 10);
-  return end != t && *end == '\0' && !errno;
-}
-
-/* The rest of the current line's tokens, past the 8 kept: re-tokenising is not needed, only their kind */
-static int off_tokens_are(off_scan_t *s, size_t from, int integers, size_t upto) {
-  /* tokens are NUL-separated in s->line: walk them */
-  char *p = s->tok[0];
-  for (size_t i = 0; i < s->ntok && i < upto; i++) {
-    while (!*p || isspace((unsigned char)*p)) p++;
-    long long v;
-    if (i >= from && !(integers ? is_integer(p, &v) : is_number(p))) return 0;
-    p += strlen(p);
-  }
-  return 1;
-}
-
-static int check_off(FILE *f, const char *head, size_t size, char *problem) {
-  const char *p = head;
-  while (*p && isspace((unsigned char)*p)) p++;
-  const char *magic = p;
-  while (*p && strchr("STCN4n", *p)) p++;
-  if (strncmp(p, "OFF", 3) != 0 || (p[3] && !isspace((unsigned char)p[3]))) {
-    snprintf(problem, BL_ERRLEN, "not an OFF file (it does not start with 'OFF')");
-    return -1;
-  }
-  int dimension = memchr(magic, 'n', (size_t)(p - magic)) != NULL; /* nOFF: the dimension comes first */
-  const char *eol = strchr(p, '\n');
-  const char *binary = strstr(p, "BINARY");
-  if (binary && (!eol || binary < eol)) return 0; /* binary counts: bounded by the shim's importer */
-
-  off_scan_t s = {f, NULL, 0, 0, {0}};
-  int status = -1;
-  long long counts[2];
-  size_t got = 0, skip = 1 + (size_t)dimension; /* the magic token, and the dimension */
-  rewind(f);
-  while (got < 2 && off_next_line(&s)) {
-    for (size_t i = 0; i < s.ntok && i < 8 && got < 2; i++) {
-      if (skip) {
-        skip--;
-        continue;
-      }
-      if (!is_integer(s.tok[i], &counts[got]) || counts[got] < 0) {
-        snprintf(problem, BL_ERRLEN, "OFF header declares %.32s %s", s.tok[i], got ? "faces" : "vertices");
-        goto done;
-      }
-      got++;
-    }
-  }
-  if (got < 2) {
-    snprintf(problem, BL_ERRLEN, "OFF header has no vertex and face counts");
-    goto done;
-  }
-  /* a vertex takes at least "0 0 0\n" (6 bytes), a face "3 0 0 0\n" (8) */
-  if ((unsigned long long)counts[0] > size / 6 || (unsigned long long)counts[1] > size / 8) {
-    int v = (unsigned long long)counts[0] > size / 6;
-    snprintf(problem, BL_ERRLEN, "OFF header declares %lld %s, more than %zu bytes can hold", counts[!v],
-             v ? "vertices" : "faces", size);
-    goto done;
-  }
-  for (long long i = 0; i < counts[0]; i++) {
-    if (!off_next_line(&s)) {
-      snprintf(problem, BL_ERRLEN, "OFF file ends after %lld of %lld vertices", i, counts[0]);
-      goto done;
-    }
-    if (s.ntok < 3 || !off_tokens_are(&s, 0, 0, 3)) {
-      snprintf(problem, BL_ERRLEN, "OFF vertex %lld is not 3 numbers", i + 1);
-      goto done;
-    }
-  }
-  for (long long i = 0; i < counts[1]; i++) {
-    long long k;
-    if (!off_next_line(&s)) {
-      snprintf(problem, BL_ERRLEN, "OFF file ends after %lld of %lld faces", i, counts[1]);
-      goto done;
-    }
-    if (!is_integer(s.tok[0], &k) || k < 0) {
-      snprintf(problem, BL_ERRLEN, "OFF face %lld does not start with its number of corners", i + 1);
-      goto done;
-    }
-    if ((unsigned long long)k > s.ntok - 1 || !off_tokens_are(&s, 1, 1, (size_t)k + 1)) {
-      snprintf(problem, BL_ERRLEN, "OFF face %lld does not list its %lld corners", i + 1, k);
-      goto done;
-    }
-  }
-  status = 0;
-done:
-  free(s.line);
-  return status;
 }
 
 /* ---------------------------------------------------------------------------------------------------------
@@ -411,10 +162,10 @@ mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL
   mesh_t *m = NULL;
   int status = 0, weld = 0;
   if (strcmp(format, "stl") == 0) {
-    enum stl_kind kind;
+    int binary = 0;
     uint32_t ntri = 0;
-    status = check_stl(head, nhead, size, &kind, &ntri, problem);
-    if (status == 0 && kind == STL_BINARY) {
+    status = precheck_stl(head, nhead, size, &binary, &ntri, problem);
+    if (status == 0 && binary) {
       if (fseek(f, 84, SEEK_SET) != 0) {
         snprintf(problem, BL_ERRLEN, "%s", system_error(errno, sys));
         status = -1;
@@ -425,9 +176,11 @@ mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL
     }
     weld = 1;
   } else if (strcmp(format, "ply") == 0) {
-    status = check_ply(head, nhead, size, problem);
+    status = precheck_ply(f, head, nhead, size, problem);
   } else if (strcmp(format, "off") == 0) {
-    status = check_off(f, head, size, problem);
+    status = precheck_off(f, head, size, problem);
+  } else if (strcmp(format, "obj") == 0) {
+    status = precheck_obj(f, path, problem);
   }
   free(head);
   fclose(f);

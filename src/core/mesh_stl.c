@@ -20,11 +20,11 @@ static uint64_t bits_of(double x) {
   return b;
 }
 
-static size_t hash_point(const double p[3]) {
+static uint64_t hash_point(const double p[3]) {
   uint64_t h = bits_of(p[0]) * 0x9E3779B97F4A7C15ull;
   h = (h ^ (h >> 29) ^ bits_of(p[1])) * 0xBF58476D1CE4E5B9ull;
   h = (h ^ (h >> 32) ^ bits_of(p[2])) * 0x94D049BB133111EBull;
-  return (size_t)(h ^ (h >> 31));
+  return h ^ (h >> 31);
 }
 
 static int same_point(const double *a, const double *b) {
@@ -55,7 +55,7 @@ static int weld_rehash(weld_t *w) {
   if (!s) return -1;
   memset(s, 0xff, slots * sizeof *s);
   for (size_t i = 0; i < w->n; i++) {
-    size_t h = hash_point(w->v + 3 * i) & (slots - 1);
+    size_t h = (size_t)hash_point(w->v + 3 * i) & (slots - 1);
     while (s[h] != UINT32_MAX) h = (h + 1) & (slots - 1);
     s[h] = (uint32_t)i;
   }
@@ -67,7 +67,7 @@ static int weld_rehash(weld_t *w) {
 
 /* The index of p, added if new. Returns -1 when out of memory (or past 2^32 - 1 vertices). */
 static int weld_add(weld_t *w, const double p[3], uint32_t *index) {
-  size_t h = hash_point(p) & w->mask;
+  size_t h = (size_t)hash_point(p) & w->mask;
   for (; w->slots[h] != UINT32_MAX; h = (h + 1) & w->mask) {
     if (same_point(w->v + 3 * (size_t)w->slots[h], p)) {
       *index = w->slots[h];
