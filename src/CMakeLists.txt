@@ -36,6 +36,7 @@ add_library(bonelab_core STATIC
   core/tffd.c
   core/lattice.c
   core/regression.c
+  core/content_hash.c
   core/align_pca.c
   core/align_icp.c
   core/measure.c
@@ -65,6 +66,7 @@ add_library(bonelab_bind STATIC
   bind/lsynth.c
   bind/lhausdorff.c
   bind/lregression.c
+  bind/lmodel.c
   bind/lalign.c
   bind/lmeasure.c
   ${BONELAB_EMBEDDED_C}

@@ -5,6 +5,7 @@ local bonelab = {
   synth = require "bonelab.synth",
   dataset = require "bonelab.dataset",
   regression = require "bonelab.regression",
+  model = require "bonelab.model",
   lattice = require "bonelab.lattice",
   align = require "bonelab.align",
   measure = require "bonelab.measure",

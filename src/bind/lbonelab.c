@@ -11,6 +11,7 @@
 #include "llattice.h"
 #include "lmeasure.h"
 #include "lmesh.h"
+#include "lmodel.h"
 #include "lregression.h"
 #include "lsynth.h"
 
@@ -19,6 +20,7 @@ static const luaL_Reg c_modules[] = {
   {"bonelab.lattice", luaopen_bonelab_lattice},
   {"bonelab.hausdorff", luaopen_bonelab_hausdorff},
   {"bonelab.regression", luaopen_bonelab_regression},
+  {"bonelab.model_core", luaopen_bonelab_model_core},
   {"bonelab.synth_core", luaopen_bonelab_synth_core},
   {"bonelab.align_core", luaopen_bonelab_align_core},
   {"bonelab.measure_core", luaopen_bonelab_measure_core},
