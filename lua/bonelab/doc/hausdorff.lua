@@ -34,7 +34,7 @@ r.max_outside and r.max_inside and the signed mean is r.signed_mean.
 
 Units are those of the meshes (mm).]],
   entries = {
-    {name = "hausdorff", usage = "hausdorff(a, b [, opts]) -> r   (also hausdorff.compute(a, b [, opts]))",
+    {name = "hausdorff", usage = "hausdorff(a, b [, opts]) -> r",
      text = [[
 Computes the deviation of mesh a from mesh b. Options:
   symmetric = true      false: only the forward side (a to b); r.backward is nil
@@ -61,6 +61,8 @@ sampling = "surface", weighted with surface sampling, signed in vertex mode, lab
 length or with non-integers, a region present in one mesh and missing from the other, weights without
 regions or for a label that is not a region. Raises on an empty mesh ("mesh a has no vertices"), a target
 without faces ("mesh b has no faces") and non-finite coordinates.]]},
+    {name = "hausdorff.compute", usage = "hausdorff.compute(a, b [, opts]) -> r",
+     text = [[The same function as hausdorff(a, b [, opts]): the module table is callable.]]},
     {name = "r.max", usage = "r.max, r.mean, r.rms, r.p95, r.min, r.n, r.weight",
      text = [[
 Symmetric statistics as defined above (on a side or region, those of that part). r.n is the number of
