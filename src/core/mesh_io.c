@@ -1,10 +1,8 @@
 /* mesh_io: checks around OpenMesh's parsers, binary STL in C, atomic saves (see mesh_io.h).
  *
- * OpenMesh trusts what a file's header says: a PLY or OFF header declaring 2^31 vertices makes it loop (and,
- * through a naive importer, allocate) that many times even after the stream has failed, and a FIFO or a
- * device would make it wait forever. So the file is examined here first (kind, size, magic, the declared
- * counts against the size) and OpenMesh only sees files that can hold what they declare; the shim's importer
- * also refuses to grow past what the file's size allows, for the counts that are not in a header. */
+ * OpenMesh trusts what a file says, and a FIFO or a device would make it wait for ever. So the file is
+ * examined here first (kind, size) and by mesh_precheck (its contents against what it declares); the shim's
+ * importer also refuses to grow past what the file's size allows. */
 #ifndef _DEFAULT_SOURCE
 #define _DEFAULT_SOURCE /* mkstemps, fsync, fchmod, umask */
 #endif
@@ -197,9 +195,9 @@ mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL
       }
     }
   }
-  /* Binary STL is welded while read; this is for ASCII STL, whose corners OpenMesh's reader does not merge
-   * through our importer (the map it welds with lives in its ImporterT path, tests/core/test_mesh_io.c
-   * checks the result either way). Welding twice changes nothing. */
+  /* Binary STL is welded while read. OpenMesh's ASCII STL reader merges equal corners itself (checked by
+   * asciiStlCornersAreWelded); the weld runs anyway, so that both kinds follow one rule (bit-identical
+   * coordinates, -0 = +0) whatever OpenMesh's epsilon does. Welding twice changes nothing. */
   if (status == 0 && weld && mesh_weld(m) != 0) {
     snprintf(problem, BL_ERRLEN, "not enough memory");
     status = -1;

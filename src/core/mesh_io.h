@@ -2,36 +2,46 @@
  *
  * Formats, chosen by the file's extension (case-insensitive):
  *   .stl  binary and ASCII. A file of exactly 84 + 50 n bytes (n = the triangle count at byte 80) is binary,
- *         even when its header starts with "solid"; otherwise a file starting with "solid" is ASCII. Corners
- *         are welded (bit-identical coordinates merged). Binary STL is read in C (mesh_stl.h says why);
- *         saved binary unless opts->binary = 0.
- *   .ply  ASCII and binary (OpenMesh); polygons are triangulated as fans. Saved binary unless opts->binary
- *         = 0; with opts->field, that field is written as a float vertex property of the same name and as
- *         RGB vertex colours through the colour map (colormap.h), which MeshLab shows.
- *   .obj  (OpenMesh) polygons triangulated as fans; negative (relative) indices are OpenMesh's business.
- *   .off  (OpenMesh) ASCII OFF and its variants (COFF, NOFF, ...).
+ *         even when its header starts with "solid"; otherwise a text file starting with "solid" is ASCII.
+ *         Corners are welded (bit-identical coordinates merged; OpenMesh's ASCII reader already merges, the
+ *         weld runs anyway). Binary STL is read in C (mesh_stl.h says why). Saved binary unless binary = 0.
+ *   .ply  ASCII and binary (OpenMesh); polygons become triangle fans. Saved binary unless binary = 0; with
+ *         opts->field, that field is written as a float vertex property of its name and as RGB vertex colours
+ *         through the colour map (colormap.h), which MeshLab shows.
+ *   .obj  (OpenMesh) polygons become fans; negative (relative) indices work; materials are ignored.
+ *   .off  (OpenMesh) ASCII OFF, COFF, NOFF, STOFF, without comments; binary OFF, 4OFF and nOFF are refused.
  *   .vtp  save only: VTK XML PolyData with every field as a named point-data array (mesh_vtp.h).
+ * Precision: OpenMesh's readers hand over float coordinates whatever the file holds, so every format but
+ * VTP comes back to float precision (about 1e-7 relative; 5e-5 mm on a femur); PLY is also written as float.
+ * Before OpenMesh parses a file, mesh_precheck checks that it holds what it declares (mesh_precheck.h):
+ * OpenMesh's readers loop, abort or allocate without bound on malformed input, and fuzzing found all three.
  *
- * Load failures, each "cannot load mesh 'path': <problem>" with one of these problems:
+ * Load failures, each "cannot load mesh 'path': <problem>", the problem being one of:
  *   no such file | is a directory | not a regular file | permission denied (or another system error)
  *   no file extension (known: stl, ply, obj, off) | unknown extension '.xyz' (known: stl, ply, obj, off)
  *   empty file
  *   truncated binary STL (684 bytes expected, 300 found)
  *   binary STL of 12 triangles should be 684 bytes, but it is 700
  *   not a PLY file (it does not start with 'ply') | PLY header does not end (no end_header)
+ *   PLY header line 6 is not understood ('propert] float z') | PLY header has no format line
  *   PLY header declares -5 vertices | PLY header declares 4000000000 faces, more than 120 bytes can hold
- *   not an OFF file (it does not start with 'OFF') | OFF header has no vertex and face counts
- *   OFF header declares 4000000000 vertices, more than 120 bytes can hold
- *   the file declares more vertices than it can hold        (a count beyond the file's size, met while parsing)
+ *   PLY file ends after 2 of 6 vertices | PLY face 3 has fewer values than the header declares (and more,
+ *   a value that is not a float, a list of 4000000000 values, more than the file holds)
+ *   not an OFF file (it does not start with 'OFF') | OFF header declares three vertices
+ *   OFF header declares 4000000000 vertices, more than 120 bytes can hold | OFF comments are not supported
+ *   OFF file ends after 1 of 2 faces | OFF face 2 (line 9) is not 3 vertex numbers
+ *   binary OFF files are not supported (save it as ASCII OFF, PLY or STL)
+ *   OBJ line 4: a vertex needs 3 numbers | OBJ line 9: a face corner needs a vertex number ('/2')
+ *   the file declares more vertices than it can hold        (met while parsing, beyond the file's size)
  *   not a valid PLY file (openmesh's first message)          (the parser gave up; likewise STL, OBJ, OFF)
- *   face 3 refers to vertex 10, but there are 4 vertices     (1-based, as a user counts)
- *   face 3 refers to a vertex that does not exist             (an index the parser could not read)
+ *   face 3 refers to vertex 10, but there are 4 vertices     (triangles after fan triangulation, 1-based)
+ *   face 3 refers to a vertex that does not exist             (an index 0 or below in an OBJ)
  *   vertex 7 has a non-finite coordinate (nan)                (checked after scaling: overflow shows too)
  *   no faces
  *   not enough memory
- * Save failures are "cannot save mesh 'path': <problem>": unknown extension, no field 'x' on this mesh,
- * unknown colour map 'x' (known: diverging, sequential), a system error (no such file or directory, ...), or
- * OpenMesh's message. */
+ * Save failures are "cannot save mesh 'path': <problem>": unknown extension '.xyz' (known: stl, ply, obj,
+ * off, vtp), no field 'x' on this mesh, a field can only be saved to PLY or VTP, not stl, unknown colour map
+ * 'x' (known: diverging, sequential), or a system error (no such file or directory, file too large, ...). */
 #ifndef BONELAB_MESH_IO_H
 #define BONELAB_MESH_IO_H
 

@@ -467,8 +467,21 @@ typedef struct off_scan {
   size_t cap, number;
   size_t ntok;
   char *tok[8]; /* the first tokens of the current line, NUL-terminated in place */
-  char *rest;   /* where the tokenizer stopped, for lines with more than 8 tokens */
+  char *raw;    /* the line as read, before tokenizing (same offsets) */
+  size_t raw_cap;
 } off_scan_t;
+
+/* OpenMesh's getColorType: the rest of a line after the values it read, trimmed, counted as the number of
+ * ' ' characters plus one; with texture coordinates 2 less. Outside 0..6 it prints to std::cerr itself. */
+static int off_colour_count(const off_scan_t *s, const char *after, int texcoords) {
+  const char *p = s->raw + (after - s->line);
+  while (*p && isspace((unsigned char)*p)) p++;
+  const char *e = p + strlen(p);
+  while (e > p && isspace((unsigned char)e[-1])) e--;
+  int count = e > p;
+  for (const char *q = p; q < e; q++) count += *q == ' ';
+  return texcoords ? count - 2 : count;
+}
 
 /* Next line with content; 0 at the end of the file, -1 for a line with a NUL byte */
 static int off_next_line(off_scan_t *s) {
@@ -477,6 +490,12 @@ static int off_next_line(off_scan_t *s) {
     if (n < 0) return 0;
     s->number++;
     if (memchr(s->line, '\0', (size_t)n)) return -1;
+    if (s->raw_cap < (size_t)n + 1) {
+      char *grown = realloc(s->raw, (size_t)n + 1);
+      if (!grown) return -1;
+      s->raw = grown, s->raw_cap = (size_t)n + 1;
+    }
+    memcpy(s->raw, s->line, (size_t)n + 1);
     s->ntok = 0;
     for (char *p = s->line;;) {
       while (*p && isspace((unsigned char)*p)) p++;
@@ -535,7 +554,8 @@ int precheck_off(FILE *f, const char *head, size_t size, char *problem) {
     return -1;
   }
 
-  off_scan_t s = {f, NULL, 0, 0, 0, {0}, NULL};
+  off_scan_t s = {f, NULL, 0, 0, 0, {0}, NULL, 0};
+  int texcoords = head[0] == 'S' && head[1] == 'T';
   int status = -1, r;
   unsigned long long counts[3];
   rewind(f);
@@ -588,6 +608,14 @@ int precheck_off(FILE *f, const char *head, size_t size, char *problem) {
       snprintf(problem, BL_ERRLEN, "OFF vertex %llu (line %zu) is not %zu numbers", i + 1, s.number, per_vertex);
       goto done;
     }
+    if (colours) {
+      const char *last = off_token(&s, per_vertex - 1);
+      int c = off_colour_count(&s, last + strlen(last), texcoords);
+      if (c < 0 || c > 6) {
+        snprintf(problem, BL_ERRLEN, "OFF vertex %llu (line %zu) has a colour of %d values", i + 1, s.number, c);
+        goto done;
+      }
+    }
   }
   for (unsigned long long i = 0; i < counts[1]; i++) {
     unsigned long long k, idx;
@@ -613,10 +641,19 @@ int precheck_off(FILE *f, const char *head, size_t size, char *problem) {
       snprintf(problem, BL_ERRLEN, "OFF face %llu (line %zu) is not %llu vertex numbers", i + 1, s.number, k);
       goto done;
     }
+    if (colours) {
+      const char *last = off_token(&s, (size_t)k);
+      int c = off_colour_count(&s, last + strlen(last), 0);
+      if (c < 0 || c > 6) {
+        snprintf(problem, BL_ERRLEN, "OFF face %llu (line %zu) has a colour of %d values", i + 1, s.number, c);
+        goto done;
+      }
+    }
   }
   status = 0;
 done:
   free(s.line);
+  free(s.raw);
   return status;
 }
 

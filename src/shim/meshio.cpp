@@ -4,8 +4,8 @@
 // built (memory and speed), non-manifold faces are kept (OpenMesh's own mesh would refuse them) and
 // polygons become triangle fans. Writing goes through a BaseExporter over the caller's flat arrays.
 //
-// OpenMesh reports problems on its omerr()/omlog() streams, which print to the terminal by default; they are
-// disconnected from std::cerr/std::clog/std::cout once and captured here instead, so that the first message
+// OpenMesh reports problems on its omerr()/omlog() streams, which print to the terminal by default; their
+// buffers are replaced once (see Capture), so that nothing reaches the terminal and the first error message
 // can end up in the caller's error string. Every entry point catches everything: no exception leaves.
 #include "meshio.h"
 
@@ -50,26 +50,38 @@ using StatusInfo = OpenMesh::Attributes::StatusInfo;
 
 std::mutex io_mutex;
 
-struct Capture {
+// OpenMesh's omerr()/omlog()/omout() are std::ostreams over a multiplexing buffer that prints to the
+// terminal. Their buffer is replaced (ostream::rdbuf) rather than their targets disconnected: OpenMesh's
+// disconnect forgets to delete what connect allocated, which LeakSanitizer reports.
+class Capture : public std::streambuf {
+public:
+  explicit Capture(bool keep) : keep_(keep) {}
   std::string text;
-  void operator<<(const std::string &s) {
-    if (text.size() < 4096) text += s;
+
+protected:
+  int_type overflow(int_type c) override {
+    if (keep_ && c != traits_type::eof() && text.size() < 4096) text.push_back(char(c));
+    return traits_type::not_eof(c);
   }
+  std::streamsize xsputn(const char *s, std::streamsize n) override {
+    if (keep_ && text.size() < 4096) text.append(s, size_t(std::min<std::streamsize>(n, 4096)));
+    return n;
+  }
+
+private:
+  bool keep_;
 };
 
 Capture &capture() {
-  static Capture c;
-  static bool connected = [] {
-    for (OpenMesh::mostream *s : {&omerr(), &omlog(), &omout()}) {
-      s->disconnect(std::cerr);
-      s->disconnect(std::clog);
-      s->disconnect(std::cout);
-    }
-    omerr().connect(c);  // only errors are kept; omlog and omout chat about every file
+  static Capture errors(true), chatter(false);  // omlog and omout chat about every file: dropped
+  static bool redirected = [] {
+    omerr().rdbuf(&errors);
+    omlog().rdbuf(&chatter);
+    omout().rdbuf(&chatter);
     return true;
   }();
-  (void)connected;
-  return c;
+  (void)redirected;
+  return errors;
 }
 
 // The first captured line, trimmed, lower-cased and without OpenMesh's "[XReader] : " prefix.

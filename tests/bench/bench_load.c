@@ -61,6 +61,8 @@ int main(int argc, char **argv) {
   getrusage(RUSAGE_SELF, &ru);
   printf("%s: %zu vertices, %zu faces\n", openmesh ? "openmesh reader" : "mesh_load", nv, nf);
   printf("  wall time            %.3f s\n", t);
+  printf("  CPU time             %.3f s (user + system; wall exceeds it on a busy machine)\n",
+         ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6);
   printf("  peak RSS (process)   %.1f MB\n", ru.ru_maxrss / 1024.0);
   printf("  resident mesh        %.1f MB = %.1f bytes per vertex (arrays: %.1f)\n", (after - before) / 1e6,
          (after - before) / (double)nv, (24.0 * nv + 12.0 * nf) / (double)nv);

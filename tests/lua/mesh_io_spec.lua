@@ -1,0 +1,98 @@
+-- mesh_io_spec: mesh.load and m:save from Lua: every format both ways, units, fields to PLY and VTP, and the
+-- outside-world failures (nil, message) with their exact wording.
+local t = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local checkerr, checkfail, near = t.checkerr, t.checkfail, t.near
+local bonelab = require "bonelab"
+local mesh = bonelab.mesh
+
+local dir = t.tmpdir()
+local function at(name) return dir .. "/" .. name end
+local function write(name, bytes)
+  local f = assert(io.open(at(name), "wb"))
+  f:write(bytes)
+  f:close()
+  return at(name)
+end
+local function read(path)
+  local f = assert(io.open(path, "rb"))
+  local s = f:read("a")
+  f:close()
+  return s
+end
+
+-- round trips: same counts, same corners to float precision (OpenMesh's readers hand over floats)
+local sphere = mesh.icosphere(10, 2)
+for _, case in ipairs {
+  {"a.stl"}, {"b.stl", {binary = false}}, {"a.ply"}, {"b.ply", {binary = false}}, {"a.obj"}, {"a.off"},
+} do
+  local name, opts = case[1], case[2]
+  assert(sphere:save(at(name), opts) == true)
+  local back = assert(mesh.load(at(name)))
+  assert(back:nvertices() == sphere:nvertices() and back:nfaces() == sphere:nfaces(), name)
+  local fa, fb = sphere:faces(), back:faces()
+  for i = 1, #fa, 97 do
+    for k = 1, 3 do
+      local p, q = { sphere:vertex(fa[i][k]) }, { back:vertex(fb[i][k]) }
+      for c = 1, 3 do near(p[c], q[c], 1e-5) end
+    end
+  end
+end
+
+-- units: a file in metres comes back in millimetres
+assert(sphere:save(at("metres.stl")))
+local mm = assert(mesh.load(at("metres.stl"), { units = "m" }))
+local lo, hi = mm:bbox()
+near(hi[1] - lo[1], 20000, 1e-2)
+local cm = assert(mesh.load(at("metres.stl"), { units = "cm" }))
+lo, hi = cm:bbox()
+near(hi[1] - lo[1], 200, 1e-4)
+
+-- fields: PLY gets a scalar property and colours, VTP a named point-data array
+local values = {}
+for i = 1, #sphere do values[i] = (i % 7) - 3 end
+sphere:set_field("deviation", values)
+assert(sphere:save(at("dev.ply"), { field = "deviation", binary = false }))
+local ply = read(at("dev.ply"))
+assert(ply:find("property float deviation", 1, true))
+assert(ply:find("property uchar red", 1, true))
+assert(sphere:save(at("dev.vtp"), { field = "deviation" }))
+local vtp = read(at("dev.vtp"))
+assert(vtp:find('<PointData Scalars="deviation">', 1, true))
+assert(vtp:find('Name="deviation"', 1, true))
+assert(vtp:find('NumberOfPoints="' .. #sphere .. '"', 1, true))
+
+-- the outside world: nil, message
+checkfail("cannot load mesh '" .. at("none.stl") .. "': no such file", mesh.load(at("none.stl")))
+checkfail("cannot load mesh '" .. dir .. "': is a directory", mesh.load(dir))
+checkfail("': unknown extension '.xyz' (known: stl, ply, obj, off)", mesh.load(write("m.xyz", "x")))
+checkfail("': empty file", mesh.load(write("empty.off", "")))
+local header = ("\0"):rep(80) .. string.pack("<I4", 12)
+checkfail("': truncated binary STL (684 bytes expected, 300 found)",
+          mesh.load(write("cut.stl", header .. ("\1"):rep(300 - 84))))
+local solid = "solid binary" .. ("\0"):rep(68) .. string.pack("<I4", 1)
+local tri = string.pack("<ffffffffffff", 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0) .. "\0\0"
+local m = assert(mesh.load(write("solid.stl", solid .. tri)))
+assert(m:nfaces() == 1 and m:nvertices() == 3)
+checkfail("': not a PLY file (it does not start with 'ply')", mesh.load(write("junk.ply", "\1\2\3 garbage")))
+checkfail("': face 1 refers to vertex 9, but there are 3 vertices",
+          mesh.load(write("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")))
+checkfail("': vertex 2 has a non-finite coordinate (nan)",
+          mesh.load(write("nan.stl", header:sub(1, 80) .. string.pack("<I4", 1) ..
+                          string.pack("<ffffffffffff", 0, 0, 1, 0, 0, 0, 0 / 0, 0, 0, 0, 1, 0) .. "\0\0")))
+checkfail("': no faces", mesh.load(write("nofaces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n")))
+checkfail("': OFF header declares 2000000000 vertices, more than",
+          mesh.load(write("huge.off", "OFF\n2000000000 1 0\n0 0 0\n")))
+checkfail("cannot save mesh '/nonexistent-dir/m.stl': no such file or directory",
+          sphere:save("/nonexistent-dir/m.stl"))
+
+-- a failed save leaves an existing file as it was
+write("keep.off", "precious")
+checkfail("cannot save mesh", sphere:save(at("keep.off"), { field = "deviation" }))
+assert(read(at("keep.off")) == "precious")
+
+-- misuse raises
+checkerr("(string expected, got nil)", mesh.load, nil)
+checkerr("units", mesh.load, at("a.stl"), { units = "furlong" })
+
+os.execute("rm -rf '" .. dir .. "'")
+print("mesh_io_spec: ok")
