@@ -541,7 +541,9 @@ int precheck_off(FILE *f, const char *head, size_t size, char *problem) {
     snprintf(problem, BL_ERRLEN, "OFF files of a dimension other than 3 (4OFF, nOFF) are not supported");
     return -1;
   }
-  if (strncmp(p, "OFF", 3) != 0 || (p[3] && !isspace((unsigned char)p[3]))) {
+  /* OpenMesh skips whatever byte follows "OFF" before looking for BINARY: a NUL there would hide a BINARY
+   * from strstr below (found by tests/fuzz), so only whitespace may follow */
+  if (strncmp(p, "OFF", 3) != 0 || (p[3] != ' ' && p[3] != '\t' && p[3] != '\n' && p[3] != '\r')) {
     snprintf(problem, BL_ERRLEN, "not an OFF file (it does not start with 'OFF')");
     return -1;
   }
