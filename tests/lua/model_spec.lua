@@ -133,6 +133,18 @@ do -- with individual variation the errors are reported, not asserted
   report("5 parameters (5a), variation 0.03, linear", m5:loo())
 end
 
+do -- scans in random poses are aligned onto the template first (align.dataset), and the parameters measured
+  local ds = synth.population("chicken-metatarsus", {n = 6, seed = 3, vertices = NV, pose = true})
+  local m = model.train{data = ds, template = 2, vertices = 9, params = {"length"}, measure = "measured"}
+  assert(m.source == "measured")
+  near(m.rows[4].length, ds[4].params.length, 0.5)
+  local lo, hi = m.template:bbox()
+  assert(hi[3] - lo[3] > 0.9 * ds[2].params.length, "the template is in its principal-axes frame, long axis z")
+  local l = m:loo()
+  report("1 parameter (length, measured), 6 posed scans", l)
+  assert(l.summary.mean < 2)
+end
+
 do -- misuse
   local function train(extra)
     local o = {data = pure, template = 7, vertices = 17, params = three, align = false, cache = cache}
