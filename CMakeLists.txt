@@ -42,6 +42,7 @@ find_package(embree 3 REQUIRED)
 find_library(READLINE_LIBRARY readline REQUIRED)
 find_path(READLINE_INCLUDE_DIR readline/readline.h REQUIRED)
 find_library(MATH_LIBRARY m)
+find_package(PNG REQUIRED)
 
 add_subdirectory(src)
 if(BUILD_TESTING)

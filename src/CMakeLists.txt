@@ -40,10 +40,13 @@ add_library(bonelab_core STATIC
   core/align_pca.c
   core/align_icp.c
   core/measure.c
+  core/sha256.c
+  core/render.c
 )
 target_include_directories(bonelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(bonelab_core PRIVATE bonelab_shim PUBLIC OpenMP::OpenMP_C ${MATH_LIBRARY})
 target_link_libraries(bonelab_core PRIVATE embree)
+target_link_libraries(bonelab_core PRIVATE PNG::PNG)
 target_link_libraries(bonelab_core PRIVATE PkgConfig::LAPACKE)
 set_target_properties(bonelab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 bonelab_target_options(bonelab_core)
@@ -69,6 +72,8 @@ add_library(bonelab_bind STATIC
   bind/lmodel.c
   bind/lalign.c
   bind/lmeasure.c
+  bind/lexperiment.c
+  bind/lrender.c
   ${BONELAB_EMBEDDED_C}
 )
 target_include_directories(bonelab_bind PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bind)

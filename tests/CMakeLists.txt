@@ -62,3 +62,11 @@ bonelab_lua_spec(model_real_spec)
 bonelab_c_test(test_mesh_io_shared)
 set_tests_properties(core/test_mesh_io_shared PROPERTIES SKIP_RETURN_CODE 77)
 bonelab_lua_spec(mesh_io_spec)
+
+# experiment: content keys, the rasterizer, tables, the grid end to end and its resumption after a kill
+bonelab_c_test(test_sha256)
+bonelab_c_test(test_render)
+bonelab_lua_spec(report_table_spec)
+bonelab_lua_spec(experiment_spec)
+bonelab_lua_spec(experiment_e2e_spec)
+bonelab_lua_spec(experiment_resume_spec)

@@ -6,6 +6,7 @@ local bonelab = {
   dataset = require "bonelab.dataset",
   regression = require "bonelab.regression",
   model = require "bonelab.model",
+  experiment = require "bonelab.experiment",
   lattice = require "bonelab.lattice",
   align = require "bonelab.align",
   measure = require "bonelab.measure",

@@ -7,10 +7,12 @@
 
 #include "embedded_lua.h"
 #include "lalign.h"
+#include "lexperiment.h"
 #include "lhausdorff.h"
 #include "llattice.h"
 #include "lmeasure.h"
 #include "lmesh.h"
+#include "lrender.h"
 #include "lmodel.h"
 #include "lregression.h"
 #include "lsynth.h"
@@ -24,6 +26,8 @@ static const luaL_Reg c_modules[] = {
   {"bonelab.synth_core", luaopen_bonelab_synth_core},
   {"bonelab.align_core", luaopen_bonelab_align_core},
   {"bonelab.measure_core", luaopen_bonelab_measure_core},
+  {"bonelab.experiment_core", luaopen_bonelab_experiment_core},
+  {"bonelab.render", luaopen_bonelab_render},
   {NULL, NULL},
 };
 

@@ -1,0 +1,131 @@
+-- plot: an experiment's deviations per bone, one series per model, as the first paper's Figures 6 and 7
+-- (95% deviation against the bone number). gnuplot draws them; its data file (.dat) and script (.gp) stay
+-- beside the images, so that a user can restyle a figure and run `gnuplot NAME.gp` again.
+local core = require "bonelab.experiment_core"
+
+local plot = {}
+
+local plot_options = {metric = true, models = true, path = true, title = true, evaluate = true, formats = true,
+                      labels = true, ylabel = true, width = true, height = true}
+
+local metric_labels = {max = "maximum deviation (mm)", p95 = "95% deviation (mm)", mean = "mean deviation (mm)",
+                       rms = "RMS deviation (mm)"}
+
+local function gp_string(s) return '"' .. tostring(s):gsub('[\\"]', "\\%0") .. '"' end
+
+-- The label of a series: what distinguishes the model from the others in the figure.
+local function series_label(m, all)
+  local differs = {vertices = false, set = false, samples = false}
+  for _, o in ipairs(all) do
+    if o.vertices ~= m.vertices then differs.vertices = true end
+    if o.set ~= m.set then differs.set = true end
+    if #o.samples ~= #m.samples then differs.samples = true end
+  end
+  local parts = {}
+  if differs.vertices or not (differs.set or differs.samples) then parts[#parts + 1] = m.vertices .. " control vertices" end
+  if differs.set then parts[#parts + 1] = "parameters " .. m.set end
+  if differs.samples then parts[#parts + 1] = #m.samples .. " samples" end
+  return "model " .. m.label .. ": " .. table.concat(parts, ", ")
+end
+
+local function gnuplot_terminals()
+  local p = io.popen("gnuplot -e 'set terminal' 2>&1", "r")
+  if not p then return nil end
+  local text = p:read("a")
+  p:close()
+  return text
+end
+
+-- plot.deviation(ex, {metric = "p95", models = {...}, path =, title =, evaluate =, formats = {"png", "svg"}})
+--   -> files | nil, message
+function plot.deviation(ex, opts)
+  opts = opts or {}
+  if type(opts) ~= "table" then error("bad argument #1 to 'plot' (options table expected)", 3) end
+  for k in pairs(opts) do
+    if not plot_options[k] then error(string.format("bad argument #1 to 'plot' (unknown option '%s')", tostring(k)), 3) end
+  end
+  if not ex.results then error("the experiment has not been run (ex:run() first)", 3) end
+  local metric = opts.metric or "p95"
+  if not metric_labels[metric] then error(string.format("bad argument #1 to 'plot' (unknown metric '%s')", tostring(metric)), 3) end
+  local e = opts.evaluate or ex.evaluate[1]
+  if not ex.results[e] then error(string.format("bad argument #1 to 'plot' (the experiment was not evaluated '%s')", tostring(e)), 3) end
+  if type(opts.path) ~= "string" then error("bad argument #1 to 'plot' (option 'path': a file name without extension expected)", 3) end
+  local models = opts.models
+  if not models then
+    models = {}
+    for j = 1, #ex.models do models[j] = j end
+  end
+  local chosen = {}
+  for c, j in ipairs(models) do
+    if not ex.models[j] then error(string.format("bad argument #1 to 'plot' (no model %s)", tostring(j)), 3) end
+    chosen[c] = ex.models[j]
+  end
+  local path = opts.path
+  local dir = path:match("^(.*)/")
+  if dir then
+    local ok, err = core.mkdir(dir)
+    if not ok then return nil, err end
+  end
+  local base = path:match("([^/]*)$")
+  -- the data: a row per bone, a column per model
+  local lines = {"# " .. metric .. " deviation (mm) per bone, " .. (e == "loo" and "leave-one-out" or "all samples")}
+  local head = {"# bone"}
+  for c, m in ipairs(chosen) do head[c + 1] = "model_" .. m.label end
+  lines[#lines + 1] = table.concat(head, "\t")
+  for i = 1, #ex.data do
+    local row = {tostring(i)}
+    for c, j in ipairs(models) do
+      local v = ex.results[e][j][i][metric]
+      row[c + 1] = v and string.format("%.6f", v) or "NaN"
+    end
+    lines[#lines + 1] = table.concat(row, "\t")
+  end
+  local ok, err = core.write_atomic(path .. ".dat", table.concat(lines, "\n") .. "\n")
+  if not ok then return nil, err end
+  -- the script: one output per format, the same plot command
+  local terms = gnuplot_terminals() or ""
+  local formats = opts.formats or {"png", "svg"}
+  local width, height = opts.width or 900, opts.height or 560
+  local labels = opts.labels or {}
+  local gp = {"# made by bonelab (plot.lua): " .. (opts.title or ""),
+              "# edit and run: gnuplot " .. base .. ".gp (in this folder)",
+              "set datafile separator '\\t'",
+              "set title " .. gp_string(opts.title or ""),
+              "set xlabel 'bone'", "set ylabel " .. gp_string(opts.ylabel or metric_labels[metric]),
+              string.format("set xrange [0.5:%g]", #ex.data + 0.5), "set xtics 1", "set grid ytics",
+              "set key outside right top vertical", "set style data linespoints"}
+  local series = {}
+  for c, m in ipairs(chosen) do
+    series[c] = string.format("'%s.dat' using 1:%d title %s lw 2 pt %d", base, c + 1,
+                              gp_string(labels[c] or series_label(m, chosen)), (c - 1) % 13 + 1)
+  end
+  local plotcmd = "plot " .. table.concat(series, ", \\\n     ")
+  local files = {path .. ".dat", path .. ".gp"}
+  for _, fmt in ipairs(formats) do
+    local term
+    if fmt == "png" then
+      term = terms:find("pngcairo", 1, true) and "pngcairo" or "png"
+      gp[#gp + 1] = string.format("set terminal %s size %d,%d noenhanced", term, width, height)
+    elseif fmt == "svg" then
+      gp[#gp + 1] = string.format("set terminal svg size %d,%d noenhanced", width, height)
+    else
+      error(string.format("bad argument #1 to 'plot' (option 'formats': unknown format '%s': png, svg)", tostring(fmt)), 3)
+    end
+    gp[#gp + 1] = string.format("set output '%s.%s'", base, fmt)
+    gp[#gp + 1] = plotcmd
+    gp[#gp + 1] = "unset output"
+    files[#files + 1] = path .. "." .. fmt
+  end
+  ok, err = core.write_atomic(path .. ".gp", table.concat(gp, "\n") .. "\n")
+  if not ok then return nil, err end
+  local cmd = string.format("cd '%s' && gnuplot '%s.gp' 2>&1", (dir or "."):gsub("'", "'\\''"), base:gsub("'", "'\\''"))
+  local p = io.popen(cmd, "r")
+  local out = p and p:read("a") or ""
+  local success = p and p:close()
+  if not success then
+    return nil, string.format("gnuplot failed on '%s.gp' (the data and the script are kept): %s", path, out)
+  end
+  return files
+end
+
+return plot

@@ -1,0 +1,348 @@
+-- report_table: an experiment's results as the first paper's tables. One metric gives Table 1's layout (a
+-- column per model under four header rows, a row per bone, an "Average" row); several metrics give Table 3's
+-- grouped layout (a group of columns per model, one per metric). Training samples and the template are marked
+-- as the paper colours them (green and yellow): in Markdown by a mark and a legend, in LaTeX by \cellcolor, in
+-- HTML by background colours. Formats: Markdown, CSV, LaTeX, HTML.
+local core = require "bonelab.experiment_core"
+
+local report_table = {}
+
+local Table = {__name = "bonelab.report_table"}
+Table.__index = Table
+
+local metric_labels = {max = "max", p95 = "95%", mean = "mean", rms = "rms"}
+local metric_titles = {max = "Maximum", p95 = "95%", mean = "Mean", rms = "RMS"}
+local marks = {training = "(s)", template = "(t)"}
+local colours = {training = "#c6efce", template = "#ffeb9c"}
+local latex_colours = {training = "green!25", template = "yellow!60"}
+
+local table_options = {metric = true, metrics = true, evaluate = true, models = true, title = true, digits = true}
+
+-- report_table.new(ex, {metric = | metrics =, evaluate =, models =, title =, digits = 2}) -> tbl
+function report_table.new(ex, opts)
+  opts = opts or {}
+  if type(opts) ~= "table" then error("bad argument #1 to 'table' (options table expected)", 3) end
+  for k in pairs(opts) do
+    if not table_options[k] then error(string.format("bad argument #1 to 'table' (unknown option '%s')", tostring(k)), 3) end
+  end
+  if not ex.results then error("the experiment has not been run (ex:run() first)", 3) end
+  if opts.metric and opts.metrics then error("bad argument #1 to 'table' (give either 'metric' or 'metrics')", 3) end
+  local metrics = opts.metrics or {opts.metric or "max"}
+  if type(metrics) == "string" then metrics = {metrics} end
+  for _, k in ipairs(metrics) do
+    if not metric_labels[k] then error(string.format("bad argument #1 to 'table' (unknown metric '%s')", tostring(k)), 3) end
+  end
+  local e = opts.evaluate or ex.evaluate[1]
+  if not ex.results[e] then
+    error(string.format("bad argument #1 to 'table' (the experiment was not evaluated '%s')", tostring(e)), 3)
+  end
+  local models = opts.models
+  if not models then
+    models = {}
+    for j = 1, #ex.models do models[j] = j end
+  end
+  for _, j in ipairs(models) do
+    if not ex.models[j] then error(string.format("bad argument #1 to 'table' (no model %s)", tostring(j)), 3) end
+  end
+  local digits = opts.digits or 2
+  local n = #ex.data
+  local t = setmetatable({metrics = metrics, evaluate = e, models = {}, rows = {}, digits = digits,
+                          grouped = #metrics > 1 or opts.metrics ~= nil}, Table)
+  for c, j in ipairs(models) do
+    local m = ex.models[j]
+    local lat = ex.results.lattices[m.vertices] or {}
+    t.models[c] = {label = m.label, facets = lat.nfacets, vertices = lat.nvertices or m.vertices, set = m.set,
+                   samples = #m.samples, training = {}}
+    for _, s in ipairs(m.samples) do t.models[c].training[s] = true end
+  end
+  for i = 1, n do
+    local row = {label = "bone" .. i, name = tostring(ex.data[i].name or i), cells = {}}
+    for c, j in ipairs(models) do
+      local r = ex.results[e][j][i]
+      local role = i == ex.template and "template" or t.models[c].training[i] and "training" or nil
+      for k, metric in ipairs(metrics) do
+        row.cells[(c - 1) * #metrics + k] = {value = r[metric], error = r.error, role = role}
+      end
+    end
+    t.rows[i] = row
+  end
+  local avg = {label = "Average", cells = {}}
+  for col = 1, #models * #metrics do
+    local s, cnt = 0, 0
+    for i = 1, n do
+      local v = t.rows[i].cells[col].value
+      if v then s, cnt = s + v, cnt + 1 end
+    end
+    avg.cells[col] = {value = cnt == n and s / n or nil}
+  end
+  t.average = avg
+  local how = e == "loo" and "leave-one-out: each training sample predicted by the model trained without it"
+      or "every sample predicted by the model trained on its training samples"
+  t.title = opts.title or string.format("%s deviation between the predicted and the actual bone (mm; %s)",
+                                        #metrics == 1 and metric_titles[metrics[1]] or "Maximum, 95% and mean", how)
+  return t
+end
+
+-- tbl:value(bone, column) -> number | nil (a column is a model, or a model's metric in grouped tables)
+function Table.value(t, i, col)
+  local row = i == "average" and t.average or t.rows[i]
+  if not row then error(string.format("bad argument #1 to 'value' (no bone %s)", tostring(i)), 2) end
+  local cell = row.cells[col]
+  if not cell then error(string.format("bad argument #2 to 'value' (no column %s)", tostring(col)), 2) end
+  return cell.value
+end
+
+local function number(t, v)
+  if v == nil then return "-" end
+  return string.format("%." .. t.digits .. "f", v)
+end
+
+-- The header rows: {label, values (one per model)}.
+local function headers(t)
+  local h = {{"# control facets"}, {"# control vertices"}, {"set of parameter"}, {"no. of sample"}}
+  for c, m in ipairs(t.models) do
+    h[1][c + 1] = m.facets and tostring(m.facets) or "?"
+    h[2][c + 1] = tostring(m.vertices)
+    h[3][c + 1] = tostring(m.set)
+    h[4][c + 1] = tostring(m.samples)
+  end
+  return h
+end
+
+local function ncols(t) return #t.models * #t.metrics end
+
+-- Rows of plain strings (the header and the body), the model labels first; marks = function(cell) -> suffix.
+local function grid(t, mark)
+  local out = {}
+  local k = #t.metrics
+  local first = {"Model number"}
+  for c, m in ipairs(t.models) do
+    for q = 1, k do first[(c - 1) * k + q + 1] = q == 1 and m.label or "" end
+  end
+  out[1] = first
+  for _, h in ipairs(headers(t)) do
+    local row = {h[1]}
+    for c = 1, #t.models do
+      for q = 1, k do row[(c - 1) * k + q + 1] = q == 1 and h[c + 1] or "" end
+    end
+    out[#out + 1] = row
+  end
+  if t.grouped then
+    local row = {"Deviation"}
+    for c = 1, #t.models do
+      for q, metric in ipairs(t.metrics) do row[(c - 1) * k + q + 1] = metric_labels[metric] end
+    end
+    out[#out + 1] = row
+  end
+  for _, r in ipairs(t.rows) do
+    local row = {r.label}
+    for col = 1, ncols(t) do
+      local cell = r.cells[col]
+      row[col + 1] = number(t, cell.value) .. (mark and cell.role and mark(cell.role) or "")
+    end
+    out[#out + 1] = row
+  end
+  local row = {t.average.label}
+  for col = 1, ncols(t) do row[col + 1] = number(t, t.average.cells[col].value) end
+  out[#out + 1] = row
+  return out
+end
+
+local function any_role(t, role)
+  for _, r in ipairs(t.rows) do
+    for _, c in ipairs(r.cells) do if c.role == role then return true end end
+  end
+  return false
+end
+
+function Table.markdown(t)
+  local g = grid(t, function(role) return " " .. marks[role] end)
+  local widths = {}
+  for _, row in ipairs(g) do
+    for c, s in ipairs(row) do widths[c] = math.max(widths[c] or 3, #s) end
+  end
+  local lines = {}
+  local function line(row, numeric)
+    local parts = {}
+    for c = 1, #widths do
+      local s = row[c] or ""
+      if c == 1 or not numeric then parts[c] = s .. string.rep(" ", widths[c] - #s)
+      else parts[c] = string.rep(" ", widths[c] - #s) .. s end
+    end
+    return "| " .. table.concat(parts, " | ") .. " |"
+  end
+  lines[1] = line(g[1], true)
+  local rule = {}
+  for c = 1, #widths do rule[c] = c == 1 and string.rep("-", widths[c]) or string.rep("-", widths[c] - 1) .. ":" end
+  lines[2] = "| " .. table.concat(rule, " | ") .. " |"
+  for r = 2, #g do lines[#lines + 1] = line(g[r], true) end
+  local legend = {}
+  if any_role(t, "training") then legend[#legend + 1] = marks.training .. " a training sample of the model (green in the paper)" end
+  if any_role(t, "template") then legend[#legend + 1] = marks.template .. " the template bone (yellow in the paper)" end
+  local out = t.title .. "\n\n" .. table.concat(lines, "\n") .. "\n"
+  if #legend > 0 then out = out .. "\n" .. table.concat(legend, "; ") .. ".\n" end
+  return out
+end
+
+local function csv_field(s)
+  if s:find('[,"\n]') then return '"' .. s:gsub('"', '""') .. '"' end
+  return s
+end
+
+function Table.csv(t)
+  local g = grid(t, nil)
+  local lines = {}
+  for _, row in ipairs(g) do
+    local f = {}
+    for c, s in ipairs(row) do f[c] = csv_field(s) end
+    lines[#lines + 1] = table.concat(f, ",")
+  end
+  return table.concat(lines, "\n") .. "\n"
+end
+
+local function latex_escape(s)
+  return (s:gsub("[\\%%#&_{}$^~]", function(c)
+    if c == "\\" then return "\\textbackslash{}" end
+    if c == "^" then return "\\^{}" end
+    if c == "~" then return "\\~{}" end
+    return "\\" .. c
+  end))
+end
+
+function Table.latex(t)
+  local k = #t.metrics
+  local n = ncols(t)
+  local out = {"% needs \\usepackage[table]{xcolor}",
+               "\\begin{table}", "\\centering", "\\caption{" .. latex_escape(t.title) .. "}",
+               "\\begin{tabular}{l" .. string.rep("r", n) .. "}", "\\hline"}
+  local function group_row(label, values)
+    local parts = {latex_escape(label)}
+    for c = 1, #t.models do
+      parts[#parts + 1] = k > 1 and string.format("\\multicolumn{%d}{c}{%s}", k, latex_escape(values[c])) or latex_escape(values[c])
+    end
+    out[#out + 1] = table.concat(parts, " & ") .. " \\\\"
+  end
+  local labels = {}
+  for c, m in ipairs(t.models) do labels[c] = m.label end
+  group_row("Model number", labels)
+  for _, h in ipairs(headers(t)) do
+    local v = {}
+    for c = 1, #t.models do v[c] = h[c + 1] end
+    group_row(h[1], v)
+  end
+  if t.grouped then
+    local parts = {"Deviation"}
+    for _ = 1, #t.models do
+      for _, metric in ipairs(t.metrics) do parts[#parts + 1] = latex_escape(metric_labels[metric]) end
+    end
+    out[#out + 1] = table.concat(parts, " & ") .. " \\\\"
+  end
+  out[#out + 1] = "\\hline"
+  for _, r in ipairs(t.rows) do
+    local parts = {r.label}
+    for col = 1, n do
+      local cell = r.cells[col]
+      local s = number(t, cell.value)
+      if cell.role then s = "\\cellcolor{" .. latex_colours[cell.role] .. "}" .. s end
+      parts[#parts + 1] = s
+    end
+    out[#out + 1] = table.concat(parts, " & ") .. " \\\\"
+  end
+  out[#out + 1] = "\\hline"
+  local parts = {"Average"}
+  for col = 1, n do parts[#parts + 1] = number(t, t.average.cells[col].value) end
+  out[#out + 1] = table.concat(parts, " & ") .. " \\\\"
+  out[#out + 1] = "\\hline"
+  out[#out + 1] = "\\end{tabular}"
+  out[#out + 1] = "\\end{table}"
+  return table.concat(out, "\n") .. "\n"
+end
+
+local function html_escape(s)
+  return (s:gsub("[&<>\"]", {["&"] = "&amp;", ["<"] = "&lt;", [">"] = "&gt;", ['"'] = "&quot;"}))
+end
+
+function Table.html(t)
+  local k = #t.metrics
+  local n = ncols(t)
+  local out = {"<table class=\"bonelab\">", "<caption>" .. html_escape(t.title) .. "</caption>"}
+  local function group_row(label, values, tag)
+    local parts = {"<tr><th>" .. html_escape(label) .. "</th>"}
+    for c = 1, #t.models do
+      parts[#parts + 1] = string.format("<%s%s>%s</%s>", tag, k > 1 and string.format(" colspan=\"%d\"", k) or "",
+                                        html_escape(values[c]), tag)
+    end
+    out[#out + 1] = table.concat(parts) .. "</tr>"
+  end
+  out[#out + 1] = "<thead>"
+  local labels = {}
+  for c, m in ipairs(t.models) do labels[c] = m.label end
+  group_row("Model number", labels, "th")
+  for _, h in ipairs(headers(t)) do
+    local v = {}
+    for c = 1, #t.models do v[c] = h[c + 1] end
+    group_row(h[1], v, "th")
+  end
+  if t.grouped then
+    local parts = {"<tr><th>Deviation</th>"}
+    for _ = 1, #t.models do
+      for _, metric in ipairs(t.metrics) do parts[#parts + 1] = "<th>" .. html_escape(metric_labels[metric]) .. "</th>" end
+    end
+    out[#out + 1] = table.concat(parts) .. "</tr>"
+  end
+  out[#out + 1] = "</thead>"
+  out[#out + 1] = "<tbody>"
+  for _, r in ipairs(t.rows) do
+    local parts = {"<tr><th>" .. html_escape(r.label) .. "</th>"}
+    for col = 1, n do
+      local cell = r.cells[col]
+      local style = cell.role and string.format(" style=\"background:%s\"", colours[cell.role]) or ""
+      parts[#parts + 1] = string.format("<td%s>%s</td>", style, number(t, cell.value))
+    end
+    out[#out + 1] = table.concat(parts) .. "</tr>"
+  end
+  local parts = {"<tr><th>Average</th>"}
+  for col = 1, n do parts[#parts + 1] = "<td>" .. number(t, t.average.cells[col].value) .. "</td>" end
+  out[#out + 1] = table.concat(parts) .. "</tr>"
+  out[#out + 1] = "</tbody>"
+  out[#out + 1] = "</table>"
+  local legend = {}
+  if any_role(t, "training") then
+    legend[#legend + 1] = string.format("<span style=\"background:%s\">a training sample of the model</span>", colours.training)
+  end
+  if any_role(t, "template") then
+    legend[#legend + 1] = string.format("<span style=\"background:%s\">the template bone</span>", colours.template)
+  end
+  if #legend > 0 then out[#out + 1] = "<p>" .. table.concat(legend, " ") .. "</p>" end
+  return table.concat(out, "\n") .. "\n"
+end
+
+local formats = {md = "markdown", markdown = "markdown", txt = "markdown", csv = "csv", tex = "latex",
+                 latex = "latex", html = "html", htm = "html"}
+
+-- tbl:format(name) -> text, name one of "markdown", "csv", "latex", "html"
+function Table.format(t, name)
+  local f = formats[name]
+  if not f then error(string.format("bad argument #1 to 'format' (unknown format '%s': markdown, csv, latex, html)", tostring(name)), 2) end
+  return Table[f](t)
+end
+
+-- tbl:save(path) -> true | nil, message: the format by the extension (.md, .txt, .csv, .tex, .html)
+function Table.save(t, path)
+  if type(path) ~= "string" then error("bad argument #1 to 'save' (file name expected)", 2) end
+  local ext = path:match("%.([%w]+)$")
+  local f = ext and formats[ext:lower()]
+  if not f then
+    error(string.format("bad argument #1 to 'save' (unknown extension in '%s': .md, .txt, .csv, .tex, .html)", path), 2)
+  end
+  local dir = path:match("^(.*)/")
+  if dir then
+    local ok, err = core.mkdir(dir)
+    if not ok then return nil, err end
+  end
+  return core.write_atomic(path, Table[f](t))
+end
+
+Table.__tostring = Table.markdown
+
+return report_table

@@ -1,0 +1,40 @@
+-- scripts/paper1/pig.lua [RESULTS]: reproduces Section 4.2 of the first paper ("parametric FFD skeletal
+-- models") on the synthetic pig femurs: Table 3 (maximum, 95% and mean deviation between actual and predicted
+-- bones) with the paper's four models (17 control vertices with 1 parameter and 8 samples, 3 parameters and
+-- 8 or 10 samples; 52 control vertices with 3 parameters and 8 samples), and Figure 8 (the deviation map of
+-- bone 10); then the same grid evaluated leave-one-out. The paper does not name its pig template: bone 1 is.
+-- Results, tables and figures go to RESULTS/paper1-pig (default: results/).
+local bl = require "bonelab"
+
+local root = (arg and arg[1]) or "results"
+local dir = root .. "/paper1-pig"
+
+local ds = bl.synth.population("pig-femur", {n = 10, seed = 1})
+local models = {
+  {vertices = 17, params = "1", samples = 8}, {vertices = 17, params = "3", samples = 8},
+  {vertices = 17, params = "3", samples = 10}, {vertices = 52, params = "3", samples = 8},
+}
+local ex = bl.experiment.new{data = ds, template = 1, models = models, evaluate = {"all", "loo"}, dir = dir}
+ex:run{jobs = 2}
+
+local function save(tbl, name)
+  for _, ext in ipairs({"md", "csv", "tex", "html"}) do assert(tbl:save(string.format("%s/tables/%s.%s", dir, name, ext))) end
+end
+
+print("\n## Table 3 (all samples)\n")
+local t3 = ex:table{metrics = {"max", "p95", "mean"},
+                    title = "Tab. 3: Experimental results for pig bones: deviation between actual and predicted models (mm)"}
+print(t3)
+save(t3, "table3")
+print("\n## Table 3, leave-one-out\n")
+local l3 = ex:table{metrics = {"max", "p95", "mean"}, evaluate = "loo",
+                    title = "Deviation between actual and predicted pig bones (mm), leave-one-out"}
+print(l3)
+save(l3, "table3-loo")
+local map, err = ex:deviation_map{model = 2, bone = 10, path = dir .. "/figures/fig8-bone10"}
+if not map then io.stderr:write("pig.lua: ", err, "\n") end
+
+local s = ex.stats
+print(string.format("\n%d cells (%d computed, %d from the results folder) in %.1f s", s.cells, s.computed, s.cached, s.time))
+print("tables:  " .. dir .. "/tables/ (Markdown, CSV, LaTeX, HTML)")
+print("figures: " .. dir .. "/figures/ (the deviation map of bone 10: PNG, PLY, VTP)")

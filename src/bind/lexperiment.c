@@ -1,0 +1,293 @@
+/* lexperiment: the bonelab.experiment_core C module (see lexperiment.h).
+ *
+ * Atomic files: data goes to a temporary file in the destination's folder, is flushed and fsync'ed, renamed
+ * over the destination, and the folder is fsync'ed, so that after a kill or a power loss the destination is
+ * either absent or complete, never partial. */
+#include <errno.h>
+#include <fcntl.h>
+#include <lauxlib.h>
+#include <lua.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "bind_util.h"
+#include "sha256.h"
+#include "lexperiment.h"
+#include "lmesh.h"
+
+/* experiment_core.sha256(s, ...) -> hex: the hash of the strings concatenated, each preceded by its length
+ * (so that ("ab", "c") and ("a", "bc") differ) */
+static int l_sha256(lua_State *L) {
+  sha256_t h;
+  sha256_init(&h);
+  int n = lua_gettop(L);
+  for (int i = 1; i <= n; i++) {
+    size_t len;
+    const char *s = luaL_checklstring(L, i, &len);
+    sha256_u64(&h, len);
+    sha256_update(&h, s, len);
+  }
+  char hex[65];
+  sha256_hex(&h, hex);
+  lua_pushstring(L, hex);
+  return 1;
+}
+
+/* experiment_core.hash_mesh(m) -> hex */
+static int l_hash_mesh(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  sha256_t h;
+  sha256_init(&h);
+  sha256_mesh(&h, m);
+  char hex[65];
+  sha256_hex(&h, hex);
+  lua_pushstring(L, hex);
+  return 1;
+}
+
+static int fail_errno(lua_State *L, const char *what, const char *path) {
+  int e = errno;
+  return bl_fail(L, lua_pushfstring(L, "cannot %s '%s': %s", what, path, strerror(e)));
+}
+
+static int sync_dir_of(const char *path) {
+  char dir[4096];
+  const char *slash = strrchr(path, '/');
+  if (!slash) strcpy(dir, ".");
+  else if (slash == path) strcpy(dir, "/");
+  else {
+    size_t n = (size_t)(slash - path);
+    if (n >= sizeof dir) return -1;
+    memcpy(dir, path, n);
+    dir[n] = '\0';
+  }
+  int fd = open(dir, O_RDONLY);
+  if (fd < 0) return -1;
+  int r = fsync(fd);
+  close(fd);
+  return r;
+}
+
+/* Writes n bytes of each of the k buffers to path atomically. Returns 0 or -1 with errno. */
+static int write_atomic(const char *path, int k, const void *const *bufs, const size_t *lens) {
+  char tmp[4200];
+  if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp) {
+    errno = ENAMETOOLONG;
+    return -1;
+  }
+  int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) return -1;
+  for (int i = 0; i < k; i++) {
+    const char *p = bufs[i];
+    size_t left = lens[i];
+    while (left > 0) {
+      ssize_t w = write(fd, p, left);
+      if (w < 0) {
+        if (errno == EINTR) continue;
+        int e = errno;
+        close(fd);
+        unlink(tmp);
+        errno = e;
+        return -1;
+      }
+      p += w;
+      left -= (size_t)w;
+    }
+  }
+  if (fsync(fd) != 0 || close(fd) != 0 || rename(tmp, path) != 0) {
+    int e = errno;
+    unlink(tmp);
+    errno = e;
+    return -1;
+  }
+  sync_dir_of(path); /* best effort: some file systems refuse to sync a folder */
+  return 0;
+}
+
+/* experiment_core.write_atomic(path, data) -> true | nil, message */
+static int l_write_atomic(lua_State *L) {
+  const char *path = luaL_checkstring(L, 1);
+  size_t len;
+  const char *data = luaL_checklstring(L, 2, &len);
+  const void *bufs[1] = {data};
+  if (write_atomic(path, 1, bufs, &len) != 0) return fail_errno(L, "write", path);
+  lua_pushboolean(L, 1);
+  return 1;
+}
+
+/* The cache's mesh file: exact doubles, native byte order (a cache, not an exchange format). */
+static const char mesh_magic[8] = {'B', 'L', 'M', 'E', 'S', 'H', '1', '\n'};
+
+/* experiment_core.save_mesh(path, m) -> true | nil, message */
+static int l_save_mesh(lua_State *L) {
+  const char *path = luaL_checkstring(L, 1);
+  mesh_t *m = lmesh_check(L, 2);
+  uint64_t counts[2] = {m->nvertices, m->nfaces};
+  const void *bufs[4] = {mesh_magic, counts, m->vertices, m->faces};
+  size_t lens[4] = {sizeof mesh_magic, sizeof counts, m->nvertices * 3 * sizeof(double),
+                    m->nfaces * 3 * sizeof(uint32_t)};
+  if (write_atomic(path, 4, bufs, lens) != 0) return fail_errno(L, "write", path);
+  lua_pushboolean(L, 1);
+  return 1;
+}
+
+/* experiment_core.load_mesh(path) -> m | nil, message */
+static int l_load_mesh(lua_State *L) {
+  const char *path = luaL_checkstring(L, 1);
+  FILE *f = fopen(path, "rb");
+  if (!f) return fail_errno(L, "open", path);
+  char magic[8];
+  uint64_t counts[2];
+  if (fread(magic, 1, 8, f) != 8 || memcmp(magic, mesh_magic, 8) != 0 || fread(counts, sizeof counts, 1, f) != 1 ||
+      counts[0] > (1u << 28) || counts[1] > (1u << 29)) {
+    fclose(f);
+    return bl_fail(L, lua_pushfstring(L, "cannot load '%s': not a bonelab cache mesh", path));
+  }
+  mesh_t *m = mesh_new((size_t)counts[0], (size_t)counts[1]);
+  if (!m) {
+    fclose(f);
+    return luaL_error(L, "not enough memory");
+  }
+  int ok = fread(m->vertices, sizeof(double), 3 * m->nvertices, f) == 3 * m->nvertices &&
+           fread(m->faces, sizeof(uint32_t), 3 * m->nfaces, f) == 3 * m->nfaces;
+  fclose(f);
+  for (size_t i = 0; ok && i < 3 * m->nfaces; i++) ok = m->faces[i] < m->nvertices;
+  if (!ok) {
+    mesh_free(m);
+    return bl_fail(L, lua_pushfstring(L, "cannot load '%s': truncated or corrupt cache mesh", path));
+  }
+  lmesh_push(L, m);
+  return 1;
+}
+
+/* experiment_core.exists(path) -> boolean */
+static int l_exists(lua_State *L) {
+  struct stat st;
+  lua_pushboolean(L, stat(luaL_checkstring(L, 1), &st) == 0);
+  return 1;
+}
+
+/* experiment_core.mkdir(path) -> true | nil, message: makes the folder and its parents (like mkdir -p) */
+static int l_mkdir(lua_State *L) {
+  const char *path = luaL_checkstring(L, 1);
+  char buf[4096];
+  size_t n = strlen(path);
+  if (n == 0 || n >= sizeof buf) return bl_fail(L, lua_pushfstring(L, "cannot make folder '%s'", path));
+  memcpy(buf, path, n + 1);
+  for (size_t i = 1; i <= n; i++) {
+    if (buf[i] != '/' && buf[i] != '\0') continue;
+    char c = buf[i];
+    buf[i] = '\0';
+    if (mkdir(buf, 0755) != 0 && errno != EEXIST) return fail_errno(L, "make folder", buf);
+    buf[i] = c;
+  }
+  struct stat st;
+  if (stat(path, &st) != 0 || !S_ISDIR(st.st_mode))
+    return bl_fail(L, lua_pushfstring(L, "cannot make folder '%s': a file of that name exists", path));
+  lua_pushboolean(L, 1);
+  return 1;
+}
+
+/* experiment_core.claim(path) -> true when this call made the file (O_EXCL), false when it existed */
+static int l_claim(lua_State *L) {
+  const char *path = luaL_checkstring(L, 1);
+  int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
+  if (fd < 0) {
+    if (errno == EEXIST) {
+      lua_pushboolean(L, 0);
+      return 1;
+    }
+    return fail_errno(L, "create", path);
+  }
+  char pid[32];
+  int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+  ssize_t w = write(fd, pid, (size_t)n);
+  (void)w;
+  close(fd);
+  lua_pushboolean(L, 1);
+  return 1;
+}
+
+/* experiment_core.now() -> seconds of a monotonic clock */
+static int l_now(lua_State *L) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  lua_pushnumber(L, (double)t.tv_sec + t.tv_nsec * 1e-9);
+  return 1;
+}
+
+/* experiment_core.sleep(seconds): returns early on a signal (so that Ctrl-C is seen at once) */
+static int l_sleep(lua_State *L) {
+  double s = luaL_checknumber(L, 1);
+  if (s > 0) {
+    struct timespec t = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
+    nanosleep(&t, NULL);
+  }
+  return 0;
+}
+
+/* experiment_core.isatty(file) -> boolean, for io.stdout and the like */
+static int l_isatty(lua_State *L) {
+  luaL_Stream *p = (luaL_Stream *)luaL_checkudata(L, 1, LUA_FILEHANDLE);
+  lua_pushboolean(L, p->f != NULL && isatty(fileno(p->f)));
+  return 1;
+}
+
+static int l_getpid(lua_State *L) {
+  lua_pushinteger(L, (lua_Integer)getpid());
+  return 1;
+}
+
+/* experiment_core.kill(pid [, "term" | "kill" | 0]) -> true | false: signal 0 asks whether pid lives */
+static int l_kill(lua_State *L) {
+  lua_Integer pid = luaL_checkinteger(L, 1);
+  if (pid <= 1) luaL_argerror(L, 1, "a process id above 1 expected");
+  static const char *const names[] = {"term", "kill", "int", "alive", NULL};
+  static const int sigs[] = {SIGTERM, SIGKILL, SIGINT, 0};
+  int sig = sigs[luaL_checkoption(L, 2, "term", names)];
+  lua_pushboolean(L, kill((pid_t)pid, sig) == 0);
+  return 1;
+}
+
+/* experiment_core.executable() -> path of the running program, or nil */
+static int l_executable(lua_State *L) {
+  char buf[4096];
+  ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return 0;
+  /* a program rebuilt while it runs: the new file has the old name */
+  static const char deleted[] = " (deleted)";
+  size_t len = (size_t)n, d = sizeof deleted - 1;
+  if (len > d && memcmp(buf + len - d, deleted, d) == 0) len -= d;
+  lua_pushlstring(L, buf, len);
+  return 1;
+}
+
+static const luaL_Reg functions[] = {
+  {"sha256", l_sha256},
+  {"hash_mesh", l_hash_mesh},
+  {"write_atomic", l_write_atomic},
+  {"save_mesh", l_save_mesh},
+  {"load_mesh", l_load_mesh},
+  {"exists", l_exists},
+  {"mkdir", l_mkdir},
+  {"claim", l_claim},
+  {"now", l_now},
+  {"sleep", l_sleep},
+  {"isatty", l_isatty},
+  {"getpid", l_getpid},
+  {"kill", l_kill},
+  {"executable", l_executable},
+  {NULL, NULL},
+};
+
+int luaopen_bonelab_experiment_core(lua_State *L) {
+  luaL_newlib(L, functions);
+  return 1;
+}

@@ -1,0 +1,135 @@
+/* lrender: the bonelab.render C module (see lrender.h). */
+#include <lauxlib.h>
+#include <lua.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bind_util.h"
+#include "lmesh.h"
+#include "lrender.h"
+#include "render.h"
+
+static const char *const png_options[] = {"values", "field", "range", "map", "width", "height", "title", "unit",
+                                          "views", "colorbar", NULL};
+
+/* Reads opts.values (a table of #m numbers) or opts.field (a field of m) into a new array, or NULL. */
+static double *check_values(lua_State *L, int opts, const mesh_t *m) {
+  if (!lua_istable(L, opts)) return NULL;
+  lua_getfield(L, opts, "values");
+  lua_getfield(L, opts, "field");
+  if (!lua_isnil(L, -2) && !lua_isnil(L, -1)) luaL_argerror(L, opts, "give either option 'values' or 'field'");
+  double *v = NULL;
+  if (lua_isstring(L, -1)) {
+    const mesh_field_t *f = mesh_get_field(m, lua_tostring(L, -1));
+    if (!f) luaL_argerror(L, opts, lua_pushfstring(L, "the mesh has no field '%s'", lua_tostring(L, -1)));
+    v = lua_newuserdatauv(L, m->nvertices * sizeof *v, 0);
+    memcpy(v, f->values, m->nvertices * sizeof *v);
+  } else if (lua_istable(L, -2)) {
+    if ((size_t)lua_rawlen(L, -2) != m->nvertices)
+      luaL_argerror(L, opts, lua_pushfstring(L, "option 'values': %d values for a mesh of %d vertices",
+                                             (int)lua_rawlen(L, -2), (int)m->nvertices));
+    v = lua_newuserdatauv(L, m->nvertices * sizeof *v, 0);
+    for (size_t i = 0; i < m->nvertices; i++) {
+      lua_rawgeti(L, -3, (lua_Integer)i + 1);
+      int isnum;
+      v[i] = lua_tonumberx(L, -1, &isnum);
+      if (!isnum) luaL_argerror(L, opts, lua_pushfstring(L, "option 'values': item %d is not a number", (int)i + 1));
+      lua_pop(L, 1);
+    }
+  } else if (!lua_isnil(L, -1) || !lua_isnil(L, -2)) {
+    luaL_argerror(L, opts, "option 'values' must be a table, option 'field' a string");
+  }
+  /* the userdata (if any) stays on the stack, anchoring v until the call returns */
+  return v;
+}
+
+static void check_views(lua_State *L, int opts, render_options_t *o) {
+  if (lua_getfield(L, opts, "views") == LUA_TNIL) {
+    lua_pop(L, 1);
+    return;
+  }
+  if (!lua_istable(L, -1)) luaL_argerror(L, opts, "option 'views' must be a list of {right =, up =, label =}");
+  int n = (int)lua_rawlen(L, -1);
+  if (n < 1 || n > RENDER_MAX_VIEWS)
+    luaL_argerror(L, opts, lua_pushfstring(L, "option 'views': 1 to %d views, got %d", RENDER_MAX_VIEWS, n));
+  o->nviews = n;
+  for (int i = 0; i < n; i++) {
+    lua_rawgeti(L, -1, i + 1);
+    int view = lua_gettop(L);
+    if (!lua_istable(L, view)) luaL_argerror(L, opts, lua_pushfstring(L, "option 'views': view %d is not a table", i + 1));
+    lua_getfield(L, view, "right");
+    bl_checkvec3(L, lua_gettop(L), o->views[i].right);
+    lua_getfield(L, view, "up");
+    bl_checkvec3(L, lua_gettop(L), o->views[i].up);
+    lua_getfield(L, view, "label");
+    o->views[i].label = lua_tostring(L, -1); /* anchored by the options table */
+    lua_pop(L, 4);
+  }
+  lua_pop(L, 1);
+}
+
+/* render.png(m, path [, opts]) -> true | nil, message */
+static int l_render_png(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  const char *path = luaL_checkstring(L, 2);
+  bl_checkoptions(L, 3, png_options);
+  render_options_t o;
+  render_defaults(&o);
+  o.width = (int)bl_optinteger(L, 3, "width", o.width);
+  o.height = (int)bl_optinteger(L, 3, "height", o.height);
+  o.colorbar = bl_optboolean(L, 3, "colorbar", o.colorbar);
+  o.title = bl_optstring(L, 3, "title", NULL);
+  o.unit = bl_optstring(L, 3, "unit", "mm");
+  const char *map = bl_optstring(L, 3, "map", "diverging");
+  if (colormap_parse(map, &o.map) != 0)
+    luaL_argerror(L, 3, lua_pushfstring(L, "option 'map': unknown colour map '%s' (diverging, sequential)", map));
+  if (lua_istable(L, 3)) {
+    if (lua_getfield(L, 3, "range") != LUA_TNIL) {
+      if (!lua_istable(L, -1) || lua_rawlen(L, -1) != 2) luaL_argerror(L, 3, "option 'range' must be {min, max}");
+      lua_rawgeti(L, -1, 1);
+      lua_rawgeti(L, -2, 2);
+      int ok1, ok2;
+      o.lo = lua_tonumberx(L, -2, &ok1);
+      o.hi = lua_tonumberx(L, -1, &ok2);
+      if (!ok1 || !ok2 || !(o.lo < o.hi) || !isfinite(o.lo) || !isfinite(o.hi))
+        luaL_argerror(L, 3, "option 'range' must be {min, max} with min < max");
+      lua_pop(L, 2);
+    }
+    lua_pop(L, 1);
+    check_views(L, 3, &o);
+  }
+  double *values = check_values(L, 3, m);
+  char err[BL_ERRLEN];
+  render_image_t *img = render_mesh(m, values, &o, err);
+  if (!img) return luaL_error(L, "render.png: %s", err);
+  int r = render_write_png(img, path, err);
+  render_image_free(img);
+  if (r != 0) return bl_fail(L, err);
+  lua_pushboolean(L, 1);
+  return 1;
+}
+
+/* render.ticks(lo, hi) -> {t1, t2, ...}, decimals */
+static int l_render_ticks(lua_State *L) {
+  double lo = bl_checkfinite(L, 1), hi = bl_checkfinite(L, 2), t[32];
+  int decimals, n = render_ticks(lo, hi, t, 32, &decimals);
+  lua_createtable(L, n, 0);
+  for (int i = 0; i < n; i++) {
+    lua_pushnumber(L, t[i]);
+    lua_rawseti(L, -2, i + 1);
+  }
+  lua_pushinteger(L, decimals);
+  return 2;
+}
+
+static const luaL_Reg functions[] = {
+  {"png", l_render_png},
+  {"ticks", l_render_ticks},
+  {NULL, NULL},
+};
+
+int luaopen_bonelab_render(lua_State *L) {
+  luaL_newlib(L, functions);
+  return 1;
+}

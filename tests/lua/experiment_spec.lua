@@ -1,0 +1,131 @@
+-- experiment_spec: experiment.new's checks, the parameter sets, the result files' text, a tiny grid in this
+-- process (jobs = 0) that a second run reads back without computing, new keys for changed inputs, results,
+-- figures and deviation maps.
+local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local bl = require "bonelab"
+local experiment, synth = bl.experiment, bl.synth
+local core = require "bonelab.experiment_core"
+
+local ds = synth.population("chicken-metatarsus", {n = 4, seed = 5, vertices = 800})
+
+local function sets()
+  assert(#experiment.sets["1"] == 1 and experiment.sets["1"][1] == "length")
+  assert(#experiment.sets["3"] == 3 and experiment.sets["4a"][4] == "body_angle" and experiment.sets["4b"][4] == "twist_angle")
+  assert(experiment.sets["5a"][5] == "tail_angle" and experiment.sets["5b"][4] == "head_height")
+  local ex = experiment.new{data = ds, models = {{vertices = 6, params = "mine"}}, sets = {mine = {"length", "tail_width"}},
+                            dir = "unused"}
+  assert(ex.models[1].set == "mine" and ex.models[1].names[2] == "tail_width")
+  ex = experiment.new{data = ds, models = {{vertices = 6, params = {"length", "head_width"}, samples = {4, 2, 1}}}, dir = "unused"}
+  assert(ex.models[1].set == "length+head_width" and #ex.models[1].samples == 3 and ex.models[1].samples[1] == 4)
+  assert(tostring(ex):find("1 models on 4 samples", 1, true))
+end
+
+local function misuse()
+  local function new(o) return experiment.new(o) end
+  helper.checkerr("table of options expected", experiment.new, 3)
+  helper.checkerr("unknown option 'model'", new, {data = ds, model = {}})
+  helper.checkerr("option 'data'", new, {models = {}})
+  helper.checkerr("option 'template': a sample index (1..4)", new, {data = ds, template = 9, models = {{vertices = 6, params = "1"}}})
+  helper.checkerr("option 'models'", new, {data = ds, models = {}})
+  helper.checkerr("model 1: option 'vertices'", new, {data = ds, models = {{params = "1"}}})
+  helper.checkerr("model 1: unknown parameter set '6' (known: 1, 3, 4a, 4b, 5a, 5b)", new, {data = ds, models = {{vertices = 6, params = "6"}}})
+  helper.checkerr("model 2: unknown option 'sample'", new, {data = ds, models = {{vertices = 6, params = "1"}, {vertices = 6, params = "1", sample = 3}}})
+  helper.checkerr("model 1: option 'samples': 5 samples asked, the data has 4", new, {data = ds, models = {{vertices = 6, params = "1", samples = 5}}})
+  helper.checkerr("model 1: option 'samples': item 2 is not a new sample index", new, {data = ds, models = {{vertices = 6, params = "1", samples = {1, 1}}}})
+  helper.checkerr("model 1: 3 training samples for 3 parameters: at least 4 needed", new, {data = ds, models = {{vertices = 6, params = "3", samples = 3}}})
+  helper.checkerr("unknown metric 'p99'", new, {data = ds, models = {{vertices = 6, params = "1"}}, metrics = {"p99"}})
+  helper.checkerr("option 'evaluate': \"all\" or \"loo\" expected, got 'some'", new, {data = ds, models = {{vertices = 6, params = "1"}}, evaluate = "some"})
+  local ex = new{data = ds, models = {{vertices = 6, params = "1"}}, dir = "unused"}
+  helper.checkerr("unknown option 'job'", ex.run, ex, {job = 2})
+  helper.checkerr("option 'jobs': an integer >= 0 expected", ex.run, ex, {jobs = -1})
+  helper.checkerr("has not been run", ex.result, ex, 1, 1)
+  helper.checkerr("has not been run", ex.table, ex, {})
+end
+
+local function text_round_trip()
+  local v = {1, 2.5, 0.1, 1 / 3, -0.0, "a\"b", true, {x = 1e-300, [10] = 3}, n = math.pi}
+  local back = load("return " .. experiment.to_text(v))()
+  assert(back[3] == 0.1 and back[4] == 1 / 3 and back[6] == "a\"b" and back[7] == true and back.n == math.pi)
+  assert(back[8].x == 1e-300 and back[8][10] == 3)
+  assert(experiment.to_text({b = 1, a = 2}) == experiment.to_text({a = 2, b = 1})) -- keys in order: stable text
+end
+
+local function core_helpers()
+  local dir = helper.tmpdir()
+  assert(core.mkdir(dir .. "/a/b/c"))
+  assert(core.exists(dir .. "/a/b/c"))
+  assert(core.write_atomic(dir .. "/a/f.txt", "hello"))
+  local f = io.open(dir .. "/a/f.txt")
+  assert(f:read("a") == "hello")
+  f:close()
+  helper.checkfail("cannot write", core.write_atomic(dir .. "/none/f.txt", "x"))
+  assert(core.claim(dir .. "/claim") == true and core.claim(dir .. "/claim") == false)
+  local m = ds[1].mesh
+  assert(core.save_mesh(dir .. "/m.blm", m))
+  local back = assert(core.load_mesh(dir .. "/m.blm"))
+  assert(core.hash_mesh(back) == core.hash_mesh(m) and #core.hash_mesh(m) == 64)
+  helper.checkfail("not a bonelab cache mesh", core.load_mesh(dir .. "/a/f.txt"))
+  assert(core.sha256("ab", "c") ~= core.sha256("a", "bc"))
+  assert(core.kill(core.getpid(), "alive"))
+  helper.checkerr("a process id above 1 expected", core.kill, 1)
+  local t = core.now()
+  core.sleep(0.01)
+  assert(core.now() - t >= 0.009)
+  os.execute("rm -rf '" .. dir .. "'")
+end
+
+local function tiny_grid_in_process()
+  local dir = helper.tmpdir()
+  local function make(fit)
+    return experiment.new{data = ds, template = 2, dir = dir, quiet = true, evaluate = {"all", "loo"}, fit = fit,
+                          models = {{vertices = 6, params = "1", samples = 3}}}
+  end
+  local ex = make({rounds = 1, samples = 500}):run{jobs = 0}
+  -- 1 lattice, 3 fits, 4 + 3 evaluations (bone 4 is not a training sample: its leave-one-out cell is its
+  -- "all" cell)
+  assert(ex.stats.cells == 11 and ex.stats.computed == 11 and ex.stats.cached == 0, experiment.to_text(ex.stats))
+  local r = ex:result(1, 4)
+  assert(r.max > 0 and r.p95 <= r.max and r.mean <= r.p95)
+  -- bone 4 is not a training sample: both evaluations agree
+  assert(ex:result(1, 4, "loo").max == r.max)
+  assert(ex:result(1, 1, "loo").max ~= ex:result(1, 1, "all").max)
+  helper.checkerr("not evaluated 'some'", ex.result, ex, 1, 1, "some")
+  helper.checkerr("no sample 5", ex.result, ex, 1, 5)
+  local again = make({rounds = 1, samples = 500}):run{jobs = 0}
+  assert(again.stats.computed == 0 and again.stats.cached == 11)
+  assert(again:result(1, 4).max == r.max)
+  -- other fit options: new fits and evaluations, the same lattice
+  local other = make({rounds = 1, samples = 400}):run{jobs = 0}
+  assert(other.stats.computed == 10 and other.stats.cached == 1, experiment.to_text(other.stats))
+  -- the figures
+  local files, err = ex:plot{path = dir .. "/fig/p95", models = {1}, title = "test"}
+  if files then
+    assert(#files == 4)
+    for _, p in ipairs(files) do assert(core.exists(p), p) end
+    local f = io.open(dir .. "/fig/p95.dat")
+    local text = f:read("a")
+    f:close()
+    assert(text:find("\n4\t", 1, true))
+  else
+    io.stderr:write("experiment_spec: no gnuplot figure: ", err, "\n")
+  end
+  helper.checkerr("unknown option 'metrc'", ex.plot, ex, {metrc = "max", path = "x"})
+  local map, h = ex:deviation_map{model = 1, bone = 4, path = dir .. "/map/bone4"}
+  assert(map, h)
+  assert(#map == 3 and h.max > 0)
+  local png = io.open(dir .. "/map/bone4.png", "rb")
+  assert(png:read(8) == "\137PNG\r\n\26\n")
+  png:close()
+  local vtp = io.open(dir .. "/map/bone4.vtp")
+  assert(vtp:read("a"):find("deviation", 1, true))
+  vtp:close()
+  helper.checkerr("option 'bone'", ex.deviation_map, ex, {model = 1, bone = 9, path = "x"})
+  os.execute("rm -rf '" .. dir .. "'")
+end
+
+sets()
+misuse()
+text_round_trip()
+core_helpers()
+tiny_grid_in_process()
+print("experiment_spec: ok")

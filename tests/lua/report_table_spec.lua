@@ -1,0 +1,147 @@
+-- report_table_spec: the layouts of Tables 1 and 3, the marks of training samples and the template, the four
+-- formats, saving by extension, and misuse. Runs on a hand-made experiment result (no computation).
+local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local report_table = require "bonelab.report_table"
+
+-- Two models on four bones; bone 2 the template; model 1 trained on bones 1-2, model 2 on 1-3.
+local function fake()
+  local all, loo = {{}, {}}, {{}, {}}
+  for j = 1, 2 do
+    for i = 1, 4 do
+      all[j][i] = {max = j + i / 10, p95 = j + i / 100, mean = j + i / 1000, rms = 0}
+      loo[j][i] = {max = 10 * j + i, p95 = 0, mean = 0, rms = 0}
+    end
+  end
+  loo[2][4] = {error = "singular"}
+  return {
+    data = {{name = "b1"}, {name = "b2"}, {name = "b3"}, {name = "b4"}},
+    template = 2, evaluate = {"all", "loo"},
+    models = {{label = "1", vertices = 9, set = "3", samples = {1, 2}},
+              {label = "2", vertices = 17, set = "5a", samples = {1, 2, 3}}},
+    results = {lattices = {[9] = {nvertices = 9, nfacets = 14}, [17] = {nvertices = 17, nfacets = 30}},
+               all = all, loo = loo},
+  }
+end
+
+local function lines(s)
+  local out = {}
+  for l in s:gmatch("[^\n]*") do out[#out + 1] = l end
+  return out
+end
+
+local function find_line(text, prefix)
+  for _, l in ipairs(lines(text)) do if l:sub(1, #prefix) == prefix then return l end end
+end
+
+local function cells(line)
+  local out = {}
+  for c in line:gmatch("|([^|]*)") do out[#out + 1] = c:match("^%s*(.-)%s*$") end
+  if out[#out] == "" then out[#out] = nil end
+  return out
+end
+
+local function table1_layout()
+  local t = report_table.new(fake(), {metric = "max"})
+  local md = t:markdown()
+  assert(tostring(t) == md)
+  local header = cells(find_line(md, "| Model number"))
+  assert(header[1] == "Model number" and header[2] == "1" and header[3] == "2", md)
+  local function row(label) return cells(assert(find_line(md, "| " .. label), label)) end
+  assert(row("# control facets")[2] == "14" and row("# control facets")[3] == "30")
+  assert(row("# control vertices")[2] == "9" and row("# control vertices")[3] == "17")
+  assert(row("set of parameter")[2] == "3" and row("set of parameter")[3] == "5a")
+  assert(row("no. of sample")[2] == "2" and row("no. of sample")[3] == "3")
+  assert(row("bone1")[2] == "1.10 (s)", row("bone1")[2])
+  assert(row("bone2")[2] == "1.20 (t)")    -- the template, whatever its training role
+  assert(row("bone3")[2] == "1.30" and row("bone3")[3] == "2.30 (s)")
+  assert(row("bone4")[3] == "2.40")
+  assert(row("Average")[2] == "1.25" and row("Average")[3] == "2.25")
+  assert(md:find("(s) a training sample", 1, true) and md:find("(t) the template bone", 1, true))
+  helper.near(t:value(1, 1), 1.1)
+  helper.near(t:value("average", 2), 2.25)
+  helper.checkerr("no bone 9", t.value, t, 9, 1)
+  helper.checkerr("no column 3", t.value, t, 1, 3)
+end
+
+local function table3_grouped_layout()
+  local t = report_table.new(fake(), {metrics = {"max", "p95", "mean"}})
+  local md = t:markdown()
+  local dev = cells(assert(find_line(md, "| Deviation")))
+  assert(#dev == 7 and dev[2] == "max" and dev[3] == "95%" and dev[4] == "mean" and dev[5] == "max", md)
+  local facets = cells(find_line(md, "| # control facets"))
+  assert(facets[2] == "14" and facets[3] == "" and facets[4] == "" and facets[5] == "30")
+  local b3 = cells(find_line(md, "| bone3"))
+  assert(b3[2] == "1.30" and b3[3] == "1.03" and b3[4] == "1.00" and b3[5] == "2.30 (s)")
+  helper.near(t:value(3, 2), 1.03)
+  local tex = t:latex()
+  assert(tex:find("\\multicolumn{3}{c}{14}", 1, true), tex)
+  local html = t:html()
+  assert(html:find('<th colspan="3">14</th>', 1, true), html)
+end
+
+local function leave_one_out_and_errors()
+  local t = report_table.new(fake(), {metric = "max", evaluate = "loo"})
+  local md = t:markdown()
+  assert(cells(find_line(md, "| bone4"))[3] == "-")     -- a cell whose model could not be trained
+  assert(cells(find_line(md, "| Average"))[3] == "-")
+  assert(md:find("leave-one-out", 1, true))
+  assert(cells(find_line(md, "| bone1"))[2] == "11.00 (s)")
+end
+
+local function formats()
+  local t = report_table.new(fake(), {metric = "p95", title = "Tab. 2: x & y"})
+  local csv = t:csv()
+  local l = lines(csv)
+  assert(l[1] == "Model number,1,2", l[1])
+  assert(l[2] == "# control facets,14,30")
+  assert(l[6] == "bone1,1.01,2.01", l[6])   -- numbers only
+  assert(l[10] == "Average,1.03,2.02", l[10]) -- 1.025 and 2.025 round by their binary values
+  local tex = t:latex()
+  assert(tex:find("\\caption{Tab. 2: x \\& y}", 1, true))
+  assert(tex:find("bone1 & \\cellcolor{green!25}1.01 & \\cellcolor{green!25}2.01 \\\\", 1, true), tex)
+  assert(tex:find("bone2 & \\cellcolor{yellow!60}1.02", 1, true))
+  assert(tex:find("bone4 & 1.04 & 2.04 \\\\", 1, true))
+  assert(tex:find("\\# control facets", 1, true))
+  local html = t:html()
+  assert(html:find("<caption>Tab. 2: x &amp; y</caption>", 1, true))
+  assert(html:find('<td style="background:#c6efce">1.01</td>', 1, true))
+  assert(html:find('<td style="background:#ffeb9c">1.02</td>', 1, true))
+  assert(t:format("csv") == csv and t:format("tex") == tex)
+  helper.checkerr("unknown format 'pdf'", t.format, t, "pdf")
+end
+
+local function save_by_extension()
+  local dir = helper.tmpdir()
+  local t = report_table.new(fake(), {metric = "max"})
+  for ext, f in pairs({md = "markdown", txt = "markdown", csv = "csv", tex = "latex", html = "html"}) do
+    local path = dir .. "/sub/t." .. ext
+    assert(t:save(path))
+    local h = assert(io.open(path))
+    assert(h:read("a") == t[f](t), ext)
+    h:close()
+  end
+  helper.checkerr("unknown extension in 'x.pdf'", t.save, t, "x.pdf")
+  helper.checkfail("cannot", t:save("/proc/nonexistent/t.md"))
+  os.execute("rm -rf '" .. dir .. "'")
+end
+
+local function misuse()
+  local ex = fake()
+  helper.checkerr("unknown option 'metirc'", report_table.new, ex, {metirc = "max"})
+  helper.checkerr("unknown metric 'p99'", report_table.new, ex, {metric = "p99"})
+  helper.checkerr("give either 'metric' or 'metrics'", report_table.new, ex, {metric = "max", metrics = {"max"}})
+  helper.checkerr("no model 3", report_table.new, ex, {models = {3}})
+  ex.evaluate = {"all"}
+  ex.results.loo = nil
+  helper.checkerr("not evaluated 'loo'", report_table.new, ex, {evaluate = "loo"})
+  ex.results = nil
+  helper.checkerr("has not been run", report_table.new, ex, {})
+end
+
+table1_layout()
+table3_grouped_layout()
+leave_one_out_and_errors()
+formats()
+save_by_extension()
+misuse()
+print("report_table_spec: ok")
