@@ -1,8 +1,9 @@
 /* mesh_stl: binary STL read in C, and the weld that merges STL's repeated corners.
  *
  * Why not OpenMesh's STL reader for binary files: it welds through a std::map of float points, which costs
- * a tree node per vertex and a cache miss per level of the tree: a 1,000,000-vertex file took 13.6 s against
- * 0.6 s of CPU here (scripts/bench/load measures both). This reader streams the file in blocks and welds
+ * a tree node per vertex and a cache miss per level of the tree: on a 1,000,000-vertex file it takes 2.2 s
+ * of CPU (4.4 to 13.6 s wall on a busy 2-core machine) against 0.55 s (1.1 s) here, and 111 MB peak against
+ * 85 MB (scripts/bench/load measures both). This reader streams the file in blocks and welds
  * with an open-addressing hash of vertex indices, so the mesh is built at its final size (24 bytes a vertex,
  * 12 a triangle) with only the hash (4 to 8 bytes a vertex) on top. ASCII STL still goes through OpenMesh and
  * is welded afterwards by mesh_weld.
