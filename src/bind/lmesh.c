@@ -174,12 +174,13 @@ static int l_mesh_copy(lua_State *L) {
 static int l_mesh_save(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
   const char *path = luaL_checkstring(L, 2);
-  static const char *const known[] = {"binary", "field", "range", NULL};
+  static const char *const known[] = {"binary", "field", "range", "colormap", NULL};
+  static const char *const colormaps[] = {"diverging", "sequential", NULL};
   bl_checkoptions(L, 3, known);
-  const char *fmt = mesh_format_of(path);
   mesh_save_options_t o = {0};
-  o.binary = bl_optboolean(L, 3, "binary", fmt && strcmp(fmt, "stl") == 0 ? 1 : fmt && strcmp(fmt, "ply") == 0);
+  o.binary = bl_optboolean(L, 3, "binary", 1); /* binary STL and PLY, appended raw VTP; OBJ and OFF are text */
   o.field = bl_optstring(L, 3, "field", NULL);
+  o.colormap = colormaps[bl_optchoice(L, 3, "colormap", "diverging", colormaps)];
   if (o.field && !mesh_get_field(m, o.field))
     luaL_argerror(L, 3, lua_pushfstring(L, "option 'field': the mesh has no field '%s'", o.field));
   if (!lua_isnoneornil(L, 3) && lua_getfield(L, 3, "range") != LUA_TNIL) {

@@ -69,6 +69,18 @@ s:set_field("deviation", vals)
 assert(s:field("deviation")[12] == 1.2 and s:fields()[1] == "deviation")
 t.checkfail("no field 'labels'", s:field("labels"))
 
+-- fields are written to PLY (scalar + colours) and VTP (point data)
+local dir = t.tmpdir()
+assert(s:save(dir .. "/s.ply", {field = "deviation", colormap = "sequential", range = {0, 2}}))
+assert(s:save(dir .. "/s.vtp", {field = "deviation", binary = false}))
+local vtp = assert(io.open(dir .. "/s.vtp")):read("a")
+assert(vtp:find('Name="deviation"', 1, true) and vtp:find("1.2", 1, true))
+assert(#assert(mesh.load(dir .. "/s.ply")) == #s)
+checkerr("option 'colormap': invalid value 'rainbow'", s.save, s, dir .. "/s.ply", {colormap = "rainbow"})
+checkerr("the mesh has no field 'labels'", s.save, s, dir .. "/s.ply", {field = "labels"})
+checkerr("option 'range': min must be below max", s.save, s, dir .. "/s.ply", {field = "deviation", range = {1, 0}})
+os.execute("rm -rf '" .. dir .. "'")
+
 -- misuse raises, naming the argument
 checkerr("bonelab.mesh expected, got nil", mesh.area, nil)
 checkerr("vertex 9 out of range 1..8", b.vertex, b, 9)

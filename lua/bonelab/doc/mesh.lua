@@ -20,12 +20,17 @@ extension. Duplicate STL corners are welded into shared vertices. units converts
 (default "mm": no change). Fails, returning nil and "cannot load mesh 'path': problem", on a missing or
 empty file, an unknown extension, a truncated binary STL, garbage, indices out of range, NaN or infinite
 coordinates, or a file without faces.]]},
-    {name = "m:save", usage = "m:save(path [, {binary = true, field = name, range = {min, max}}]) -> true | nil, message",
+    {name = "m:save", usage = "m:save(path [, {binary, field, range, colormap}]) -> true | nil, message",
      text = [[
-Writes the mesh, the format chosen by the extension: .stl (binary by default), .ply (binary by default),
-.obj, .off, or .vtp (VTK PolyData with every field as a named point-data array). field writes that
-per-vertex field to PLY as a scalar property and as vertex colours, over range (default: the field's own
-range). The file is written to a temporary name and renamed, so a failure never leaves a partial file.]]},
+Writes the mesh, the format chosen by the extension: .stl, .ply, .obj, .off, or .vtp (VTK PolyData with
+every field as a named point-data array, so ParaView shows them). binary (default true) writes binary
+STL and PLY and appended raw VTP; false writes text; OBJ and OFF are always text. field writes that
+per-vertex field to PLY as a scalar property and as vertex colours (so MeshLab shows the map), and makes
+it the active scalars of a VTP file; colormap is "diverging" (blue-grey-red, for signed deviations; the
+default) or "sequential"; range = {min, max} sets the colours' range (default: symmetric about 0 for
+the diverging map, the field's own range for the sequential one). Coordinates are written as single
+precision floats, except in VTP (doubles). The file is written to a temporary name beside path, synced
+and renamed, so a failure never leaves a partial file and an existing file stays as it was.]]},
     {name = "mesh.from", usage = "mesh.from(vertices, faces) -> m",
      text = [[Builds a mesh from a table of {x, y, z} and a table of {i, j, k} 1-based vertex indices.]]},
     {name = "mesh.icosphere", usage = "mesh.icosphere([radius = 1 [, level = 3]]) -> m",
