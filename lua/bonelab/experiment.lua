@@ -576,6 +576,9 @@ local function run_phase(ex, p, cells, jobs, stats)
   if not ok then
     for _, pid in ipairs(pids) do core.kill(pid, "term") end
     if not ex.quiet and core.isatty(io.stderr) then io.stderr:write("\n") end
+    if tostring(err):find("interrupted!", 1, true) then
+      err = string.format("interrupted: %s: %d of %d cells done and kept; run again to resume", label, count(), #pending)
+    end
     error(err, 0)
   end
   ex.workers = nil
