@@ -334,6 +334,18 @@ hd_result_t *hd_compute(mesh_t *a, mesh_t *b, const hd_options_t *o, char err[BL
   }
   r->symmetric = o->symmetric;
   r->signed_distance = o->signed_distance;
+  if (o->symmetric && a != b) {
+    /* Both indices side by side: one Embree build does not keep two cores busy, two builds nearly do.
+     * A failure is reported by measure(), which asks again. */
+    char ea[BL_ERRLEN], eb[BL_ERRLEN];
+#pragma omp parallel sections num_threads(2)
+    {
+#pragma omp section
+      closest_index_get(b, index_needs(o), eb);
+#pragma omp section
+      closest_index_get(a, index_needs(o), ea);
+    }
+  }
   if (make_samples(a, "a", o, o->seed, o->labels_a, &sa, err) != 0) goto fail;
   if (measure(sa.points, sa.weights, sa.n, b, "b", o, &r->forward, err) != 0) goto fail;
   if (o->symmetric) {
