@@ -15,6 +15,7 @@ bonelab_target_options(bonelab_shim)
 add_library(bonelab_core STATIC
   core/mesh.c
   core/mesh_edges.c
+  core/mesh_smooth.c
   core/mesh_io.c
   core/mesh_stl.c
   core/mesh_precheck.c

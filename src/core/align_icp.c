@@ -15,6 +15,7 @@
 void align_icp_defaults(align_icp_options_t *o) {
   memset(o, 0, sizeof *o);
   o->mirror_margin = 0.1;
+  o->ambiguity = 0.3;
   o->flips = 1;
   o->trim = 0.1;
   o->max_iterations = 100;
@@ -152,9 +153,30 @@ static int work_points(work_t *w, const double *src, size_t n, char err[BL_ERRLE
   return 0;
 }
 
+/* The trimmed RMS distance from the fixed surface's samples to the moving surface placed by T, in fixed's
+ * units: what the forward distances cannot see (a ridge of the fixed bone that the placed moving bone
+ * lacks). Together with the forward RMS it decides between starts that fit about equally well one way. */
+static double backward_rms(const double T[16], const double *fixed_pts, size_t n, const closest_index_t *moving_ix,
+                           double trim, double *buf, double *dist) {
+  double Ti[16];
+  align_mat_inverse_similarity(T, Ti);
+  for (size_t i = 0; i < n; i++) align_mat_apply(Ti, fixed_pts + 3 * i, buf + 3 * i);
+  closest_distances(moving_ix, buf, n, 0, 0, dist);
+  qsort(dist, n, sizeof *dist, cmp_double);
+  size_t keep = (size_t)ceil((1 - trim) * (double)n);
+  if (keep < 1) keep = 1;
+  double ss = 0;
+  for (size_t i = 0; i < keep; i++) ss += dist[i] * dist[i];
+  double scale = cbrt(fabs(T[0] * (T[5] * T[10] - T[6] * T[9]) - T[1] * (T[4] * T[10] - T[6] * T[8]) +
+                           T[2] * (T[4] * T[9] - T[5] * T[8])));
+  return scale * sqrt(ss / (double)keep);
+}
+
 int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o, align_icp_result_t *r,
               char err[BL_ERRLEN]) {
   memset(r, 0, sizeof *r);
+  mesh_t *moving_copy = NULL;
+  double *fixed_pts = NULL, *buf = NULL, *dist = NULL;
   if (!(o->trim >= 0 && o->trim <= 0.9)) {
     snprintf(err, BL_ERRLEN, "trim must be between 0 and 0.9 (got %g)", o->trim);
     return -1;
@@ -195,6 +217,9 @@ int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o,
 
   double best[16], best_rms = INFINITY, best_proper = INFINITY, best_mirror = INFINITY, bestm[16];
   int best_start = -1, best_it = 0, bestm_start = -1, bestm_it = 0;
+  double starts[4][16];  /* the proper starts after their coarse runs */
+  int start_it[4] = {0};
+
   if (o->init) {
     memcpy(best, o->init, sizeof best);
   } else {
@@ -221,6 +246,10 @@ int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o,
       if (it < 0) goto done;
       r->start_rms[st] = rms;
       r->nstarts++;
+      if (st < 4) {
+        memcpy(starts[st], T, sizeof starts[st]);
+        start_it[st] = it;
+      }
       if (st < 4 && rms < best_proper) {
         best_proper = rms;
         memcpy(best, T, sizeof best);
@@ -241,8 +270,46 @@ int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o,
   }
   if (work_points(&w, fine, o->samples, err) != 0) goto done;
   double rms_all;
-  int it = run(&w, best, o, o->max_iterations, &best_rms, &rms_all, err);
-  if (it < 0) goto done;
+  int it = 0;
+  int ncand = 0;
+  if (!o->init && best_start < 4)
+    for (int st = 0; st < 4; st++)
+      ncand += r->start_rms[st] > 0 && r->start_rms[st] <= (1 + o->ambiguity) * best_proper;
+  if (ncand > 1) {
+    /* Several proper starts fit about as well one way (a nearly symmetric bone, a scan with holes): refine
+     * each, and keep the one whose forward and backward distances together are least. */
+    moving_copy = mesh_copy(moving);
+    fixed_pts = sample(fixed, o->samples, err);
+    buf = malloc(3 * o->samples * sizeof *buf);
+    dist = malloc(o->samples * sizeof *dist);
+    closest_index_t *mix = moving_copy ? closest_index_get(moving_copy, CLOSEST_FACES, sub) : NULL;
+    if (!fixed_pts || !buf || !dist || !mix) {
+      snprintf(err, BL_ERRLEN, "not enough memory to compare the starts");
+      goto done;
+    }
+    double best_score = INFINITY;
+    for (int st = 0; st < 4; st++) {
+      if (!(r->start_rms[st] > 0 && r->start_rms[st] <= (1 + o->ambiguity) * best_proper)) continue;
+      double T[16], rms, all;
+      memcpy(T, starts[st], sizeof T);
+      int k = run(&w, T, o, o->max_iterations, &rms, &all, err);
+      if (k < 0) goto done;
+      double back = backward_rms(T, fixed_pts, o->samples, mix, o->trim, buf, dist);
+      double score = rms * rms + back * back;
+      if (score < best_score) {
+        best_score = score;
+        memcpy(best, T, sizeof best);
+        best_rms = rms;
+        rms_all = all;
+        best_start = st;
+        best_it = start_it[st];
+        it = k;
+      }
+    }
+  } else {
+    it = run(&w, best, o, o->max_iterations, &best_rms, &rms_all, err);
+    if (it < 0) goto done;
+  }
   memcpy(r->transform, best, sizeof best);
   r->rms = best_rms;
   r->rms_all = rms_all;
@@ -254,7 +321,8 @@ int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o,
   r->scale = cbrt(fabs(det));
   status = 0;
 done:
-  free(fn), free(coarse), free(fine);
+  free(fn), free(coarse), free(fine), free(fixed_pts), free(buf), free(dist);
+  mesh_free(moving_copy);
   free(w.x), free(w.q), free(w.nq), free(w.d), free(w.sorted), free(w.hits);
   return status;
 }

@@ -12,7 +12,9 @@
  * not decide well costs nothing; with `mirror`, also under the 4 reflections (a left bone on a right one).
  * Every start runs a coarse ICP on `coarse_samples` points; the start with the least trimmed RMS is refined
  * on `samples` points until the step moves less than `tolerance` (radians, and times the fixed mesh's size in
- * mm) or `max_iterations`. A reflected start wins only when its coarse RMS is below (1 - mirror_margin) times
+ * mm) or `max_iterations`; when several proper starts are within `ambiguity` of the best coarse RMS (a
+ * nearly symmetric bone), each is refined and the one with the least sum of squared forward and backward
+ * trimmed RMS wins (backward: the fixed surface's samples to the placed moving surface). A reflected start wins only when its coarse RMS is below (1 - mirror_margin) times
  * the best proper one: a nearly symmetric bone is not mirrored by chance. */
 #ifndef BONELAB_ALIGN_ICP_H
 #define BONELAB_ALIGN_ICP_H
@@ -29,6 +31,8 @@ typedef struct align_icp_options {
   int scale;              /* also solve for a uniform scale (starting from the ratio of the sizes) */
   int mirror;             /* also try reflected starts */
   double mirror_margin;   /* 0.1 */
+  double ambiguity;       /* 0.3: proper starts whose coarse RMS is within this fraction of the best are all
+                           * refined, and the one with the least forward plus backward RMS is kept */
   int flips;              /* try the 4 axis flips (1); 0: only the frames as they are */
   double trim;            /* fraction of correspondences dropped, in [0, 0.9]: 0.1 */
   int max_iterations;     /* of the refinement: 100 */

@@ -6,6 +6,7 @@
 
 #include "align_pca.h"
 #include "mesh_check.h"
+#include "mesh_smooth.h"
 #include "synth_measure.h"
 
 int measure_check_bone_frame(const mesh_t *m, char err[BL_ERRLEN]) {
@@ -34,8 +35,19 @@ int measure_check_bone_frame(const mesh_t *m, char err[BL_ERRLEN]) {
 
 int measure_long_bone(const mesh_t *m, double params[SYNTH_NPARAMS], char err[BL_ERRLEN]) {
   if (measure_check_bone_frame(m, err) != 0) return -1;
+  /* Widths and heights are extents, and an extent over thousands of noisy vertices is biased outward by
+   * about three noise deviations on each side. A few passes of Taubin smoothing, which keeps the shape's
+   * size, remove most of that bias first. */
+  mesh_t *smooth = mesh_copy(m);
+  if (!smooth || mesh_smooth_taubin(smooth, MEASURE_SMOOTHING, 0.5, -0.53, err) != 0) {
+    if (err && !smooth) snprintf(err, BL_ERRLEN, "not enough memory to measure the mesh");
+    mesh_free(smooth);
+    return -1;
+  }
   synth_measurement_t ms;
-  if (synth_measure(m, &ms, err) != 0) return -1;
+  int status = synth_measure(smooth, &ms, err);
+  mesh_free(smooth);
+  if (status != 0) return -1;
   for (int k = 0; k < SYNTH_NPARAMS; k++) params[k] = ms.params[k];
   return 0;
 }

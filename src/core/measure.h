@@ -24,7 +24,12 @@ extern "C" {
  * within MEASURE_MAX_TILT degrees of z. 0, or -1 with the reason (and, for a frame, what to do). */
 int measure_check_bone_frame(const mesh_t *m, char err[BL_ERRLEN]);
 
-/* All parameters (SYNTH_NPARAMS values in the order of synth_param_names; mm and degrees). */
+/* Passes of Taubin smoothing (mesh_smooth.h) applied to a copy before measuring: scanner noise would
+ * otherwise widen every extent. */
+#define MEASURE_SMOOTHING 5
+
+/* All parameters (SYNTH_NPARAMS values in the order of synth_param_names; mm and degrees), measured on a
+ * smoothed copy of m (MEASURE_SMOOTHING). */
 int measure_long_bone(const mesh_t *m, double params[SYNTH_NPARAMS], char err[BL_ERRLEN]);
 
 #ifdef __cplusplus

@@ -12,6 +12,7 @@
 #include "synth_long_bone.h"
 #include "synth_measure.h"
 #include "synth_scan.h"
+#include "mesh_smooth.h"
 #include "test.h"
 
 static mesh_t *bone(synth_style_t style, size_t vertices, uint64_t seed) {
@@ -208,8 +209,18 @@ static void measureMatchesTheDefinitions(void) {
   synth_measurement_t ms;
   char err[BL_ERRLEN];
   CHECK(measure_long_bone(m, P, err) == 0);
-  CHECK(synth_measure(m, &ms, err) == 0);
+  /* exactly synth's definitions on the Taubin-smoothed copy ... */
+  mesh_t *s = mesh_copy(m);
+  CHECK(mesh_smooth_taubin(s, MEASURE_SMOOTHING, 0.5, -0.53, err) == 0);
+  CHECK(synth_measure(s, &ms, err) == 0);
   for (int k = 0; k < SYNTH_NPARAMS; k++) CHECK(P[k] == ms.params[k]);
+  /* ... which on a clean bone is within 0.5% (sizes) and 0.3 degree (angles) of the unsmoothed values */
+  CHECK(synth_measure(m, &ms, err) == 0);
+  for (int k = 0; k < SYNTH_NPARAMS; k++) {
+    int angle = k == SYNTH_HEAD_ANGLE || k == SYNTH_TAIL_ANGLE || k == SYNTH_BODY_ANGLE || k == SYNTH_TWIST_ANGLE;
+    CHECK_NEAR(P[k], ms.params[k], angle ? 0.3 : 0.005 * fabs(ms.params[k]));
+  }
+  mesh_free(s);
   mesh_free(m);
 }
 

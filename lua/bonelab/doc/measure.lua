@@ -6,14 +6,19 @@ return {
 measure.long_bone measures a mesh in a bone frame by exactly the definitions of the synth module's
 parameters (see synth.long_bone): length, head_width, head_height, tail_width, tail_height, head_angle,
 tail_angle, body_angle, twist_angle, shaft_width, shaft_height, in mm and degrees. It is the same code that
-the generator uses to hit its parameters, so a synthetic bone in its canonical frame measures as made.
+the generator uses to hit its parameters, run on a copy of the mesh smoothed by 5 passes of Taubin's
+lambda|mu filter: widths and heights are extents, and scanner noise would otherwise widen every one of
+them (by about 3% of an 8 mm height for 0.03 mm noise). On a clean bone the smoothing changes sizes by
+under 0.5% and angles by under 0.3 degree.
 
 The frame is taken as given, as the definitions are: widths are x-extents and heights y-extents, so a turn
 about z changes them, and a tilt of z changes lengths and angles. The principal-axes frame of align.pca is
 a bone frame but not the canonical one (its x is the direction of the middle variance): to measure the
 generator's parameters, align onto a bone in the canonical frame, align.dataset(ds, {reference =
-synth.long_bone({}, {style = ...})}). On synthetic populations with random poses aligned that way, every
-sample is within 1% (length), 3% (widths, heights) and 2 degrees (angles) of its truth.
+synth.long_bone({}, {style = ...})}). On synthetic populations with noise, in their canonical frames, every
+sample is within 0.1% (length), 0.5% (widths, heights) and 0.3 degree (angles) of its truth. Aligned onto
+another bone instead, sizes stay within 3%, but the alignment leaves a turn about the long axis of up to
+2 degrees (a roundish distal femur), and the head and tail angles then err by up to about 2 degrees.
 
 measure.params gives the parameter table of a dataset: measured, or the user's own values (the dataset's
 params.csv, as ds[i].params), or a mix: the first paper measured by hand, and both are first-class.]],
