@@ -79,6 +79,8 @@ sizes correlate 0.8 with length and 0.7 with each other, angles are independent)
 smooth shape variation (variation, default 0.03). vertices is a number or a range {min, max} (samples not
 in correspondence). pose = true gives each mesh a random rigid pose (ds[i].pose maps clean to mesh);
 noise = sigma adds surface noise; holes = true, a count or {count =, radius =} punches holes. ds[i].clean
-is always the noise-free canonical mesh, and ds[i].params its ground truth.]]},
+is always the noise-free canonical mesh, and ds[i].params its ground truth. From the shell,
+scripts/make-population PRESET DIR [n] [seed] writes such a population (posed, 0.05 mm noise, holes) as a
+folder that dataset.load reads back.]]},
   },
 }

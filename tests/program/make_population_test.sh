@@ -1,0 +1,33 @@
+#!/bin/sh
+# make_population_test: scripts/make-population writes a folder that dataset.load reads back with its ground
+# truth, and refuses bad arguments with a message and exit status 2.
+#   usage: make_population_test.sh BONELAB SOURCE_DIR
+set -u
+BONELAB=$1
+SRC=$2
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+fail() { echo "make_population_test: $*" >&2; exit 1; }
+export BONELAB
+"$SRC/scripts/make-population" pig-femur "$dir/pig" 2 7 > "$dir/out" 2>&1 || fail "exit $?: $(cat "$dir/out")"
+grep -q "2 pig-femur bones written to $dir/pig" "$dir/out" || fail "unexpected output: $(cat "$dir/out")"
+for f in pig-femur-1.stl pig-femur-2.stl clean/pig-femur-1.stl params.csv manifest.csv; do
+  [ -s "$dir/pig/$f" ] || fail "missing $f"
+done
+"$BONELAB" - "$dir/pig" <<'LUA' || fail "the folder does not load back"
+local ds = assert(dataset.load(...))
+assert(#ds == 2 and ds[1].name == "pig-femur-1", "two samples by name")
+local L = ds[1].params.length
+assert(L > 150 and L < 260, "a pig femur length: " .. tostring(L))
+local r = ds[1].clean:check()
+assert(r.closed and r.outward, "the clean bone is closed and outward")
+LUA
+"$SRC/scripts/make-population" dog "$dir/x" > "$dir/out" 2>&1
+[ $? -eq 2 ] || fail "an unknown preset should exit 2"
+grep -q "unknown preset dog (known: chicken-metatarsus, pig-femur)" "$dir/out" || fail "message: $(cat "$dir/out")"
+"$SRC/scripts/make-population" pig-femur "$dir/y" -3 > "$dir/out" 2>&1
+[ $? -eq 2 ] || fail "a negative count should exit 2"
+grep -q "n must be a positive integer, got -3" "$dir/out" || fail "message: $(cat "$dir/out")"
+"$SRC/scripts/make-population" > "$dir/out" 2>&1
+[ $? -eq 2 ] && grep -q usage "$dir/out" || fail "no arguments should print the usage and exit 2"
+echo "make_population_test: ok"
