@@ -44,6 +44,42 @@ static void face_centroid(const mesh_t *m, size_t f, double c[3]) {
     c[k] = (m->vertices[3 * t[0] + k] + m->vertices[3 * t[1] + k] + m->vertices[3 * t[2] + k]) / 3;
 }
 
+/* Per vertex, how far it lies inside the mean of its neighbours, along its normal, relative to the mean
+ * distance to them, clamped to [0, 1]: 0 on convex or flat surface, towards 1 at the bottom of a hollow. */
+static double *concavity(const mesh_t *m) {
+  size_t nv = m->nvertices;
+  double *sum = calloc(3 * (nv ? nv : 1), sizeof *sum), *len = calloc(nv ? nv : 1, sizeof *len);
+  double *n = malloc(3 * (nv ? nv : 1) * sizeof *n);
+  unsigned *deg = calloc(nv ? nv : 1, sizeof *deg);
+  if (!sum || !len || !n || !deg) {
+    free(sum), free(len), free(n), free(deg);
+    return NULL;
+  }
+  mesh_vertex_normals(m, n);
+  for (size_t f = 0; f < m->nfaces; f++) /* each interior edge is seen twice, once from each face: fine */
+    for (int j = 0; j < 3; j++) {
+      uint32_t a = m->faces[3 * f + j], b = m->faces[3 * f + (j + 1) % 3];
+      const double *pa = m->vertices + 3 * (size_t)a, *pb = m->vertices + 3 * (size_t)b;
+      double d = sqrt((pa[0] - pb[0]) * (pa[0] - pb[0]) + (pa[1] - pb[1]) * (pa[1] - pb[1]) +
+                      (pa[2] - pb[2]) * (pa[2] - pb[2]));
+      for (int k = 0; k < 3; k++) sum[3 * (size_t)a + k] += pb[k], sum[3 * (size_t)b + k] += pa[k];
+      len[a] += d, len[b] += d;
+      deg[a]++, deg[b]++;
+    }
+  for (size_t v = 0; v < nv; v++) {
+    double c = 0;
+    if (deg[v] && len[v] > 0) {
+      const double *p = m->vertices + 3 * v;
+      double dot = 0;
+      for (int k = 0; k < 3; k++) dot += (sum[3 * v + k] / deg[v] - p[k]) * n[3 * v + k];
+      c = dot / (len[v] / deg[v]);
+    }
+    len[v] = c < 0 ? 0 : c > 1 ? 1 : c; /* the mean neighbour lies outside v: a hollow */
+  }
+  free(sum), free(n), free(deg);
+  return len;
+}
+
 mesh_t *synth_punch_holes(const mesh_t *m, int count, double radius, uint64_t seed, char err[BL_ERRLEN]) {
   char scratch[BL_ERRLEN];
   if (!err) err = scratch;
@@ -57,12 +93,26 @@ mesh_t *synth_punch_holes(const mesh_t *m, int count, double radius, uint64_t se
     snprintf(err, BL_ERRLEN, "not enough memory");
     goto done;
   }
+  /* Where a scanner cannot see: a laser scanner turning the bone about its long axis sees sideways, so
+   * faces that face along the axis (the articular ends) and faces in hollows (the groove between condyles,
+   * the undersides of a neck) are the ones it misses. A face's chance is its area times the square of its
+   * normal's z component, plus a term for concavity (its corners lie above the plane of their neighbours),
+   * plus a floor, so that a hole can still fall anywhere. */
+  double *concave = concavity(m);
+  if (!concave) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    goto done;
+  }
   double total = 0;
   for (size_t f = 0; f < nf; f++) {
     double nrm[3];
-    total += 0.5 * mesh_face_normal(m, f, nrm);
+    double area = 0.5 * mesh_face_normal(m, f, nrm);
+    const uint32_t *t = m->faces + 3 * f;
+    double c = (concave[t[0]] + concave[t[1]] + concave[t[2]]) / 3;
+    total += area * (0.1 + nrm[2] * nrm[2] + c);
     cum[f] = total;
   }
+  free(concave);
   rng_t r;
   rng_seed(&r, seed ^ 0x686f6c65u); /* "hole" */
   for (int h = 0; h < count && nf > 0; h++)

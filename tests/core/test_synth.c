@@ -258,6 +258,35 @@ static void rngIsTheSameEverywhere(void) {
   }
 }
 
+/* Holes fall where a scanner turning the bone about z cannot see: the ends (faces along z) lose a larger
+ * share of their area than the shaft. */
+static void holesFavourTheEnds(void) {
+  char err[BL_ERRLEN];
+  mesh_t *m = bone(SYNTH_STYLE_FEMUR, 200, 20000, 0, 1);
+  double lo[3], hi[3];
+  mesh_bbox(m, lo, hi);
+  double L = hi[2] - lo[2];
+  mesh_t *h = synth_punch_holes(m, 60, 0.01 * L, 3, err);
+  CHECK(h != NULL);
+  /* the area of the ends (outer 15% of the length) before and after, against the whole */
+  double end_before = 0, end_after = 0, n[3];
+  for (int pass = 0; pass < 2; pass++) {
+    const mesh_t *x = pass ? h : m;
+    for (size_t f = 0; x && f < x->nfaces; f++) {
+      double z = 0;
+      for (int j = 0; j < 3; j++) z += x->vertices[3 * (size_t)x->faces[3 * f + j] + 2] / 3;
+      if (z < lo[2] + 0.15 * L || z > hi[2] - 0.15 * L) *(pass ? &end_after : &end_before) += 0.5 * mesh_face_normal(x, f, n);
+    }
+  }
+  double total_before = mesh_area(m), total_after = h ? mesh_area(h) : 0;
+  double end_loss = (end_before - end_after) / end_before;
+  double shaft_loss = ((total_before - end_before) - (total_after - end_after)) / (total_before - end_before);
+  CHECK(end_loss > 2 * shaft_loss);
+  fprintf(stderr, "holes: ends lose %.2f%% of their area, the shaft %.2f%%\n", 100 * end_loss, 100 * shaft_loss);
+  mesh_free(h);
+  mesh_free(m);
+}
+
 int main(void) {
   RUN(longBoneIsClosedManifoldOutward);
   RUN(longBoneIsReproducibleBitForBit);
@@ -267,6 +296,7 @@ int main(void) {
   RUN(longBoneRejectsBadParameters);
   RUN(measureRejectsEmptyAndFlatMeshes);
   RUN(holesOpenTheMeshAndNoiseMovesIt);
+  RUN(holesFavourTheEnds);
   RUN(rngIsTheSameEverywhere);
   return TEST_SUMMARY();
 }
