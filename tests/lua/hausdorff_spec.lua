@@ -149,7 +149,11 @@ checkerr("attempt to use a closed mesh", hausdorff, gone, b)
 -- real femurs: the result is symmetric in its arguments and its sides agree with the one-sided calls
 local p0 = t.shared_data("femur-pca/femur_train_00.off")
 local p1 = t.shared_data("femur-pca/femur_train_01.off")
-if not (p0 and p1) then t.skip("femur-pca not found in BONELAB_SHARED_DATA") end
+if not (p0 and p1) then
+  t.skip_rest("femur-pca not found in BONELAB_SHARED_DATA")
+  print("hausdorff_spec: ok")
+  return
+end
 local fa, fb = assert(mesh.load(p0)), assert(mesh.load(p1))
 local rf = hausdorff(fa, fb)
 local rb = hausdorff(fb, fa)

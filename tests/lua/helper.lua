@@ -38,6 +38,12 @@ function helper.shared_data(sub)
   return root .. "/" .. sub
 end
 
+-- For a spec whose last part needs the shared data: says what is skipped and why; the spec then ends
+-- normally (its other parts ran and passed), where helper.skip would report the whole spec as skipped.
+function helper.skip_rest(why)
+  io.stderr:write("skipped the rest: ", why, "\n")
+end
+
 function helper.skip(why)
   io.stderr:write("skipped: ", why, "\n")
   os.exit(77)
