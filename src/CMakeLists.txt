@@ -37,7 +37,6 @@ add_library(bonelab_core STATIC
   core/tffd.c
   core/lattice.c
   core/regression.c
-  core/content_hash.c
   core/align_pca.c
   core/align_icp.c
   core/measure.c

@@ -1,27 +1,27 @@
-/* lmodel: the bonelab.model_core C module, what model.lua needs fast: content hashes of meshes and strings
- * (src/core/content_hash.h) for its cache. */
+/* lmodel: the bonelab.model_core C module, what model.lua needs fast: content keys of meshes and strings for
+ * its cache, the same SHA-256 (src/core/sha256.h) that keys the experiment's results. */
 #include <lauxlib.h>
 #include <lua.h>
 
-#include "content_hash.h"
 #include "lmesh.h"
 #include "lmodel.h"
+#include "sha256.h"
 
-/* hash(mesh | string) -> 32 hexadecimal digits */
+/* hash(mesh | string) -> 64 hexadecimal digits */
 static int l_hash(lua_State *L) {
-  char out[33];
+  sha256_t h;
+  sha256_init(&h);
   if (lua_type(L, 1) == LUA_TSTRING) {
     size_t n;
     const char *s = lua_tolstring(L, 1, &n);
-    content_hash_t h;
-    content_hash_init(&h);
-    content_hash_bytes(&h, s, n);
-    content_hash_hex(&h, out);
+    sha256_update(&h, s, n);
   } else {
     mesh_t *m = lmesh_test(L, 1);
     if (!m) return luaL_typeerror(L, 1, "mesh or string");
-    content_hash_mesh(m, out);
+    sha256_mesh(&h, m);
   }
+  char out[65];
+  sha256_hex(&h, out);
   lua_pushstring(L, out);
   return 1;
 }

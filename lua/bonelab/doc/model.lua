@@ -111,6 +111,6 @@ from the folder and stored. Its methods serve other modules too (the experiment'
      text = [[The fitted control points of lat (key from cache:lattice) to the target mesh, and the fit report {max, p95, mean, start_mean, rounds, iterations, time}; hit says whether it came from the cache.]]},
     {name = "cache:clear", usage = "cache:clear()", text = [[Forgets what is in memory (the folder stays).]]},
     {name = "model.hash", usage = "model.hash(mesh | string) -> hex",
-     text = [[A 128-bit content hash (32 hexadecimal digits) of a mesh's vertices and faces, or of a string: the cache's keys. Not cryptographic.]]},
+     text = [[The SHA-256 (64 hexadecimal digits) of a mesh's counts, vertices and faces, or of a string: the cache's keys, the same hash that keys the experiment's results.]]},
   },
 }
