@@ -9,6 +9,7 @@
 -- kill, power loss) resumes where it stopped and a finished grid costs only the reading of its files. The fits
 -- go through model.lua's cache in the same folder, which model.train shares.
 local core = require "bonelab.experiment_core"
+local store = require "bonelab.store"
 local hausdorff = require "bonelab.hausdorff"
 local dataset = require "bonelab.dataset"
 
@@ -37,57 +38,8 @@ local metric_names = {max = true, p95 = true, mean = true, rms = true}
 ------------------------------------------------------------------------------------------------------------
 -- Values as text (result files): numbers round-trip exactly.
 
-local function serialize(v, out)
-  local t = type(v)
-  if t == "number" then
-    if math.type(v) == "integer" then out[#out + 1] = string.format("%d", v)
-    elseif v ~= v then out[#out + 1] = "(0/0)"
-    elseif v == math.huge then out[#out + 1] = "(1/0)"
-    elseif v == -math.huge then out[#out + 1] = "(-1/0)"
-    else out[#out + 1] = string.format("%.17g", v) end
-  elseif t == "string" then
-    out[#out + 1] = string.format("%q", v)
-  elseif t == "boolean" then
-    out[#out + 1] = tostring(v)
-  elseif t == "table" then
-    out[#out + 1] = "{"
-    local n = #v
-    for i = 1, n do serialize(v[i], out); out[#out + 1] = "," end
-    local keys = {}
-    for k in pairs(v) do
-      if not (math.type(k) == "integer" and k >= 1 and k <= n) then keys[#keys + 1] = k end
-    end
-    table.sort(keys, function(a, b) return tostring(a) < tostring(b) end)
-    for _, k in ipairs(keys) do
-      out[#out + 1] = "["
-      serialize(k, out)
-      out[#out + 1] = "]="
-      serialize(v[k], out)
-      out[#out + 1] = ","
-    end
-    out[#out + 1] = "}"
-  else
-    error("cannot store a value of type " .. t .. " in a result", 3)
-  end
-  return out
-end
-
-local function to_text(v) return table.concat(serialize(v, {})) end
+local to_text, read_value, quote = store.to_text, store.read_value, store.quote
 experiment.to_text = to_text
-
-local function read_value(path)
-  local f = io.open(path, "rb")
-  if not f then return nil end
-  local text = f:read("a")
-  f:close()
-  local chunk = load(text, "=" .. path, "t", {})
-  if not chunk then return nil end
-  local ok, v = pcall(chunk)
-  if ok then return v end
-  return nil
-end
-
-local function quote(s) return "'" .. s:gsub("'", "'\\''") .. "'" end
 
 local function fmt_time(s)
   s = math.floor(s + 0.5)

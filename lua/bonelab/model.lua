@@ -10,6 +10,7 @@ local regression = require "bonelab.regression"
 local hausdorff = require "bonelab.hausdorff"
 local dataset = require "bonelab.dataset"
 local core = require "bonelab.model_core"
+local store = require "bonelab.store"
 
 local function optional(name)
   local ok, m = pcall(require, name)
@@ -28,58 +29,7 @@ model.VERSION = 1
 ------------------------------------------------------------------------------------------------------------
 -- Values as text: Lua table constructors of numbers, strings, booleans and tables (the cache's files).
 
-local function serialize(v, out)
-  local t = type(v)
-  if t == "number" then
-    if math.type(v) == "integer" then out[#out + 1] = string.format("%d", v)
-    elseif v ~= v then out[#out + 1] = "(0/0)"
-    elseif v == math.huge then out[#out + 1] = "(1/0)"
-    elseif v == -math.huge then out[#out + 1] = "(-1/0)"
-    else out[#out + 1] = string.format("%.17g", v) end
-  elseif t == "string" then
-    out[#out + 1] = string.format("%q", v)
-  elseif t == "boolean" then
-    out[#out + 1] = tostring(v)
-  elseif t == "table" then
-    out[#out + 1] = "{"
-    local n = #v
-    for i = 1, n do serialize(v[i], out); out[#out + 1] = "," end
-    local keys = {}
-    for k in pairs(v) do
-      if not (math.type(k) == "integer" and k >= 1 and k <= n) then keys[#keys + 1] = k end
-    end
-    table.sort(keys, function(a, b) return tostring(a) < tostring(b) end)
-    for _, k in ipairs(keys) do
-      out[#out + 1] = "["
-      serialize(k, out)
-      out[#out + 1] = "]="
-      serialize(v[k], out)
-      out[#out + 1] = ","
-    end
-    out[#out + 1] = "}"
-  else
-    error("cannot store a value of type " .. t .. " in a cache", 3)
-  end
-  return out
-end
-
-local function to_text(v) return table.concat(serialize(v, {})) end
-
-local function quote(path) return "'" .. path:gsub("'", "'\\''") .. "'" end
-
--- Writes text to path through a temporary file in the same folder and a rename: readers see the old file
--- or the new one, never half of one.
-local function write_atomic(path, text)
-  local tmp = string.format("%s.tmp.%d.%d", path, os.time(), math.random(1, 1 << 30))
-  local f, err = io.open(tmp, "wb")
-  if not f then return nil, err end
-  local ok, werr = f:write(text)
-  local cok, cerr = f:close()
-  if not ok or not cok then os.remove(tmp); return nil, werr or cerr end
-  local rok, rerr = os.rename(tmp, path)
-  if not rok then os.remove(tmp); return nil, rerr end
-  return true
-end
+local to_text, quote, write_atomic = store.to_text, store.quote, store.write_atomic
 
 ------------------------------------------------------------------------------------------------------------
 -- The cache.
