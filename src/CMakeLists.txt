@@ -16,6 +16,7 @@ add_library(bonelab_core STATIC
   core/mesh.c
   core/mesh_edges.c
   core/mesh_smooth.c
+  core/radix_sort.c
   core/mesh_io.c
   core/mesh_stl.c
   core/mesh_precheck.c

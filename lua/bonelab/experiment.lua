@@ -13,12 +13,8 @@ local store = require "bonelab.store"
 local hausdorff = require "bonelab.hausdorff"
 local dataset = require "bonelab.dataset"
 
-local function optional(name)
-  local ok, m = pcall(require, name)
-  if ok then return m end
-  if not tostring(m):find("module '" .. name .. "' not found", 1, true) then error(m, 0) end
-  return nil
-end
+local align = require "bonelab.align"
+local measure = require "bonelab.measure"
 
 local experiment = {}
 experiment.VERSION = 1 -- part of every key: a change of what a cell computes must change this
@@ -201,8 +197,6 @@ local function parameter_rows(ex, work)
     else measured[#measured + 1] = k end
   end
   if #measured > 0 then
-    local measure = optional "bonelab.measure"
-    if not measure then error("parameters " .. table.concat(measured, ", ") .. " must be measured: no measure module", 3) end
     local mrows = measure.params(work, measured)
     for i = 1, #work do for _, k in ipairs(measured) do rows[i][k] = mrows[i][k] end end
   end
@@ -226,8 +220,6 @@ local function prepare(ex)
   end
   local work = ds
   if do_align then
-    local align = optional "bonelab.align"
-    if not align then error("the samples need aligning and the align module is not available", 3) end
     local aopts = type(do_align) == "table" and do_align or {}
     local a = {}
     for k, v in pairs(aopts) do a[k] = v end

@@ -12,14 +12,8 @@ local dataset = require "bonelab.dataset"
 local core = require "bonelab.model_core"
 local store = require "bonelab.store"
 
-local function optional(name)
-  local ok, m = pcall(require, name)
-  if ok then return m end
-  if not tostring(m):find("module '" .. name .. "' not found", 1, true) then error(m, 0) end
-  return nil
-end
-local align = optional "bonelab.align"
-local measure = optional "bonelab.measure"
+local align = require "bonelab.align"
+local measure = require "bonelab.measure"
 
 local model = {}
 model.hash = core.hash
@@ -193,7 +187,7 @@ end
 local function parameter_rows(ds, names, how)
   local given, measured = {}, {}
   local known = {}
-  if measure then for _, k in ipairs(measure.names) do known[k] = true end end
+  for _, k in ipairs(measure.names) do known[k] = true end
   for _, k in ipairs(names) do
     local everywhere = true
     for i = 1, #ds do
@@ -202,9 +196,6 @@ local function parameter_rows(ds, names, how)
     if how == "given" or (how == "auto" and everywhere) then
       given[#given + 1] = k
     elseif how == "measured" or how == "auto" then
-      if not measure then
-        error(string.format("parameter '%s' is not given by every sample and the measure module is not available", k), 3)
-      end
       if not known[k] then
         error(string.format("unknown parameter '%s' (not given by every sample, and not measurable; measurable: %s)",
                             k, list_names(measure.names)), 3)
@@ -310,9 +301,8 @@ function model.train(opts)
     work = dataset.new(list)
   end
   local do_align = opts.align
-  if do_align == nil then do_align = align ~= nil end
+  if do_align == nil then do_align = true end
   if do_align then
-    if not align then fail("option 'align': the align module is not available") end
     local aopts = type(do_align) == "table" and do_align or {}
     local a = {}
     for k, v in pairs(aopts) do a[k] = v end

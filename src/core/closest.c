@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "radix_sort.h"
+
 #define CHUNK 2048 /* batch points per task: consecutive points share a warm start */
 
 struct closest_index {
@@ -534,8 +536,8 @@ static uint64_t spread3(uint64_t x) {
  * starts from its predecessor's answer and finds the BVH nodes it needs in the cache. NULL when out of
  * memory (then the given order is used). */
 static uint32_t *morton_order(const double *points, size_t n) {
-  uint64_t *key = malloc(2 * n * sizeof *key);
-  uint32_t *order = malloc(2 * n * sizeof *order);
+  uint64_t *key = malloc(n * sizeof *key);
+  uint32_t *order = malloc(n * sizeof *order);
   if (!key || !order) {
     free(key);
     free(order);
@@ -559,33 +561,11 @@ static uint32_t *morton_order(const double *points, size_t n) {
     key[i] = c;
     order[i] = (uint32_t)i;
   }
-  /* LSD radix sort of (key, index), 16 bits a pass over the 63-bit codes. */
-  uint64_t *k2 = key + n;
-  uint32_t *o2 = order + n;
-  size_t *count = malloc(65536 * sizeof *count);
-  if (!count) {
+  if (radix_sort_u64(key, order, n) != 0) {
     free(key);
-    return order;
+    free(order);
+    return NULL;
   }
-  for (int shift = 0; shift < 64; shift += 16) {
-    for (size_t b = 0; b < 65536; b++) count[b] = 0;
-    for (size_t i = 0; i < n; i++) count[(key[i] >> shift) & 0xffff]++;
-    size_t sum = 0;
-    for (size_t b = 0; b < 65536; b++) {
-      size_t c = count[b];
-      count[b] = sum;
-      sum += c;
-    }
-    for (size_t i = 0; i < n; i++) {
-      size_t d = count[(key[i] >> shift) & 0xffff]++;
-      k2[d] = key[i];
-      o2[d] = order[i];
-    }
-    uint64_t *tk = key; key = k2; k2 = tk;
-    uint32_t *to = order; order = o2; o2 = to;
-  }
-  free(count);
-  /* four passes: the sorted data is back in the first halves */
   free(key);
   return order;
 }

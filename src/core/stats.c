@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "radix_sort.h"
+
 struct stats_sorted {
   size_t n;
   double *values;   /* ascending, samples of weight 0 dropped */
@@ -63,40 +65,6 @@ static inline double double_of(uint64_t u) {
   return x;
 }
 
-/* Sorts key[0..n) ascending, carrying idx (may be NULL) along. */
-static int radix_sort(uint64_t *key, uint32_t *idx, size_t n) {
-  uint64_t *tk = malloc((n ? n : 1) * sizeof *tk);
-  uint32_t *ti = idx ? malloc((n ? n : 1) * sizeof *ti) : NULL;
-  size_t *count = malloc(65536 * sizeof *count);
-  if (!tk || (idx && !ti) || !count) {
-    free(tk);
-    free(ti);
-    free(count);
-    return -1;
-  }
-  for (int shift = 0; shift < 64; shift += 16) {
-    memset(count, 0, 65536 * sizeof *count);
-    for (size_t i = 0; i < n; i++) count[(key[i] >> shift) & 0xffff]++;
-    size_t sum = 0;
-    for (size_t b = 0; b < 65536; b++) {
-      size_t c = count[b];
-      count[b] = sum;
-      sum += c;
-    }
-    for (size_t i = 0; i < n; i++) {
-      size_t d = count[(key[i] >> shift) & 0xffff]++;
-      tk[d] = key[i];
-      if (idx) ti[d] = idx[i];
-    }
-    uint64_t *sk = key; key = tk; tk = sk;
-    uint32_t *si = idx; idx = ti; ti = si;
-  }
-  /* an even number of passes: the result is back in the caller's arrays */
-  free(tk);
-  free(ti);
-  free(count);
-  return 0;
-}
 
 stats_sorted_t *stats_sort(const stats_segment_t *seg, size_t nseg, int absolute) {
   size_t n = 0;
@@ -131,7 +99,7 @@ stats_sorted_t *stats_sort(const stats_segment_t *seg, size_t nseg, int absolute
       }
       key[m++] = key_of(get(&seg[k], i, absolute));
     }
-  if (radix_sort(key, idx, m) != 0) {
+  if (radix_sort_u64(key, idx, m) != 0) {
     free(key);
     free(idx);
     free(w);
