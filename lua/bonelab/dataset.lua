@@ -25,12 +25,8 @@ function dataset.new(samples)
   return setmetatable({samples = samples}, meta)
 end
 
-local function quote(path) return "'" .. path:gsub("'", "'\\''") .. "'" end
-
-local function mkdir(dir)
-  local ok = os.execute("mkdir -p " .. quote(dir))
-  return ok
-end
+local store = require "bonelab.store"
+local quote, mkdir = store.quote, store.mkdir
 
 -- The parameter names of the dataset, in the order of synth.param_names first, then the rest sorted.
 local function param_names(ds)
@@ -56,7 +52,8 @@ local function fmt(x) return string.format("%.17g", x) end
 -- ds:save(dir) -> true, or nil and a message
 function methods.save(ds, dir)
   if type(dir) ~= "string" then error("bad argument #1 to 'save' (directory name expected)", 2) end
-  if not mkdir(dir .. "/clean") then return nil, string.format("cannot create directory '%s'", dir) end
+  local made, why = mkdir(dir .. "/clean")
+  if not made then return nil, string.format("cannot save dataset to '%s': %s", dir, why) end
   local names = param_names(ds)
   local pf = io.open(dir .. "/params.csv", "w")
   local mf = io.open(dir .. "/manifest.csv", "w")

@@ -35,7 +35,8 @@ Cache.__index = Cache
 function model.cache(dir)
   if dir ~= nil and type(dir) ~= "string" then error("bad argument #1 to 'cache' (folder name or nil expected)", 2) end
   if dir then
-    if not os.execute("mkdir -p " .. quote(dir)) then return nil, string.format("cannot create folder '%s'", dir) end
+    local ok, err = store.mkdir(dir)
+    if not ok then return nil, err end
   end
   return setmetatable({dir = dir, memory = {}, lattices = {},
                        stats = {hits = 0, misses = 0, loaded = 0, stored = 0}}, Cache)

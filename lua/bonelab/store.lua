@@ -61,6 +61,9 @@ end
 -- Writes text to path atomically: true, or nil and a message.
 store.write_atomic = core.write_atomic
 
+-- Makes a folder and its parents (mkdir -p, without a shell): true, or nil and a message.
+store.mkdir = core.mkdir
+
 -- A path quoted for the shell.
 function store.quote(s) return "'" .. s:gsub("'", "'\\''") .. "'" end
 

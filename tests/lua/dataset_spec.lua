@@ -7,6 +7,8 @@ local ds = synth.population("chicken-metatarsus", {n = 3, seed = 2, vertices = 5
 assert(#ds == 3 and tostring(ds) == "dataset: 3 samples")
 local dir = helper.tmpdir()
 assert(ds:save(dir))
+-- a folder that cannot be made: nil and a message naming it, nothing raised
+helper.checkfail("cannot save dataset to '/proc/bonelab-no/x': cannot make folder", ds:save("/proc/bonelab-no/x"))
 local back = assert(dataset.load(dir))
 assert(#back == 3)
 for i = 1, 3 do
