@@ -499,7 +499,7 @@ local function reader(path, f)
   function r.fail(msg) error({model_load = string.format("cannot load model '%s': line %d: %s", path, r.line, msg)}) end
   function r.words(tag, count)
     local l = r.next()
-    if not l then r.fail("unexpected end of file (expected '" .. tag .. "')") end
+    if not l then r.fail("unexpected end of file" .. (tag and " (expected '" .. tag .. "')" or "")) end
     local w = {}
     for x in l:gmatch("%S+") do w[#w + 1] = x end
     if tag and w[1] ~= tag then r.fail(string.format("expected '%s', found '%s'", tag, tostring(w[1]))) end

@@ -7,6 +7,7 @@
 #include "align_pca.h"
 #include "mesh_check.h"
 #include "mesh_smooth.h"
+#include "mesh_transform.h"
 #include "synth_measure.h"
 
 int measure_check_bone_frame(const mesh_t *m, char err[BL_ERRLEN]) {
@@ -44,8 +45,15 @@ int measure_long_bone(const mesh_t *m, double params[SYNTH_NPARAMS], char err[BL
     mesh_free(smooth);
     return -1;
   }
+  /* and in the bone's own canonical frame, found from its shape: an alignment onto another bone leaves a
+   * turn of a degree or two, and the ends' sections are cut by planes normal to z */
+  double M[16];
   synth_measurement_t ms;
-  int status = synth_measure(smooth, &ms, err);
+  int status = synth_frame(smooth, M, err);
+  if (status == 0) {
+    mesh_transform(smooth, M);
+    status = synth_measure(smooth, &ms, err);
+  }
   mesh_free(smooth);
   if (status != 0) return -1;
   for (int k = 0; k < SYNTH_NPARAMS; k++) params[k] = ms.params[k];

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mesh_transform.h"
 #include "smooth_noise.h"
 #include "synth_measure.h"
 
@@ -338,18 +339,26 @@ static void grid_vertices(const grid_t *g, const shape_t *s, mesh_t *m) {
   }
 }
 
-/* The canonical frame: z from 0 to L exactly and c(0.5) on the z axis. */
+/* The canonical frame (synth_measure.h): the shaft axis along +z, the head's direction along x, c(0.5) on
+ * the z axis, and z from 0 to L exactly. The built bone is close to it; a few rigid steps and a stretch
+ * along z that makes the extent L (the bone is made, not measured, so it may be stretched) reach it. */
 static int normalise(mesh_t *m, double L, synth_measurement_t *ms, char err[BL_ERRLEN]) {
   double *V = m->vertices;
-  double z0 = V[2], z1 = V[2];
-  for (size_t i = 1; i < m->nvertices; i++) {
-    z0 = fmin(z0, V[3 * i + 2]);
-    z1 = fmax(z1, V[3 * i + 2]);
+  for (int it = 0;; it++) {
+    double z0 = V[2], z1 = V[2];
+    for (size_t i = 1; i < m->nvertices; i++) {
+      z0 = fmin(z0, V[3 * i + 2]);
+      z1 = fmax(z1, V[3 * i + 2]);
+    }
+    double zs = L / (z1 - z0);
+    for (size_t i = 0; i < m->nvertices; i++) V[3 * i + 2] = (V[3 * i + 2] - z0) * zs;
+    if (synth_measure(m, ms, err) != 0) return -1;
+    if (synth_frame_error(ms) <= SYNTH_FRAME_TOLERANCE || it == SYNTH_FRAME_ITERATIONS) break;
+    double M[16];
+    synth_frame_step(ms, M);
+    mesh_transform(m, M);
   }
-  double zs = L / (z1 - z0);
-  for (size_t i = 0; i < m->nvertices; i++) V[3 * i + 2] = (V[3 * i + 2] - z0) * zs;
   /* regions and sections depend on z only, so the translation below keeps them */
-  if (synth_measure(m, ms, err) != 0) return -1;
   for (size_t i = 0; i < m->nvertices; i++) {
     V[3 * i] -= ms->c50[0];
     V[3 * i + 1] -= ms->c50[1];
@@ -359,23 +368,23 @@ static int normalise(mesh_t *m, double L, synth_measurement_t *ms, char err[BL_E
 
 /* ---- the fit: Newton steps on the shape numbers, with a finite-difference Jacobian ---- */
 
-#define NX 9
+#define NX 10
 /* the parameter that each unknown mostly moves, in the order of the unknowns */
 static const int fitted[NX] = {SYNTH_HEAD_WIDTH, SYNTH_HEAD_HEIGHT, SYNTH_TAIL_WIDTH, SYNTH_TAIL_HEIGHT,
                                SYNTH_SHAFT_WIDTH, SYNTH_SHAFT_HEIGHT, SYNTH_HEAD_ANGLE, SYNTH_TAIL_ANGLE,
-                               SYNTH_BODY_ANGLE};
+                               SYNTH_BODY_ANGLE, SYNTH_TWIST_ANGLE};
 
 /* Unknowns: logarithms of the semi-axes, the shear angles, the bend over L and the twist. */
 static void shape_to_x(const shape_t *s, double L, double x[NX]) {
   x[0] = log(s->a_h), x[1] = log(s->b_h), x[2] = log(s->a_t), x[3] = log(s->b_t);
   x[4] = log(s->a_s), x[5] = log(s->b_s);
-  x[6] = atan(s->tilt_h), x[7] = atan(s->tilt_t), x[8] = s->bend / L;
+  x[6] = atan(s->tilt_h), x[7] = atan(s->tilt_t), x[8] = s->bend / L, x[9] = s->twist;
 }
 
-static void x_to_shape(const double x[NX], double L, shape_t *s) { /* keeps s->twist */
+static void x_to_shape(const double x[NX], double L, shape_t *s) {
   s->a_h = exp(x[0]), s->b_h = exp(x[1]), s->a_t = exp(x[2]), s->b_t = exp(x[3]);
   s->a_s = exp(x[4]), s->b_s = exp(x[5]);
-  s->tilt_h = tan(x[6]), s->tilt_t = tan(x[7]), s->bend = x[8] * L; /* the twist is not fitted */
+  s->tilt_h = tan(x[6]), s->tilt_t = tan(x[7]), s->bend = x[8] * L, s->twist = x[9];
 }
 
 /* Residuals, scaled so that 1 is the accepted error: 1e-4 relative for sizes, 0.01 degree for angles. */
@@ -397,7 +406,6 @@ static double norm_inf(const double r[NX]) {
 static int evaluate(const grid_t *g, const double *P, const double x[NX], mesh_t *m, synth_measurement_t *ms,
                     double r[NX], char err[BL_ERRLEN]) {
   shape_t s;
-  s.twist = P[SYNTH_TWIST_ANGLE] * RAD;
   x_to_shape(x, g->L, &s);
   for (int i = 0; i < 6; i++)
     if (!(fabs(x[i]) < 50)) return -1;

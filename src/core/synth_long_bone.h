@@ -19,23 +19,30 @@
  *                displaced toward +x.
  *   body_angle   atan2(d1.y, d1.z) - atan2(d2.y, d2.z), d1 = c(0.5) - c(0.25), d2 = c(0.75) - c(0.5): the
  *                bend of the shaft in the yz-plane; positive when mid-shaft bows toward +y (anterior).
- *   twist_angle  the rotation about +z (right hand) of the tail's sections against the head's, as built
- *                (sections below 15% of the length turned by the whole angle, above 85% not at all, smoothly
- *                in between). Measured as phi(T) - phi(H), where phi(R) is the direction, from +x, of the
- *                principal axis nearest to x of the area-weighted xy covariance of R's triangles (those
- *                whose centroid lies in R), in (-45, 45] degrees. That measurement is only as good as the
- *                ends are non-round: it is not fitted, unlike every other parameter.
- *   Angles are in degrees. The canonical frame also puts c(0.5) on the z axis; without twist the head's
- *   principal axes are x and y.
+ *   dir(E)       the direction of an end E (the head from z1 down, the tail from z0 up), in (-45, 45]
+ *                degrees from +x: its surface within 0.15 L of the end is cut into 15 bands, 0.01 L each, by
+ *                distance from the end (a face counts in the two bands around its centroid's distance,
+ *                with tent weights). Band k has N_k, the area-weighted sum of n n^T over the xy parts of
+ *                its faces' unit normals, and D_k = (N_xx - N_yy, 2 N_xy) / (N_xx + N_yy), negated when
+ *                D_k.x < 0 (the axis nearest x); dir(E) is half the angle of the sum of |D_k|^4 D_k. The
+ *                end's most directional bands decide: grooves (trochleae, the intercondylar groove), the
+ *                condyles, flat faces, the femoral neck, whose normals point mostly along one line;
+ *                round bands hardly count.
+ *   twist_angle  dir(T) - dir(H): positive when the tail is turned counter-clockwise seen from +z.
+ *   Angles are in degrees.
+ *
+ * The canonical frame is itself a measurement: the shaft axis c(0.75) - c(0.25) along +z, dir(H) = 0,
+ * c(0.5) on the z axis and z0 = 0 (synth_frame in synth_measure.h finds it from the shape).
  *
  * The generator makes the mesh hit these definitions to a relative 1e-4 (sizes) and 0.01 degree (angles),
- * at every resolution: it builds a bone from ten internal shape numbers, measures it, and corrects them by
- * Newton steps.
+ * at every resolution: it builds a bone from ten internal shape numbers (the twist among them), puts it in
+ * its canonical frame, measures it, and corrects them by Newton steps.
  *
  * Construction: a straight bone whose every horizontal section is star-shaped about the z axis, closed by two
  * caps that are graphs over their end sections (a grid of M-vertex rings and two poles, so that closedness,
  * manifoldness and orientation hold by construction); then a twist about z and shears in x and y that
- * depend on z only. Both are one-to-one maps of space, so the bone cannot intersect itself. */
+ * depend on z only, and a rigid motion and a stretch along z into the canonical frame. All are one-to-one
+ * maps of space, so the bone cannot intersect itself. */
 #ifndef BONELAB_SYNTH_LONG_BONE_H
 #define BONELAB_SYNTH_LONG_BONE_H
 

@@ -3,6 +3,10 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
+
+#include "align_pca.h"
+#include "mesh_transform.h"
 
 #define NSECTIONS 7
 static const double section_at[NSECTIONS] = {0.05, 0.15, 0.25, 0.5, 0.75, 0.85, 0.95};
@@ -52,30 +56,52 @@ static void add_crossing(section_t *s, const double *a, const double *b, const d
   s->segments++;
 }
 
-typedef struct moments {
-  double w, sx, sy, sxx, sxy, syy;
-} moments_t;
+/* ---- the direction of an end: bands of its surface, their normals, weighted by anisotropy ---- */
 
-/* Exact area integrals of 1, x, y, xx, xy, yy over a triangle. */
-static void add_moments(moments_t *mo, const double *a, const double *b, const double *c, double area) {
-  double s[2] = {a[0] + b[0] + c[0], a[1] + b[1] + c[1]};
-  mo->w += area;
-  mo->sx += area * s[0] / 3;
-  mo->sy += area * s[1] / 3;
-  mo->sxx += area / 12 * (a[0] * a[0] + b[0] * b[0] + c[0] * c[0] + s[0] * s[0]);
-  mo->syy += area / 12 * (a[1] * a[1] + b[1] * b[1] + c[1] * c[1] + s[1] * s[1]);
-  mo->sxy += area / 12 * (a[0] * a[1] + b[0] * b[1] + c[0] * c[1] + s[0] * s[1]);
+#define END_BANDS 15      /* bands of END_BAND L each, from the end's extreme z inward: the outer 15% */
+#define END_BAND 0.01
+
+typedef struct bands {
+  double nxx[END_BANDS + 1], nxy[END_BANDS + 1], nyy[END_BANDS + 1]; /* area-weighted n n^T, xy part */
+} bands_t;
+
+/* Adds a face of area `area` and unit normal n at band coordinate d (distance from the end over END_BAND L)
+ * to the two bands around it, with tent weights, so that a face moving along z moves its weight smoothly
+ * (the fit takes finite differences of the directions); a face beyond the last band counts for nothing. */
+static void add_band(bands_t *b, double d, const double n[3], double area) {
+  if (!(d >= 0) || d >= END_BANDS) return;
+  double k0 = floor(d), t = d - k0;
+  int k = (int)k0;
+  double w[2] = {area * (1 - t), area * t};
+  for (int i = 0; i < 2; i++) {
+    b->nxx[k + i] += w[i] * n[0] * n[0];
+    b->nxy[k + i] += w[i] * n[0] * n[1];
+    b->nyy[k + i] += w[i] * n[1] * n[1];
+  }
 }
 
-/* Direction of the principal axis nearest to x, in (-pi/4, pi/4]. */
-static double principal_phi(const moments_t *mo) {
-  double mx = mo->sx / mo->w, my = mo->sy / mo->w;
-  double cxx = mo->sxx / mo->w - mx * mx, cyy = mo->syy / mo->w - my * my, cxy = mo->sxy / mo->w - mx * my;
-  double phi = 0.5 * atan2(2 * cxy, cxx - cyy); /* the major axis, in (-pi/2, pi/2] */
-  const double q = 0.7853981633974483;
-  if (phi > q) phi -= 2 * q;
-  else if (phi <= -q) phi += 2 * q;
-  return phi;
+static double band_weight(const bands_t *b) {
+  double w = 0;
+  for (int k = 0; k < END_BANDS; k++) w += b->nxx[k] + b->nyy[k];
+  return w;
+}
+
+/* The direction of an end, in (-pi/4, pi/4]: each band's tensor gives its anisotropy D = (nxx - nyy, 2 nxy)
+ * / (nxx + nyy) (twice its axis angle, with length the anisotropy), turned to the axis nearest x (D.x >= 0);
+ * the bands are summed with weight |D|^4, so that the end's most directional bands (a groove, condyles,
+ * a flat face) decide and round ones hardly count; half the angle of the sum is the direction. */
+static double end_phi(const bands_t *b) {
+  double S[2] = {0, 0};
+  for (int k = 0; k < END_BANDS; k++) {
+    double tr = b->nxx[k] + b->nyy[k];
+    if (!(tr > 0)) continue;
+    double D[2] = {(b->nxx[k] - b->nyy[k]) / tr, 2 * b->nxy[k] / tr};
+    if (D[0] < 0) D[0] = -D[0], D[1] = -D[1];
+    double a2 = D[0] * D[0] + D[1] * D[1], w = a2 * a2;
+    S[0] += w * D[0];
+    S[1] += w * D[1];
+  }
+  return 0.5 * atan2(S[1], S[0]);
 }
 
 static double deg(double r) { return r * 57.29577951308232; }
@@ -120,7 +146,10 @@ int synth_measure(const mesh_t *m, synth_measurement_t *out, char err[BL_ERRLEN]
     sec[k].lo[0] = sec[k].lo[1] = INFINITY;
     sec[k].hi[0] = sec[k].hi[1] = -INFINITY;
   }
-  moments_t head = {0}, tail = {0};
+  bands_t head, tail;
+  memset(&head, 0, sizeof head);
+  memset(&tail, 0, sizeof tail);
+  double band = END_BAND * L;
   for (size_t f = 0; f < m->nfaces; f++) {
     const uint32_t *t = m->faces + 3 * f;
     const double *a = V + 3 * t[0], *b = V + 3 * t[1], *c = V + 3 * t[2];
@@ -128,13 +157,17 @@ int synth_measure(const mesh_t *m, synth_measurement_t *out, char err[BL_ERRLEN]
     for (int k = 0; k < NSECTIONS; k++)
       if (lo < h[k] && hi >= h[k]) add_crossing(&sec[k], a, b, c, h[k]);
     double zc = (a[2] + b[2] + c[2]) / 3;
-    if (zc >= zh || zc <= zt) {
+    if (zc >= z1 - END_BANDS * band || zc <= z0 + END_BANDS * band) {
       double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
       double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
       double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
                      e1[0] * e2[1] - e1[1] * e2[0]};
-      double area = 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      add_moments(zc >= zh ? &head : &tail, a, b, c, area);
+      double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (nn > 0) {
+        double u[3] = {n[0] / nn, n[1] / nn, n[2] / nn};
+        add_band(&head, (z1 - zc) / band, u, 0.5 * nn);
+        add_band(&tail, (zc - z0) / band, u, 0.5 * nn);
+      }
     }
   }
   double cx[NSECTIONS], cy[NSECTIONS];
@@ -146,7 +179,7 @@ int synth_measure(const mesh_t *m, synth_measurement_t *out, char err[BL_ERRLEN]
     cx[k] = sec[k].cx6 / (3 * sec[k].area2);
     cy[k] = sec[k].cy6 / (3 * sec[k].area2);
   }
-  if (!(head.w > 0) || !(tail.w > 0)) {
+  if (!(band_weight(&head) > 0) || !(band_weight(&tail) > 0)) {
     if (err) snprintf(err, BL_ERRLEN, "the mesh has no surface in its head or tail region");
     return -1;
   }
@@ -163,12 +196,72 @@ int synth_measure(const mesh_t *m, synth_measurement_t *out, char err[BL_ERRLEN]
   P[SYNTH_HEAD_ANGLE] = deg(atan2(cx[S95] - cx[S85], fz) - shaft);
   P[SYNTH_TAIL_ANGLE] = deg(shaft - atan2(cx[S15] - cx[S05], fz));
   P[SYNTH_BODY_ANGLE] = deg(atan2(cy[S50] - cy[S25], 0.25 * L) - atan2(cy[S75] - cy[S50], 0.25 * L));
-  out->head_phi = principal_phi(&head);
-  out->tail_phi = principal_phi(&tail);
+  out->head_phi = end_phi(&head);
+  out->tail_phi = end_phi(&tail);
   P[SYNTH_TWIST_ANGLE] = deg(out->tail_phi - out->head_phi);
   out->z0 = z0;
   out->z1 = z1;
   out->c50[0] = cx[S50];
   out->c50[1] = cy[S50];
+  double sx = cx[S75] - cx[S25], sy = cy[S75] - cy[S25], sz = 0.5 * L, sn = sqrt(sx * sx + sy * sy + sz * sz);
+  out->shaft[0] = sx / sn, out->shaft[1] = sy / sn, out->shaft[2] = sz / sn;
   return 0;
+}
+
+void synth_frame_step(const synth_measurement_t *ms, double M[16]) {
+  /* the least rotation taking the shaft axis s onto +z (Rodrigues), then a turn about z by -head_phi */
+  const double *s = ms->shaft;
+  double k[3] = {s[1], -s[0], 0}, sn = sqrt(k[0] * k[0] + k[1] * k[1]), c = s[2];
+  double A[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  if (sn > 0) {
+    k[0] /= sn, k[1] /= sn;
+    double K[9] = {0, -k[2], k[1], k[2], 0, -k[0], -k[1], k[0], 0}, K2[9];
+    for (int r = 0; r < 3; r++)
+      for (int q = 0; q < 3; q++) K2[3 * r + q] = K[3 * r] * K[q] + K[3 * r + 1] * K[3 + q] + K[3 * r + 2] * K[6 + q];
+    for (int i = 0; i < 9; i++) A[i] += sn * K[i] + (1 - c) * K2[i];
+  }
+  double cr = cos(ms->head_phi), sr = -sin(ms->head_phi), R[9];
+  for (int q = 0; q < 3; q++) {
+    R[q] = cr * A[q] - sr * A[3 + q];
+    R[3 + q] = sr * A[q] + cr * A[3 + q];
+    R[6 + q] = A[6 + q];
+  }
+  /* about the centre of the mid-shaft section, which it keeps */
+  double o[3] = {ms->c50[0], ms->c50[1], 0.5 * (ms->z0 + ms->z1)};
+  for (int r = 0; r < 3; r++) {
+    for (int q = 0; q < 3; q++) M[4 * r + q] = R[3 * r + q];
+    M[4 * r + 3] = o[r] - (R[3 * r] * o[0] + R[3 * r + 1] * o[1] + R[3 * r + 2] * o[2]);
+  }
+  M[12] = M[13] = M[14] = 0;
+  M[15] = 1;
+}
+
+double synth_frame_error(const synth_measurement_t *ms) {
+  return fmax(acos(fmin(1, ms->shaft[2])), fabs(ms->head_phi));
+}
+
+int synth_frame(const mesh_t *m, double M[16], char err[BL_ERRLEN]) {
+  mesh_t *w = mesh_copy(m);
+  if (!w) {
+    if (err) snprintf(err, BL_ERRLEN, "not enough memory to find the mesh's frame");
+    return -1;
+  }
+  double T[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  synth_measurement_t ms;
+  int status = -1;
+  for (int it = 0; it < SYNTH_FRAME_ITERATIONS; it++) {
+    if (synth_measure(w, &ms, err) != 0) goto done;
+    if (synth_frame_error(&ms) <= SYNTH_FRAME_TOLERANCE) break;
+    double S[16];
+    synth_frame_step(&ms, S);
+    mesh_transform(w, S);
+    align_mat_mul(S, T, T);
+  }
+  /* then c(0.5) onto the z axis and z0 to 0 */
+  double D[16] = {1, 0, 0, -ms.c50[0], 0, 1, 0, -ms.c50[1], 0, 0, 1, -ms.z0, 0, 0, 0, 1};
+  align_mat_mul(D, T, M);
+  status = 0;
+done:
+  mesh_free(w);
+  return status;
 }

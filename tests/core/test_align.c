@@ -209,9 +209,12 @@ static void measureMatchesTheDefinitions(void) {
   synth_measurement_t ms;
   char err[BL_ERRLEN];
   CHECK(measure_long_bone(m, P, err) == 0);
-  /* exactly synth's definitions on the Taubin-smoothed copy ... */
+  /* exactly synth's definitions on the Taubin-smoothed copy in its own canonical frame ... */
   mesh_t *s = mesh_copy(m);
   CHECK(mesh_smooth_taubin(s, MEASURE_SMOOTHING, 0.5, -0.53, err) == 0);
+  double F[16];
+  CHECK(synth_frame(s, F, err) == 0);
+  mesh_transform(s, F);
   CHECK(synth_measure(s, &ms, err) == 0);
   for (int k = 0; k < SYNTH_NPARAMS; k++) CHECK(P[k] == ms.params[k]);
   /* ... which on a clean bone is within 0.5% (sizes) and 0.3 degree (angles) of the unsmoothed values */
@@ -222,6 +225,27 @@ static void measureMatchesTheDefinitions(void) {
   }
   mesh_free(s);
   mesh_free(m);
+}
+
+/* The frame is the bone's own: a turn about the long axis and a tilt of it, as an alignment onto another
+ * bone leaves, change no parameter (they changed widths by 2.6% and head and tail angles by 2 degrees). */
+static void measureIsTheSameAfterASmallTurnAndTilt(void) {
+  for (int style = 0; style < SYNTH_NSTYLES; style++) {
+    mesh_t *m = bone((synth_style_t)style, 8000, 3);
+    double P[SYNTH_NPARAMS], Q[SYNTH_NPARAMS];
+    char err[BL_ERRLEN];
+    CHECK(measure_long_bone(m, P, err) == 0);
+    mesh_rotate(m, (const double[3]){0, 0, 1}, 2.5, NULL);
+    mesh_rotate(m, (const double[3]){0, 1, 0}, -2, NULL);
+    mesh_rotate(m, (const double[3]){1, 0, 0}, 1.5, NULL);
+    mesh_translate(m, 3, -4, 5);
+    CHECK(measure_long_bone(m, Q, err) == 0);
+    for (int k = 0; k < SYNTH_NPARAMS; k++) {
+      int angle = k >= SYNTH_HEAD_ANGLE && k <= SYNTH_TWIST_ANGLE;
+      CHECK_NEAR(Q[k], P[k], angle ? 1e-3 : 1e-5 * P[k]);
+    }
+    mesh_free(m);
+  }
 }
 
 static void measureRejectsBadMeshes(void) {
@@ -255,6 +279,7 @@ int main(void) {
   RUN(icpWithScale);
   RUN(icpRejectsBadInput);
   RUN(measureMatchesTheDefinitions);
+  RUN(measureIsTheSameAfterASmallTurnAndTilt);
   RUN(measureRejectsBadMeshes);
   return TEST_SUMMARY();
 }

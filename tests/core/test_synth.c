@@ -94,7 +94,6 @@ static void longBoneHitsItsParameters(void) {
     CHECK(synth_measure(m, &ms, err) == 0);
     for (int k = 0; k < SYNTH_NPARAMS; k++) {
       int angle = k >= SYNTH_HEAD_ANGLE && k <= SYNTH_TWIST_ANGLE;
-      if (k == SYNTH_TWIST_ANGLE) continue; /* built, not fitted: see longBoneTwistIsBuilt */
       double tol = angle ? 0.03 : k == SYNTH_LENGTH ? 1e-9 * P[k] : 3e-4 * P[k];
       CHECK_NEAR(ms.params[k], P[k], tol);
     }
@@ -106,28 +105,39 @@ static void longBoneHitsItsParameters(void) {
 
     CHECK_NEAR(ms.c50[0], 0, 1e-3);
     CHECK_NEAR(ms.c50[1], 0, 1e-3);
+    CHECK(synth_frame_error(&ms) < 1e-9); /* the shaft axis along z, the head's direction along x */
     mesh_free(m);
   }
 }
 
-/* The twist is built, not fitted; without variation its principal-axis measurement follows it. */
-static void longBoneTwistIsBuilt(void) {
-  for (int twist = -10; twist <= 10; twist += 10) {
-    double P[SYNTH_NPARAMS];
-    synth_options_t o;
-    synth_options_defaults(&o);
-    synth_long_bone_defaults(SYNTH_STYLE_METATARSUS, 80, P);
-    P[SYNTH_TWIST_ANGLE] = twist;
-    char err[BL_ERRLEN];
-    mesh_t *m = synth_long_bone(P, &o, err);
-    CHECK(m != NULL);
-    if (!m) continue;
-    synth_measurement_t ms;
-    CHECK(synth_measure(m, &ms, err) == 0);
-    fprintf(stderr, "  twist %d built, %.2f measured\n", twist, ms.params[SYNTH_TWIST_ANGLE]);
-    CHECK_NEAR(ms.params[SYNTH_TWIST_ANGLE], twist, 1.5);
-    mesh_free(m);
-  }
+/* The twist is fitted to its definition like every other parameter, with or without variation, to 30
+ * degrees either way (at 40 a metatarsus tail cannot have its width and height: they are extents along x
+ * and y of a section turned that far). */
+static void longBoneHitsItsTwist(void) {
+  for (int style = 0; style < SYNTH_NSTYLES; style++)
+    for (int twist = -30; twist <= 30; twist += 15) {
+      double P[SYNTH_NPARAMS];
+      synth_options_t o;
+      synth_options_defaults(&o);
+      o.style = (synth_style_t)style;
+      o.vertices = 8000;
+      o.variation = twist % 30 ? 0.05 : 0;
+      o.seed = (uint64_t)(twist + 100);
+      synth_long_bone_defaults(o.style, style ? 200 : 80, P);
+      P[SYNTH_TWIST_ANGLE] = twist;
+      char err[BL_ERRLEN];
+      mesh_t *m = synth_long_bone(P, &o, err);
+      CHECK(m != NULL);
+      if (!m) {
+        fprintf(stderr, "twist %d: %s\n", twist, err);
+        continue;
+      }
+      synth_measurement_t ms;
+      CHECK(synth_measure(m, &ms, err) == 0);
+      CHECK_NEAR(ms.params[SYNTH_TWIST_ANGLE], twist, 0.03);
+      CHECK_NEAR(ms.head_phi, 0, 1e-9);
+      mesh_free(m);
+    }
 }
 
 static void longBoneResolutionFollowsVertices(void) {
@@ -291,7 +301,7 @@ int main(void) {
   RUN(longBoneIsClosedManifoldOutward);
   RUN(longBoneIsReproducibleBitForBit);
   RUN(longBoneHitsItsParameters);
-  RUN(longBoneTwistIsBuilt);
+  RUN(longBoneHitsItsTwist);
   RUN(longBoneResolutionFollowsVertices);
   RUN(longBoneRejectsBadParameters);
   RUN(measureRejectsEmptyAndFlatMeshes);

@@ -23,15 +23,14 @@ local function inverse_pose(P)
   return inv
 end
 
--- Two checks on posed, noisy populations, every sample and every parameter:
+-- Two checks on posed, noisy populations, every sample and every parameter, against the truth:
 -- 1. measurement: each scan in its canonical frame (its true pose undone) is measured within 1% (length),
 --    3% (widths, heights) and 2 degrees (angles) of the truth: noise and resolution are the measurement's
 --    to handle;
--- 2. end to end: each scan aligned onto a bone of its style (align.dataset), then measured: the sizes are
---    held to the same limits; the angles are printed, not asserted, because an alignment onto a
---    different bone leaves a turn about the long axis of a degree or two (a roundish distal femur), which
---    mixes the xz- and yz-plane angles (issue 5 stays open on this; see its note).
--- The truth of twist_angle is what synth.measure finds on the clean bone (twist is built, not fitted).
+-- 2. end to end: each scan aligned onto a bone of its style (align.dataset), then measured, to the same
+--    limits: the alignment leaves a turn about the long axis and a tilt of a degree or two, which the
+--    measurement undoes by finding the bone's own canonical frame from its shape.
+-- And the clean bones measure as their truth: the generator fits every parameter, the twist too.
 for _, case in ipairs {{"chicken-metatarsus", "metatarsus"}, {"pig-femur", "femur"}} do
   local ds = synth.population(case[1], {n = 5, seed = 9, pose = true, noise = 0.03, vertices = {8000, 12000}})
   local ref = synth.long_bone({}, {style = case[2], vertices = 10000})
@@ -44,15 +43,15 @@ for _, case in ipairs {{"chicken-metatarsus", "metatarsus"}, {"pig-femur", "femu
     local clean = synth_core.measure(ds[i].clean)
     local canonical = measure.long_bone(ds[i].mesh:copy():transform(inverse_pose(ds[i].pose)))
     for _, k in ipairs(names) do
-      local t = k == "twist_angle" and clean[k] or truth[k]
+      local t = truth[k]
+      assert(err(k, clean[k], t) <= (k:find("angle") and 0.03 or k == "length" and 1e-9 or 0.03),
+             string.format("%s %s of the clean bone: %.4f, truth %.4f", ds[i].name, k, clean[k], t))
       local e = err(k, canonical[k], t)
       assert(e <= tolerance(k), string.format("%s %s: measured %.4f, truth %.4f", ds[i].name, k, canonical[k], t))
       worst[k] = math.max(worst[k] or 0, e)
       local e2 = err(k, rows[i][k], t)
-      if not k:find("angle") then
-        assert(e2 <= tolerance(k), string.format("%s %s after alignment: measured %.4f, truth %.4f", ds[i].name,
-                                                 k, rows[i][k], t))
-      end
+      assert(e2 <= tolerance(k), string.format("%s %s after alignment: measured %.4f, truth %.4f", ds[i].name,
+                                               k, rows[i][k], t))
       worst_e2e[k] = math.max(worst_e2e[k] or 0, e2)
     end
   end

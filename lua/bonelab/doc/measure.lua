@@ -11,14 +11,18 @@ lambda|mu filter: widths and heights are extents, and scanner noise would otherw
 them (by about 3% of an 8 mm height for 0.03 mm noise). On a clean bone the smoothing changes sizes by
 under 0.5% and angles by under 0.3 degree.
 
-The frame is taken as given, as the definitions are: widths are x-extents and heights y-extents, so a turn
-about z changes them, and a tilt of z changes lengths and angles. The principal-axes frame of align.pca is
-a bone frame but not the canonical one (its x is the direction of the middle variance): to measure the
-generator's parameters, align onto a bone in the canonical frame, align.dataset(ds, {reference =
-synth.long_bone({}, {style = ...})}). On synthetic populations with noise, in their canonical frames, every
-sample is within 0.1% (length), 0.5% (widths, heights) and 0.3 degree (angles) of its truth. Aligned onto
-another bone instead, sizes stay within 3%, but the alignment leaves a turn about the long axis of up to
-2 degrees (a roundish distal femur), and the head and tail angles then err by up to about 2 degrees.
+The frame is the bone's own. The definitions hold in the canonical frame, which is itself a measurement
+of the shape (synth.long_bone: the shaft axis c(0.75) - c(0.25) along z, the head's direction dir(H)
+along x, c(0.5) on the z axis); measure.long_bone finds it from the smoothed copy, by a few rigid steps
+from the frame the mesh is in, before it measures. So a turn about the long axis or a tilt of it (as an
+alignment onto another bone leaves) changes no parameter, where it changed widths by 2.6% and the head and
+tail angles by 2 degrees when the frame was taken as given. The mesh must still be in a bone frame: its
+long axis within 20 degrees of z, the proximal end up, and its x within 45 degrees of the head's direction
+(the principal-axes frame of align.pca can be 90 degrees off: its x is the direction of the middle
+variance, and a nearly round end may have it either way; align onto a bone in the canonical frame,
+align.dataset(ds, {reference = synth.long_bone({}, {style = ...})}), to be sure). On synthetic
+populations with noise, posed and aligned so, every sample is within 0.1% (length), 0.5% (widths,
+heights) and 0.5 degree (angles) of its truth.
 
 measure.params gives the parameter table of a dataset: measured, or the user's own values (the dataset's
 params.csv, as ds[i].params), or a mix: the first paper measured by hand, and both are first-class.]],

@@ -26,22 +26,34 @@ angles in degrees. Every parameter is a measurement of the mesh, with these defi
                 is displaced toward +x.
   body_angle    atan2(d1.y, d1.z) - atan2(d2.y, d2.z) with d1 = c(0.5) - c(0.25), d2 = c(0.75) - c(0.5):
                 bend of the shaft in the yz-plane; positive when mid-shaft bows toward +y.
-  twist_angle   rotation about +z (right hand) of the tail's sections against the head's, as built: the
-                sections below 0.15 L turn by the whole angle, those above 0.85 L not at all, smoothly in
-                between. Measured as phi(T) - phi(H), phi(R) the direction from +x of the principal axis
-                nearest to x of the area-weighted xy covariance of the triangles whose centroid lies in
-                R. That measurement follows the built twist to about 0.1 degree for bones without
-                variation; with variation it is only as good as the ends are non-round.
+  dir(E)        direction of an end E (the head measured from z1 down, the tail from z0 up), in (-45, 45]
+                degrees from +x: the surface within 0.15 L of the end is cut into 15 bands of 0.01 L by
+                distance from the end (a face counts in the two bands around its centroid's distance,
+                with tent weights); band k has N_k, the area-weighted sum of n n^T of the xy parts of its
+                faces' unit normals, and D_k = (N_xx - N_yy, 2 N_xy) / (N_xx + N_yy), negated when its
+                first component is negative (the axis nearest x); dir(E) is half the angle of the sum of
+                |D_k|^4 D_k. The most directional bands decide (the trochleae and the intercondylar
+                groove, the condyles, flat faces, the femoral neck: normals mostly along one line), round
+                ones hardly count, so that a nearly round end still has a direction.
+  twist_angle   dir(T) - dir(H): rotation about +z (right hand) of the distal end against the proximal end.
 
-The generator fits its internal shape to these definitions: every parameter but the twist is hit to a
-relative 3e-4 (sizes) or 0.03 degree (angles), at every resolution; the length exactly. The frame also
-puts c(0.5) on the z axis. synth.measure implements the definitions, as the reference for measure.
+The canonical frame is itself a measurement of the shape: the shaft axis c(0.75) - c(0.25) along +z,
+dir(H) = 0, c(0.5) on the z axis and z0 = 0. measure.long_bone finds it from the shape before it measures.
+
+The generator fits its internal shape to these definitions, the twist too: every parameter is hit to a
+relative 3e-4 (sizes) or 0.03 degree (angles), at every resolution, with or without variation; the length
+exactly. synth.measure implements the definitions, as the reference for measure. How well the twist's
+definition follows the generator's own turn of the distal end (the principal axes of the ends, used
+before, strayed up to 40 degrees from it on a nearly round end): within 2.2 degrees (pig femur) and 3.9
+degrees (chicken metatarsus, whose rounder proximal end has round cotylae and no groove) over 20 bones
+with variation 0.03.
 
 Construction: every horizontal section of the straight bone is star-shaped about the z axis (a
 superellipse with lobes: condyles, notch and grooves, hypotarsus, femoral head, trochanter), the ends are
 caps that are graphs over their end sections (trochleae, cotylae, condyles and a head dome), a grid of rings
-and two poles. Then a twist about z and shears in x and y that depend on z only: one-to-one maps of space,
-so the bone cannot intersect itself. The femoral head is a simplification: no section can be wider at the
+and two poles. Then a twist about z and shears in x and y that depend on z only, and a rigid motion and a
+stretch along z into the canonical frame: one-to-one maps of space, so the bone cannot intersect itself.
+The femoral head is a simplification: no section can be wider at the
 head than at its neck in y.]],
   entries = {
     {name = "synth.long_bone", usage = "synth.long_bone(params [, {vertices =, style =, variation =, seed =}]) -> m",
