@@ -2,6 +2,9 @@
 #include "closest.h"
 
 #include <embree3/rtcore.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <float.h>
 #include <math.h>
 #include <pthread.h>
@@ -13,12 +16,17 @@
 
 #define CHUNK 2048 /* batch points per task: consecutive points share a warm start */
 
+/* A BVH built by Embree's builder (rtcBuildBVH) from our node and leaf callbacks; see node4_t. */
+typedef struct bvh {
+  RTCBVH bvh;               /* owns the nodes; NULL until built */
+  uintptr_t root;
+} bvh_t;
+
 struct closest_index {
   const mesh_t *mesh;
-  double scale;             /* largest absolute coordinate: the size of float rounding in Embree */
-  RTCScene faces;           /* one user primitive per face, or NULL */
-  RTCScene vertices;        /* one user primitive per vertex, or NULL */
-  float *fvertices;         /* nvertices by 3 (+1 padding): the float copy Embree's triangle BVH is built on */
+  double scale;             /* largest absolute coordinate: the size of float rounding in the boxes */
+  bvh_t faces;              /* over the faces */
+  bvh_t vertices;           /* over the vertices */
   double *face_normals;     /* nfaces by 3, unit (zero for a degenerate face) */
   double *edge_normals;     /* nfaces by 3 by 3: pseudo-normal of edge k of face f */
   double *vertex_normals;   /* nvertices by 3: angle-weighted pseudo-normals */
@@ -171,22 +179,89 @@ void closest_on_triangle(const double p[3], const double a[3], const double b[3]
   fill_hit(hit, &r, v);
 }
 
-/* ---- Embree callbacks ---- */
+/* ---- the BVH: built by Embree's BVH builder, traversed here ---- */
 
-typedef struct query {
-  const closest_index_t *ix;
-  const double *p;
-  closest_hit_t best;
-  double slack; /* added to the radius: float rounding of the query point and of Embree's tests */
-} query_t;
+/* A node of the 4-wide BVH: the boxes of its children in float, one axis at a time (so that one SSE
+ * instruction tests all four), rounded outward from the double coordinates; and the children: a node
+ * pointer, or a primitive (face or vertex) id shifted left once with the low bit set, or 0 for an empty
+ * slot (whose box is empty: lower +inf, upper -inf, so it is never near). Leaves hold one primitive, so the
+ * box of a face is tested four at a time in its parent, and only faces whose box is within reach get the
+ * exact test. */
+typedef struct node4 {
+  float lo[3][4];
+  float hi[3][4];
+  uintptr_t child[4];
+} node4_t;
 
-static float radius_up(double r) {
-  float f = (float)r;
-  if ((double)f < r) f = nextafterf(f, INFINITY);
-  return f;
+#define PRIM(ref) ((uint32_t)((ref) >> 1))
+#define IS_PRIM(ref) ((ref) & 1u)
+#define STACK 256 /* 3 per level for the deepest tree Embree builds (maxDepth 32), with room to spare */
+
+static void *create_node(RTCThreadLocalAllocator alloc, unsigned nchildren, void *user) {
+  (void)nchildren;
+  (void)user;
+  node4_t *n = rtcThreadLocalAlloc(alloc, sizeof *n, 64);
+  if (!n) return NULL;
+  for (int k = 0; k < 3; k++)
+    for (int c = 0; c < 4; c++) {
+      n->lo[k][c] = INFINITY;
+      n->hi[k][c] = -INFINITY;
+    }
+  memset(n->child, 0, sizeof n->child);
+  return n;
 }
 
-static void round_box(struct RTCBounds *o, const double lo[3], const double hi[3]) {
+static void set_children(void *node, void **children, unsigned nchildren, void *user) {
+  (void)user;
+  node4_t *n = node;
+  for (unsigned c = 0; c < nchildren && c < 4; c++) n->child[c] = (uintptr_t)children[c];
+}
+
+static void set_bounds(void *node, const struct RTCBounds **bounds, unsigned nchildren, void *user) {
+  (void)user;
+  node4_t *n = node;
+  for (unsigned c = 0; c < nchildren && c < 4; c++) {
+    n->lo[0][c] = bounds[c]->lower_x; n->lo[1][c] = bounds[c]->lower_y; n->lo[2][c] = bounds[c]->lower_z;
+    n->hi[0][c] = bounds[c]->upper_x; n->hi[1][c] = bounds[c]->upper_y; n->hi[2][c] = bounds[c]->upper_z;
+  }
+}
+
+/* A leaf of more than one primitive (the builder is asked for one per leaf, so this is a safeguard): a
+ * small tree of nodes over them. */
+static void *leaf_tree(RTCThreadLocalAllocator alloc, const struct RTCBuildPrimitive *p, size_t n) {
+  if (n == 1) return (void *)((uintptr_t)p[0].primID << 1 | 1u);
+  node4_t *node = create_node(alloc, 4, NULL);
+  if (!node) return NULL;
+  size_t per = (n + 3) / 4;
+  for (unsigned c = 0; c < 4 && c * per < n; c++) {
+    const struct RTCBuildPrimitive *q = p + c * per;
+    size_t m = n - c * per < per ? n - c * per : per;
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < m; i++) {
+      const float l[3] = {q[i].lower_x, q[i].lower_y, q[i].lower_z}, h[3] = {q[i].upper_x, q[i].upper_y, q[i].upper_z};
+      for (int k = 0; k < 3; k++) {
+        if (l[k] < lo[k]) lo[k] = l[k];
+        if (h[k] > hi[k]) hi[k] = h[k];
+      }
+    }
+    for (int k = 0; k < 3; k++) {
+      node->lo[k][c] = lo[k];
+      node->hi[k][c] = hi[k];
+    }
+    void *sub = leaf_tree(alloc, q, m);
+    if (!sub) return NULL;
+    node->child[c] = (uintptr_t)sub;
+  }
+  return node;
+}
+
+static void *create_leaf(RTCThreadLocalAllocator alloc, const struct RTCBuildPrimitive *prims, size_t n,
+                         void *user) {
+  (void)user;
+  return n ? leaf_tree(alloc, prims, n) : NULL;
+}
+
+static void round_box(struct RTCBuildPrimitive *o, const double lo[3], const double hi[3]) {
   float l[3], h[3];
   for (int k = 0; k < 3; k++) {
     l[k] = (float)lo[k];
@@ -198,118 +273,196 @@ static void round_box(struct RTCBounds *o, const double lo[3], const double hi[3
   o->upper_x = h[0]; o->upper_y = h[1]; o->upper_z = h[2];
 }
 
-static void vertex_bounds(const struct RTCBoundsFunctionArguments *args) {
-  const mesh_t *m = ((const closest_index_t *)args->geometryUserPtr)->mesh;
-  const double *x = m->vertices + 3 * (size_t)args->primID;
-  round_box(args->bounds_o, x, x);
+/* Builds the BVH over n primitives, the box of primitive i from box(user, i, lo, hi). */
+static int build_bvh(bvh_t *out, size_t n, void (*box)(const mesh_t *, size_t, double[3], double[3]),
+                     const mesh_t *m, char err[BL_ERRLEN]) {
+  struct RTCBuildPrimitive *prims = aligned_alloc(32, (n ? n : 1) * sizeof *prims); /* RTC_ALIGN(32) */
+  if (!prims) {
+    snprintf(err, BL_ERRLEN, "cannot build the closest-point index: out of memory");
+    return -1;
+  }
+  for (size_t i = 0; i < n; i++) {
+    double lo[3], hi[3];
+    box(m, i, lo, hi);
+    round_box(prims + i, lo, hi);
+    prims[i].geomID = 0;
+    prims[i].primID = (unsigned)i;
+  }
+  device_error[0] = 0;
+  out->bvh = rtcNewBVH(device);
+  if (!out->bvh) {
+    free(prims);
+    snprintf(err, BL_ERRLEN, "cannot build the closest-point index: %s",
+             device_error[0] ? device_error : "out of memory");
+    return -1;
+  }
+  struct RTCBuildArguments a = rtcDefaultBuildArguments();
+  a.buildQuality = RTC_BUILD_QUALITY_LOW;
+  a.maxBranchingFactor = 4;
+  a.minLeafSize = 1;
+  a.maxLeafSize = 1;
+  a.traversalCost = 1.0f;
+  a.intersectionCost = 1.0f;
+  a.bvh = out->bvh;
+  a.primitives = prims;
+  a.primitiveCount = n;
+  a.primitiveArrayCapacity = n;
+  a.createNode = create_node;
+  a.setNodeChildren = set_children;
+  a.setNodeBounds = set_bounds;
+  a.createLeaf = create_leaf;
+  out->root = (uintptr_t)rtcBuildBVH(&a);
+  free(prims);
+  if (!out->root || rtcGetDeviceError(device) != RTC_ERROR_NONE || device_error[0]) {
+    rtcReleaseBVH(out->bvh);
+    out->bvh = NULL;
+    out->root = 0;
+    snprintf(err, BL_ERRLEN, "cannot build the closest-point index: %s",
+             device_error[0] ? device_error : "embree failed");
+    return -1;
+  }
+  return 0;
 }
 
-static bool face_query(struct RTCPointQueryFunctionArguments *args) {
-  query_t *q = args->userPtr;
-  const mesh_t *m = q->ix->mesh;
-  const uint32_t *f = m->faces + 3 * (size_t)args->primID;
+static void face_box(const mesh_t *m, size_t f, double lo[3], double hi[3]) {
+  const uint32_t *t = m->faces + 3 * f;
+  const double *a = m->vertices + 3 * (size_t)t[0], *b = m->vertices + 3 * (size_t)t[1],
+               *c = m->vertices + 3 * (size_t)t[2];
+  for (int k = 0; k < 3; k++) {
+    lo[k] = dmin(dmin(a[k], b[k]), c[k]);
+    hi[k] = dmax(dmax(a[k], b[k]), c[k]);
+  }
+}
+
+static void vertex_box(const mesh_t *m, size_t v, double lo[3], double hi[3]) {
+  memcpy(lo, m->vertices + 3 * v, 3 * sizeof(double));
+  memcpy(hi, m->vertices + 3 * v, 3 * sizeof(double));
+}
+
+/* ---- queries ---- */
+
+typedef struct query {
+  const mesh_t *m;
+  const double *p;
+  closest_hit_t best;
+  double best_d2; /* the squared distance of best, as computed (best.distance is its square root) */
+  double slack; /* added to the reach: float rounding of the query point and of the box tests */
+} query_t;
+
+/* The squared reach of the boxes still worth opening, in float, rounded up. */
+static float reach2(const query_t *q) {
+  if (!isfinite(q->best.distance)) return INFINITY;
+  double r = q->best.distance * (1 + 1e-6) + q->slack;
+  float f = (float)(r * r);
+  if ((double)f < r * r) f = nextafterf(f, INFINITY);
+  return f;
+}
+
+/* Primitive tests: each keeps the better of its answer and q->best (ties go to the smaller id, as a
+ * brute-force loop in id order would). */
+static void test_face(query_t *q, uint32_t id) {
+  const mesh_t *m = q->m;
+  const uint32_t *f = m->faces + 3 * (size_t)id;
   const double *v[3] = {m->vertices + 3 * (size_t)f[0], m->vertices + 3 * (size_t)f[1],
                         m->vertices + 3 * (size_t)f[2]};
-  double best2 = q->best.distance * q->best.distance;
-  /* The triangle's box first: Embree hands over whole leaves, whose other triangles are often far.
-   * Branch-free (maxsd, minsd): which side of the box p is on is not predictable. */
-  double box2 = 0;
-  for (int k = 0; k < 3; k++) {
-    double lo = dmin(dmin(v[0][k], v[1][k]), v[2][k]), hi = dmax(dmax(v[0][k], v[1][k]), v[2][k]);
-    double d = dmax(dmax(lo - q->p[k], q->p[k] - hi), 0);
-    box2 += d * d;
-  }
-  if (box2 > best2) return false;
   near_t r;
   near_triangle(&r, q->p, v);
-  if (r.d2 < best2 || (r.d2 == best2 && args->primID < q->best.face)) {
+  /* Decided on the squared distances unless they are within rounding of each other; then on the
+   * distances themselves, the reported values, so that equal distances go to the smaller id. */
+  double best2 = q->best_d2;
+  int better = r.d2 < best2 * (1 - 1e-15) ||
+               (!(r.d2 > best2 * (1 + 1e-15)) &&
+                (sqrt(r.d2) < q->best.distance || (sqrt(r.d2) == q->best.distance && id < q->best.face)));
+  if (better) {
     fill_hit(&q->best, &r, v);
-    q->best.face = args->primID;
-    args->query->radius = radius_up(q->best.distance * (1 + 1e-6) + q->slack);
-    return true;
+    q->best.face = id;
+    q->best_d2 = r.d2;
   }
-  return false;
 }
 
-static bool vertex_query(struct RTCPointQueryFunctionArguments *args) {
-  query_t *q = args->userPtr;
-  const double *x = q->ix->mesh->vertices + 3 * (size_t)args->primID;
+static void test_vertex(query_t *q, uint32_t id) {
+  const double *x = q->m->vertices + 3 * (size_t)id;
   double d[3];
   sub3(d, q->p, x);
   double dist = sqrt(dot3(d, d));
-  if (dist < q->best.distance || (dist == q->best.distance && args->primID < q->best.face)) {
+  if (dist < q->best.distance || (dist == q->best.distance && id < q->best.face)) {
     q->best.distance = dist;
-    q->best.face = args->primID;
+    q->best.face = id;
     memcpy(q->best.point, x, sizeof q->best.point);
-    q->best.bary[0] = 1; q->best.bary[1] = q->best.bary[2] = 0;
+    q->best.bary[0] = 1;
+    q->best.bary[1] = q->best.bary[2] = 0;
     q->best.feature = CLOSEST_VERTEX;
     q->best.local = 0;
-    args->query->radius = radius_up(dist * (1 + 1e-6) + q->slack);
-    return true;
   }
-  return false;
 }
 
-static RTCScene finish_scene(RTCScene scene, RTCGeometry g, char err[BL_ERRLEN]) {
-  rtcCommitGeometry(g);
-  rtcAttachGeometry(scene, g);
-  rtcReleaseGeometry(g);
-  rtcCommitScene(scene);
-  if (rtcGetDeviceError(device) != RTC_ERROR_NONE || device_error[0]) {
-    rtcReleaseScene(scene);
-    snprintf(err, BL_ERRLEN, "cannot build the closest-point index: %s",
-             device_error[0] ? device_error : "embree failed");
-    return NULL;
+/* Squared distances from the point (px, py, pz) to the four boxes of a node. */
+static inline void box_distances(const node4_t *n, const float p[3], float d2[4]) {
+#if defined(__SSE2__)
+  __m128 s = _mm_setzero_ps();
+  for (int k = 0; k < 3; k++) {
+    __m128 x = _mm_set1_ps(p[k]);
+    __m128 d = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(n->lo[k]), x), _mm_sub_ps(x, _mm_load_ps(n->hi[k]))),
+                          _mm_setzero_ps());
+    s = _mm_add_ps(s, _mm_mul_ps(d, d));
   }
-  return scene;
+  _mm_storeu_ps(d2, s);
+#else
+  for (int c = 0; c < 4; c++) {
+    float s = 0;
+    for (int k = 0; k < 3; k++) {
+      float d = fmaxf(fmaxf(n->lo[k][c] - p[k], p[k] - n->hi[k][c]), 0);
+      s += d * d;
+    }
+    d2[c] = s;
+  }
+#endif
 }
 
-static RTCScene new_scene(RTCGeometry *g, enum RTCGeometryType type, char err[BL_ERRLEN]) {
-  device_error[0] = 0;
-  RTCScene scene = rtcNewScene(device);
-  *g = scene ? rtcNewGeometry(device, type) : NULL;
-  if (!*g) {
-    if (scene) rtcReleaseScene(scene);
-    snprintf(err, BL_ERRLEN, "cannot build the closest-point index: %s",
-             device_error[0] ? device_error : "out of memory");
-    return NULL;
+/* Nearest first, depth first: the children of a node within reach are pushed farthest first, and a
+ * popped entry is dropped when the reach has shrunk below its box distance since it was pushed. The reach
+ * is the best distance so far plus the slack, so no primitive that could be closer is skipped. */
+static void traverse(const bvh_t *t, query_t *q, int vertex) {
+  if (!t->root) return;
+  const float p[3] = {(float)q->p[0], (float)q->p[1], (float)q->p[2]};
+  float r2 = reach2(q);
+  struct { uintptr_t ref; float d2; } stack[STACK];
+  int sp = 0;
+  stack[sp].ref = t->root;
+  stack[sp++].d2 = 0;
+  while (sp > 0) {
+    sp--;
+    if (stack[sp].d2 > r2) continue;
+    uintptr_t ref = stack[sp].ref;
+    if (IS_PRIM(ref)) {
+      if (vertex) test_vertex(q, PRIM(ref));
+      else test_face(q, PRIM(ref));
+      r2 = reach2(q);
+      continue;
+    }
+    const node4_t *n = (const node4_t *)ref;
+    float d2[4];
+    box_distances(n, p, d2);
+    /* the children within reach, sorted by distance, descending (insertion sort of at most 4) */
+    uintptr_t cr[4];
+    float cd[4];
+    int k = 0;
+    for (int c = 0; c < 4; c++) {
+      if (!n->child[c] || !(d2[c] <= r2)) continue;
+      int j = k++;
+      while (j > 0 && cd[j - 1] < d2[c]) {
+        cd[j] = cd[j - 1];
+        cr[j] = cr[j - 1];
+        j--;
+      }
+      cd[j] = d2[c];
+      cr[j] = n->child[c];
+    }
+    for (int j = 0; j < k && sp < STACK; j++) { /* never full: see STACK */
+      stack[sp].ref = cr[j];
+      stack[sp++].d2 = cd[j];
+    }
   }
-  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
-  return scene;
-}
-
-/* Faces: Embree's triangle BVH over a float copy of the vertices and the mesh's own index array. Float
- * rounding moves a box by at most 2^-24 of the largest coordinate, far less than the query slack. */
-static RTCScene build_faces(closest_index_t *ix, char err[BL_ERRLEN]) {
-  const mesh_t *m = ix->mesh;
-  ix->fvertices = malloc((3 * m->nvertices + 1) * sizeof(float));
-  if (!ix->fvertices) {
-    snprintf(err, BL_ERRLEN, "cannot build the closest-point index: out of memory");
-    return NULL;
-  }
-  for (size_t i = 0; i < 3 * m->nvertices; i++) ix->fvertices[i] = (float)m->vertices[i];
-  RTCGeometry g;
-  RTCScene scene = new_scene(&g, RTC_GEOMETRY_TYPE_TRIANGLE, err);
-  if (!scene) return NULL;
-  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, ix->fvertices, 0,
-                             3 * sizeof(float), m->nvertices);
-  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, m->faces, 0,
-                             3 * sizeof(uint32_t), m->nfaces);
-  rtcSetGeometryUserData(g, ix);
-  rtcSetGeometryPointQueryFunction(g, face_query);
-  return finish_scene(scene, g, err);
-}
-
-/* Vertices: a user primitive per vertex, its box rounded outward. */
-static RTCScene build_vertices(closest_index_t *ix, char err[BL_ERRLEN]) {
-  RTCGeometry g;
-  RTCScene scene = new_scene(&g, RTC_GEOMETRY_TYPE_USER, err);
-  if (!scene) return NULL;
-  rtcSetGeometryUserPrimitiveCount(g, (unsigned)ix->mesh->nvertices);
-  rtcSetGeometryUserData(g, ix);
-  rtcSetGeometryBoundsFunction(g, vertex_bounds, ix);
-  rtcSetGeometryPointQueryFunction(g, vertex_query);
-  return finish_scene(scene, g, err);
 }
 
 /* ---- pseudo-normals for the sign ---- */
@@ -397,9 +550,8 @@ int closest_sign(const closest_index_t *ix, const double p[3], const closest_hit
 void closest_index_free(void *index) {
   closest_index_t *ix = index;
   if (!ix) return;
-  if (ix->faces) rtcReleaseScene(ix->faces);
-  if (ix->vertices) rtcReleaseScene(ix->vertices);
-  free(ix->fvertices);
+  if (ix->faces.bvh) rtcReleaseBVH(ix->faces.bvh);
+  if (ix->vertices.bvh) rtcReleaseBVH(ix->vertices.bvh);
   free(ix->face_normals);
   free(ix->edge_normals);
   free(ix->vertex_normals);
@@ -456,14 +608,11 @@ closest_index_t *closest_index_get(mesh_t *m, unsigned what, char err[BL_ERRLEN]
     m->index_version = m->version;
     m->index_free = closest_index_free;
   }
-  if ((what & CLOSEST_FACES) && !ix->faces) {
-    ix->faces = build_faces(ix, err);
-    if (!ix->faces) return NULL;
-  }
-  if ((what & CLOSEST_VERTICES) && !ix->vertices) {
-    ix->vertices = build_vertices(ix, err);
-    if (!ix->vertices) return NULL;
-  }
+  if ((what & CLOSEST_FACES) && !ix->faces.bvh && build_bvh(&ix->faces, m->nfaces, face_box, m, err) != 0)
+    return NULL;
+  if ((what & CLOSEST_VERTICES) && !ix->vertices.bvh &&
+      build_bvh(&ix->vertices, m->nvertices, vertex_box, m, err) != 0)
+    return NULL;
   if ((what & CLOSEST_SIGNS) && !ix->face_normals) {
     if (build_normals(ix, err) != 0) {
       free(ix->face_normals);
@@ -479,37 +628,17 @@ closest_index_t *closest_index_get(mesh_t *m, unsigned what, char err[BL_ERRLEN]
 /* One query; `hint`, when not NULL, is a previous answer whose face (or vertex) bounds the search. */
 static void query_one(const closest_index_t *ix, const double p[3], int vertex, const closest_hit_t *hint,
                       closest_hit_t *hit) {
-  const mesh_t *m = ix->mesh;
-  query_t q = {.ix = ix, .p = p};
+  query_t q = {.m = ix->mesh, .p = p};
   double pscale = fmax(fmax(fabs(p[0]), fabs(p[1])), fabs(p[2]));
   q.slack = 1e-6 * (ix->scale + pscale) + DBL_MIN;
   q.best.distance = INFINITY;
+  q.best_d2 = INFINITY;
   q.best.face = UINT32_MAX;
   if (hint) {
-    uint32_t h = hint->face;
-    if (vertex) {
-      const double *x = m->vertices + 3 * (size_t)h;
-      double d[3];
-      sub3(d, p, x);
-      q.best = *hint;
-      q.best.distance = sqrt(dot3(d, d));
-      memcpy(q.best.point, x, sizeof q.best.point);
-    } else {
-      const uint32_t *f = m->faces + 3 * (size_t)h;
-      closest_on_triangle(p, m->vertices + 3 * (size_t)f[0], m->vertices + 3 * (size_t)f[1],
-                          m->vertices + 3 * (size_t)f[2], &q.best);
-      q.best.face = h;
-    }
+    if (vertex) test_vertex(&q, hint->face);
+    else test_face(&q, hint->face);
   }
-  struct RTCPointQuery pq;
-  pq.x = (float)p[0];
-  pq.y = (float)p[1];
-  pq.z = (float)p[2];
-  pq.time = 0;
-  pq.radius = isfinite(q.best.distance) ? radius_up(q.best.distance * (1 + 1e-6) + q.slack) : INFINITY;
-  struct RTCPointQueryContext ctx;
-  rtcInitPointQueryContext(&ctx);
-  rtcPointQuery(vertex ? ix->vertices : ix->faces, &pq, &ctx, NULL, &q);
+  traverse(vertex ? &ix->vertices : &ix->faces, &q, vertex);
   *hit = q.best;
 }
 

@@ -1,10 +1,13 @@
-/* closest: exact closest-point queries on a triangle mesh, over an Embree 3 BVH.
+/* closest: exact closest-point queries on a triangle mesh, over a BVH built by Embree 3.
  *
- * The BVH holds one Embree user primitive per face (or per vertex, for nearest-vertex queries), with float
- * bounds rounded outward from the double vertices, so that the culling never drops a primitive that double
- * arithmetic would find closer. The distance itself is computed in double precision by an exact
- * point-to-triangle routine (Voronoi regions of the triangle: 3 vertex, 3 edge and 1 face region), so a query
- * gives the same answer as a brute-force loop over every face, to rounding.
+ * Embree's BVH builder (rtcBuildBVH, its Morton-code builder: the fastest to build, as a Hausdorff distance
+ * uses an index once) makes a 4-wide BVH of our own nodes, one face (or vertex, for nearest-vertex queries)
+ * per leaf, with float boxes rounded outward from the double vertices, so that the culling never drops a
+ * primitive that double arithmetic would find closer. The traversal is ours: nearest child first, four
+ * boxes per SSE test, pruned by the best distance so far (started from a neighbouring query's answer in
+ * batches). The distance itself is computed in double precision by an exact point-to-triangle routine
+ * (Voronoi regions of the triangle: 3 vertex, 3 edge and 1 face region), so a query gives the same answer
+ * as a brute-force loop over every face, to rounding.
  *
  * The index is attached to the mesh (mesh->index) and reused while the mesh is unchanged
  * (index_version == version); closest_index_get rebuilds it after any change. Batch queries use OpenMP over

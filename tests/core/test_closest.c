@@ -158,6 +158,78 @@ static void index_matches_brute_force_on_random_soup(void) {
   mesh_free(m);
 }
 
+/* Crowded input: many copies of the same few triangles (one box, one Morton code for each copy), and a
+ * mesh of one face (the BVH is a single leaf). The answers match a brute-force loop in face order,
+ * ties included: the smallest face id among equally near faces. */
+static void index_matches_brute_force_on_crowded_copies(void) {
+  enum { COPIES = 300, BASE = 5, N = 500 };
+  double v[3 * 3 * BASE];
+  for (int i = 0; i < 9 * BASE; i++) v[i] = urand();
+  uint32_t f[3 * BASE * COPIES];
+  for (int c = 0; c < COPIES; c++)
+    for (int i = 0; i < 3 * BASE; i++) f[3 * BASE * c + i] = (uint32_t)((i * 7 + c) % (3 * BASE));
+  char err[BL_ERRLEN];
+  for (int one = 0; one < 2; one++) {
+    size_t nfaces = one ? 1 : (size_t)BASE * COPIES;
+    mesh_t *m = mesh_from_arrays(v, 3 * BASE, f, nfaces, err);
+    CHECK(m != NULL);
+    if (!m) return;
+    closest_index_t *ix = closest_index_get(m, CLOSEST_FACES, err);
+    CHECK(ix != NULL);
+    if (!ix) {
+      mesh_free(m);
+      return;
+    }
+    double pts[3 * N];
+    for (int i = 0; i < 3 * N; i++) pts[i] = 3 * urand() - 1;
+    closest_hit_t hits[N];
+    closest_batch(ix, pts, N, 0, hits);
+    int bad = 0;
+    for (int i = 0; i < N; i++) {
+      closest_hit_t best = {.distance = INFINITY}, h;
+      uint32_t best_face = 0;
+      for (size_t t = 0; t < nfaces; t++) {
+        const uint32_t *tri = m->faces + 3 * t;
+        closest_on_triangle(pts + 3 * i, m->vertices + 3 * tri[0], m->vertices + 3 * tri[1],
+                            m->vertices + 3 * tri[2], &h);
+        if (h.distance < best.distance) {
+          best = h;
+          best_face = (uint32_t)t;
+        }
+      }
+      if (hits[i].distance != best.distance || hits[i].face != best_face) bad++;
+    }
+    CHECK(bad == 0);
+    mesh_free(m);
+  }
+  /* nearest vertices among 300 copies of 15 positions: the smallest id of the nearest position */
+  double *cv = malloc(9 * BASE * COPIES * sizeof *cv);
+  for (int c = 0; c < COPIES; c++) memcpy(cv + 9 * BASE * c, v, sizeof v);
+  mesh_t *m = mesh_from_arrays(cv, 3 * BASE * COPIES, f, 1, err);
+  free(cv);
+  closest_index_t *ix = m ? closest_index_get(m, CLOSEST_VERTICES, err) : NULL;
+  CHECK(ix != NULL);
+  if (ix) {
+    int bad = 0;
+    for (int i = 0; i < N; i++) {
+      double p[3] = {3 * urand() - 1, 3 * urand() - 1, 3 * urand() - 1}, best = INFINITY;
+      uint32_t best_id = 0;
+      for (uint32_t j = 0; j < 3 * BASE; j++) {
+        double d = sqrt(pow(p[0] - v[3 * j], 2) + pow(p[1] - v[3 * j + 1], 2) + pow(p[2] - v[3 * j + 2], 2));
+        if (d < best) {
+          best = d;
+          best_id = j;
+        }
+      }
+      closest_hit_t h;
+      closest_vertex(ix, p, &h);
+      if (h.face != best_id || fabs(h.distance - best) > 1e-15 * best) bad++;
+    }
+    CHECK(bad == 0);
+  }
+  mesh_free(m);
+}
+
 static void nearest_vertex_matches_brute_force(void) {
   mesh_t *m = random_soup(1000);
   char err[BL_ERRLEN];
@@ -248,6 +320,7 @@ int main(void) {
   RUN(closest_beyond_corner);
   RUN(closest_degenerate_triangles);
   RUN(index_matches_brute_force_on_random_soup);
+  RUN(index_matches_brute_force_on_crowded_copies);
   RUN(nearest_vertex_matches_brute_force);
   RUN(index_is_reused_until_the_mesh_changes);
   RUN(sign_is_exact_on_closed_meshes);
