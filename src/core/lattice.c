@@ -398,6 +398,7 @@ void lattice_fit_defaults(lattice_fit_options_t *o, lattice_method_t method) {
   o->far = 0.25;
   o->threads = 2;
   o->samples = 5000;
+  o->direct = 0;
 }
 
 /* Correspondences of one round: forward (template vertex p to a point c of the target) and backward
@@ -611,19 +612,20 @@ static void terms_free(terms_t *t) {
   free(t->weight);
 }
 
-/* Sums the coefficients of equal indices in place; returns the new count. */
-static size_t merge_entries(uint32_t *index, double *coef, size_t n) {
+/* Sums the coefficients of equal indices in place; returns the new count. pos (one per possible index) is all
+ * -1 on entry and on return: linear in n, where searching the kept entries was quadratic. */
+static size_t merge_entries(uint32_t *index, double *coef, size_t n, int32_t *pos) {
   size_t m = 0;
   for (size_t i = 0; i < n; i++) {
-    size_t j = 0;
-    while (j < m && index[j] != index[i]) j++;
-    if (j == m) {
+    if (pos[index[i]] < 0) {
+      pos[index[i]] = (int32_t)m;
       index[m] = index[i];
       coef[m++] = coef[i];
     } else {
-      coef[j] += coef[i];
+      coef[pos[index[i]]] += coef[i];
     }
   }
+  for (size_t i = 0; i < m; i++) pos[index[i]] = -1;
   return m;
 }
 
@@ -645,6 +647,13 @@ static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
     }
   }
   memset(t, 0, sizeof *t);
+  size_t npos = map->ncontrol > map->nfacets ? map->ncontrol : map->nfacets;
+  int32_t *pos = malloc(npos * sizeof *pos);
+  if (!pos) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    return -1;
+  }
+  for (size_t i = 0; i < npos; i++) pos[i] = -1;
   t->lin_off = malloc((n + 1) * sizeof *t->lin_off);
   t->w_off = malloc((n + 1) * sizeof *t->w_off);
   t->lin_index = malloc((lin_cap + 1) * sizeof *t->lin_index);
@@ -656,6 +665,7 @@ static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
   t->weight = malloc((n + 1) * sizeof *t->weight);
   if (!t->lin_off || !t->w_off || !t->lin_index || !t->lin_coef || !t->w_facet || !t->w_coef || !t->normal ||
       !t->target || !t->weight) {
+    free(pos);
     terms_free(t);
     snprintf(err, BL_ERRLEN, "not enough memory");
     return -1;
@@ -689,14 +699,15 @@ static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
       nw += b;
     }
     /* the three corners share most of their facets: merge the entries by index */
-    nl = l0 + merge_entries(t->lin_index + l0, t->lin_coef + l0, nl - l0);
-    nw = w0 + merge_entries(t->w_facet + w0, t->w_coef + w0, nw - w0);
+    nl = l0 + merge_entries(t->lin_index + l0, t->lin_coef + l0, nl - l0, pos);
+    nw = w0 + merge_entries(t->w_facet + w0, t->w_coef + w0, nw - w0, pos);
     t->lin_off[k + 1] = nl;
     t->w_off[k + 1] = nw;
     memcpy(t->normal + 3 * k, c->bn + 3 * i, 3 * sizeof(double));
     memcpy(t->target + 3 * k, c->bt + 3 * i, 3 * sizeof(double));
     t->weight[k] = wb;
   }
+  free(pos);
   return 0;
 }
 
@@ -728,6 +739,7 @@ static int lsq_round(fit_state_t *s, double *x, const lattice_fit_options_t *o, 
   so.regularize = s->lambda / (double)p.ncontrol * 2; /* Ceres' 1/2 */
   so.max_iterations = o->iterations;
   so.threads = o->threads;
+  so.direct = o->direct;
   fit_solver_summary_t sum;
   int rc = fit_solve(&p, &so, &sum, err, BL_ERRLEN);
   terms_free(&t);

@@ -22,7 +22,8 @@
  * Correspondences whose normals disagree (the two surfaces face away from each other) or farther than
  * `reject` are dropped. Rounds alternate, as ICP does, between finding the closest points (Embree, in C) and
  * minimising E with them fixed: method LATTICE_LSQ by Levenberg-Marquardt in Ceres with analytic Jacobians
- * (src/shim/fit_solver.h), method LATTICE_DESCENT by the paper's steepest descent (gradient through
+ * (src/shim/fit_solver.h: the robust loss as weights rho' taken at the start of the round, the weighted
+ * terms folded exactly into a few hundred residuals), method LATTICE_DESCENT by the paper's steepest descent (gradient through
  * tffd_adjoint, Armijo backtracking). Rounds stop after `rounds`, or when a round improves the mean
  * template-to-target distance by less than `tolerance` (relative). */
 #ifndef BONELAB_LATTICE_H
@@ -92,6 +93,8 @@ typedef struct lattice_fit_options {
   int threads;               /* for the least-squares solve (default 2) */
   size_t samples;            /* correspondences per direction and round, every k-th vertex from an offset
                                 that changes with the round (default 5000; 0: all) */
+  int direct;                /* lsq: one Ceres residual per correspondence instead of the folded block of
+                                fit_solver.h (the same minimum, slower; for tests and comparisons; default 0) */
 } lattice_fit_options_t;
 
 typedef struct lattice_fit_report {

@@ -2,7 +2,9 @@
  * fits that must recover a known deformation. */
 #include "lattice.h"
 
+#include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "closest.h"
 #include "mesh_check.h"
@@ -117,17 +119,26 @@ static void userControlMeshesAreBound(void) {
   mesh_free(c);
 }
 
-/* A known deformation: move the control vertices smoothly, deform, and fit the result from rest. */
-static void fitRecoversAKnownDeformation(void) {
-  mesh_t *t = bone(3000, 100);
-  if (!t) return;
+/* A lattice of n control vertices on a 100 mm bone of 3000 vertices; NULL (and *t freed) on failure. */
+static lattice_t *bone_lattice(size_t n, mesh_t **t) {
+  *t = bone(3000, 100);
+  if (!*t) return NULL;
   char err[BL_ERRLEN];
-  lattice_t *lat = lattice_new(t, 17, 2.0, err);
+  lattice_t *lat = lattice_new(*t, n, 2.0, err);
   CHECK(lat != NULL);
   if (!lat) {
-    mesh_free(t);
-    return;
+    fprintf(stderr, "lattice_new: %s\n", err);
+    mesh_free(*t);
   }
+  return lat;
+}
+
+/* A known deformation: move the control vertices smoothly, deform, and fit the result from rest. */
+static void fitRecoversAKnownDeformation(void) {
+  mesh_t *t;
+  lattice_t *lat = bone_lattice(17, &t);
+  if (!lat) return;
+  char err[BL_ERRLEN];
   size_t nc = lat->control->nvertices;
   double *truth = malloc(3 * nc * sizeof *truth), *x = malloc(3 * nc * sizeof *x);
   for (size_t j = 0; j < nc; j++) {
@@ -173,6 +184,55 @@ static void fitRecoversAKnownDeformation(void) {
   mesh_free(t);
 }
 
+/* The folded least-squares problem (fit_solver.h) is the per-correspondence one in fewer rows: both reach the
+ * same control points, with the robust weights at work (a loss scale below the start distances) and without. */
+static void foldedTermsReachTheDirectMinimum(void) {
+  mesh_t *t;
+  lattice_t *lat = bone_lattice(9, &t);
+  if (!lat) return;
+  char err[BL_ERRLEN];
+  size_t nc = lat->control->nvertices;
+  double *truth = malloc(3 * nc * sizeof *truth), *x[2] = {malloc(3 * nc * sizeof(double)),
+                                                           malloc(3 * nc * sizeof(double))};
+  for (size_t j = 0; j < nc; j++) {
+    const double *v = lat->control->vertices + 3 * j;
+    truth[3 * j] = v[0] * 1.06 + 0.8;
+    truth[3 * j + 1] = v[1] * (1.0 - 0.05 * v[2] / 100.0);
+    truth[3 * j + 2] = v[2] * 1.02 - 0.4 * cos((double)j);
+  }
+  mesh_t *target = lattice_deform(lat, truth, err);
+  CHECK(target != NULL);
+  for (int loss = LATTICE_LOSS_NONE; target && loss <= LATTICE_LOSS_CAUCHY; loss++) {
+    lattice_fit_report_t r[2];
+    for (int direct = 0; direct < 2; direct++) {
+      lattice_fit_options_t o;
+      lattice_fit_defaults(&o, LATTICE_LSQ);
+      o.loss = (lattice_loss_t)loss;
+      o.loss_scale = 0.3; /* mm: below most start distances, so that the weights differ from 1 */
+      o.rounds = 3;
+      o.direct = direct;
+      memcpy(x[direct], lat->control->vertices, 3 * nc * sizeof(double));
+      int rc = lattice_fit(lat, target, &o, x[direct], &r[direct], err);
+      CHECK(rc == 0);
+      if (rc != 0) fprintf(stderr, "fit: %s\n", err);
+    }
+    double d = 0;
+    for (size_t i = 0; i < 3 * nc; i++) d = fmax(d, fabs(x[0][i] - x[1][i]));
+    fprintf(stderr, "loss %d: folded and direct fits %.3g mm apart; p95 %.6g and %.6g, %.3f and %.3f s\n", loss, d,
+            r[0].p95, r[1].p95, r[0].seconds, r[1].seconds);
+    CHECK(d < 1e-5); /* mm, on a 100 mm bone */
+    CHECK(fabs(r[0].p95 - r[1].p95) < 1e-6);
+    CHECK(r[0].rounds == r[1].rounds);
+    CHECK(r[0].p95 < 0.5 * r[0].start_mean);
+  }
+  mesh_free(target);
+  free(truth);
+  free(x[0]);
+  free(x[1]);
+  lattice_free(lat);
+  mesh_free(t);
+}
+
 static void farTargetsAreRefused(void) {
   mesh_t *t = bone(2000, 100);
   if (!t) return;
@@ -199,6 +259,7 @@ int main(void) {
   RUN(badTemplatesAndCountsAreRefused);
   RUN(userControlMeshesAreBound);
   RUN(fitRecoversAKnownDeformation);
+  RUN(foldedTermsReachTheDirectMinimum);
   RUN(farTargetsAreRefused);
   return TEST_SUMMARY();
 }

@@ -58,12 +58,13 @@ target vertices to the deformed template (their closest points as barycentric co
 template vertices), plus a small penalty on the control vertices' displacement. Rounds alternate, as ICP
 does, between finding closest points and minimising with them fixed.
 
-opts: method = "lsq" (default: Levenberg-Marquardt in Ceres with analytic Jacobians of the t-FFD map) or
-"descent" (the paper's steepest descent, with a backtracking line search); rounds (10); iterations per round
-(10 for lsq, 50 for descent); tolerance (1e-3: stop when a round improves the mean distance by less, relative);
-loss = "huber" (default), "cauchy" or "none"; loss_scale (mm, default 0.005 of the template's bounding-box
-diagonal); regularize (1e-6); backward_weight (1); reject (mm: drop pairs farther apart, default 0.1 of the
-diagonal); samples (5000: correspondences per direction and round; 0: every vertex); start (control points to
+opts: method = "lsq" (default: Levenberg-Marquardt in Ceres with analytic Jacobians of the t-FFD map; the
+robust loss as weights fixed for a round, taken at its start, so that each round is a weighted least-squares
+problem that Ceres solves folded to a few hundred residuals) or "descent" (the paper's steepest descent, with
+a backtracking line search); rounds (10); iterations per round (10 for lsq, 50 for descent); tolerance (1e-3:
+stop when a round improves the mean distance by less, relative); loss = "huber" (default), "cauchy" or
+"none"; loss_scale (mm, default 0.005 of the template's bounding-box diagonal); regularize (1e-6);
+backward_weight (1); reject (mm: drop pairs farther apart, default 0.1 of the diagonal); samples (5000: correspondences per direction and round; 0: every vertex); start (control points to
 start from, default the control mesh); threads (2).
 
 report: max, p95 and mean symmetric deviation of the fitted template from the target (as hausdorff measures
