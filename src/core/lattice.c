@@ -411,6 +411,20 @@ typedef struct corr {
   double *bbary, *bt, *bn; /* nb by 3 */
 } corr_t;
 
+/* The problem of fit_solver.h for the current correspondences; its arrays grow as needed and are kept from
+ * round to round (fresh ones every round cost more in page faults than filling them). pt holds every template
+ * vertex's t-FFD map as terms (tffd_point_terms), made once per fit: a round copies and merges them. */
+typedef struct terms {
+  size_t *lin_off, *w_off;
+  uint32_t *lin_index, *w_facet;
+  double *lin_coef, *w_coef, *normal, *target, *weight;
+  size_t n_cap, lin_cap, w_cap;
+  size_t *pt_loff, *pt_woff; /* npoints + 1 */
+  uint32_t *pt_lin, *pt_wf;
+  double *pt_lc, *pt_wc;
+  int32_t *pos;              /* max(ncontrol, nfacets), all -1 between merges */
+} terms_t;
+
 typedef struct fit_state {
   lattice_t *lat;
   mesh_t *target, *def;
@@ -423,6 +437,7 @@ typedef struct fit_state {
   int loss;
   double *lambda_p, *scratch, *grad; /* descent */
   double *xtry;
+  terms_t terms; /* lsq */
 } fit_state_t;
 
 static double rho(int loss, double delta, double s, double *d1) {
@@ -592,13 +607,6 @@ static int descent_round(fit_state_t *s, double *x, int iterations, double *fram
   return it;
 }
 
-/* The problem of fit_solver.h for the current correspondences. */
-typedef struct terms {
-  size_t *lin_off, *w_off;
-  uint32_t *lin_index, *w_facet;
-  double *lin_coef, *w_coef, *normal, *target, *weight;
-  size_t lin_cap, w_cap;
-} terms_t;
 
 static void terms_free(terms_t *t) {
   free(t->lin_off);
@@ -610,6 +618,14 @@ static void terms_free(terms_t *t) {
   free(t->normal);
   free(t->target);
   free(t->weight);
+  free(t->pt_loff);
+  free(t->pt_woff);
+  free(t->pt_lin);
+  free(t->pt_wf);
+  free(t->pt_lc);
+  free(t->pt_wc);
+  free(t->pos);
+  memset(t, 0, sizeof *t);
 }
 
 /* Sums the coefficients of equal indices in place; returns the new count. pos (one per possible index) is all
@@ -629,59 +645,86 @@ static size_t merge_entries(uint32_t *index, double *coef, size_t n, int32_t *po
   return m;
 }
 
+static int point_terms(const tffd_t *map, terms_t *t) {
+  size_t np = map->npoints, nnz = map->offsets[np];
+  t->pt_loff = malloc((np + 1) * sizeof *t->pt_loff);
+  t->pt_woff = malloc((np + 1) * sizeof *t->pt_woff);
+  t->pt_lin = malloc((3 * nnz + 1) * sizeof *t->pt_lin);
+  t->pt_lc = malloc((3 * nnz + 1) * sizeof *t->pt_lc);
+  t->pt_wf = malloc((nnz + 1) * sizeof *t->pt_wf);
+  t->pt_wc = malloc((nnz + 1) * sizeof *t->pt_wc);
+  size_t npos = map->ncontrol > map->nfacets ? map->ncontrol : map->nfacets;
+  t->pos = malloc(npos * sizeof *t->pos);
+  if (!t->pt_loff || !t->pt_woff || !t->pt_lin || !t->pt_lc || !t->pt_wf || !t->pt_wc || !t->pos) return -1;
+  for (size_t i = 0; i < npos; i++) t->pos[i] = -1;
+  size_t nl = 0, nw = 0;
+  t->pt_loff[0] = t->pt_woff[0] = 0;
+  for (size_t p = 0; p < np; p++) {
+    size_t a, b;
+    tffd_point_terms(map, p, t->pt_lin + nl, t->pt_lc + nl, &a, t->pt_wf + nw, t->pt_wc + nw, &b);
+    t->pt_loff[p + 1] = nl += a;
+    t->pt_woff[p + 1] = nw += b;
+  }
+  return 0;
+}
+
+/* Makes *a hold n elements of the given size; 0, or -1 (and *a unchanged) without memory. */
+static int resize(void **a, size_t n, size_t size) {
+  void *b = realloc(*a, n * size);
+  if (!b) return -1;
+  *a = b;
+  return 0;
+}
+
 static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
   const tffd_t *map = s->lat->map;
   const corr_t *c = &s->c;
-  size_t n = c->nf + c->nb, lin_cap = 0, w_cap = 0;
+  if (!t->pt_loff && point_terms(map, t) != 0) goto oom;
+  size_t n = c->nf + c->nb, lin_n = 0, w_n = 0;
   for (size_t i = 0; i < c->nf; i++) {
-    size_t e = map->offsets[c->fp[i] + 1] - map->offsets[c->fp[i]];
-    lin_cap += 3 * e;
-    w_cap += e;
+    lin_n += t->pt_loff[c->fp[i] + 1] - t->pt_loff[c->fp[i]];
+    w_n += t->pt_woff[c->fp[i] + 1] - t->pt_woff[c->fp[i]];
   }
   for (size_t i = 0; i < c->nb; i++) {
     const uint32_t *F = s->def->faces + 3 * c->bface[i];
     for (int v = 0; v < 3; v++) {
-      size_t e = map->offsets[F[v] + 1] - map->offsets[F[v]];
-      lin_cap += 3 * e;
-      w_cap += e;
+      lin_n += t->pt_loff[F[v] + 1] - t->pt_loff[F[v]];
+      w_n += t->pt_woff[F[v] + 1] - t->pt_woff[F[v]];
     }
   }
-  memset(t, 0, sizeof *t);
-  size_t npos = map->ncontrol > map->nfacets ? map->ncontrol : map->nfacets;
-  int32_t *pos = malloc(npos * sizeof *pos);
-  if (!pos) {
-    snprintf(err, BL_ERRLEN, "not enough memory");
-    return -1;
+  if (n + 1 > t->n_cap) {
+    if (resize((void **)&t->lin_off, n + 1, sizeof *t->lin_off) ||
+        resize((void **)&t->w_off, n + 1, sizeof *t->w_off) ||
+        resize((void **)&t->weight, n + 1, sizeof *t->weight) ||
+        resize((void **)&t->normal, 3 * n + 3, sizeof *t->normal) ||
+        resize((void **)&t->target, 3 * n + 3, sizeof *t->target))
+      goto oom;
+    t->n_cap = n + 1;
   }
-  for (size_t i = 0; i < npos; i++) pos[i] = -1;
-  t->lin_off = malloc((n + 1) * sizeof *t->lin_off);
-  t->w_off = malloc((n + 1) * sizeof *t->w_off);
-  t->lin_index = malloc((lin_cap + 1) * sizeof *t->lin_index);
-  t->lin_coef = malloc((lin_cap + 1) * sizeof *t->lin_coef);
-  t->w_facet = malloc((w_cap + 1) * sizeof *t->w_facet);
-  t->w_coef = malloc((w_cap + 1) * sizeof *t->w_coef);
-  t->normal = malloc((3 * n + 1) * sizeof *t->normal);
-  t->target = malloc((3 * n + 1) * sizeof *t->target);
-  t->weight = malloc((n + 1) * sizeof *t->weight);
-  if (!t->lin_off || !t->w_off || !t->lin_index || !t->lin_coef || !t->w_facet || !t->w_coef || !t->normal ||
-      !t->target || !t->weight) {
-    free(pos);
-    terms_free(t);
-    snprintf(err, BL_ERRLEN, "not enough memory");
-    return -1;
+  if (lin_n + 1 > t->lin_cap) {
+    if (resize((void **)&t->lin_index, lin_n + 1, sizeof *t->lin_index) ||
+        resize((void **)&t->lin_coef, lin_n + 1, sizeof *t->lin_coef))
+      goto oom;
+    t->lin_cap = lin_n + 1;
+  }
+  if (w_n + 1 > t->w_cap) {
+    if (resize((void **)&t->w_facet, w_n + 1, sizeof *t->w_facet) ||
+        resize((void **)&t->w_coef, w_n + 1, sizeof *t->w_coef))
+      goto oom;
+    t->w_cap = w_n + 1;
   }
   /* Ceres minimises 1/2 sum w rho: the weights are 2 w so that its cost is E */
   double wf = c->nf ? 2 * s->wf / (double)c->nf : 0, wb = c->nb ? 2 * s->wb / (double)c->nb : 0;
   size_t nl = 0, nw = 0, k = 0;
   t->lin_off[0] = t->w_off[0] = 0;
   for (size_t i = 0; i < c->nf; i++, k++) {
-    size_t a, b;
-    tffd_point_terms(map, c->fp[i], t->lin_index + nl, t->lin_coef + nl, &a, t->w_facet + nw, t->w_coef + nw,
-                     &b);
-    nl += a;
-    nw += b;
-    t->lin_off[k + 1] = nl;
-    t->w_off[k + 1] = nw;
+    size_t p = c->fp[i], a = t->pt_loff[p + 1] - t->pt_loff[p], b = t->pt_woff[p + 1] - t->pt_woff[p];
+    memcpy(t->lin_index + nl, t->pt_lin + t->pt_loff[p], a * sizeof *t->lin_index);
+    memcpy(t->lin_coef + nl, t->pt_lc + t->pt_loff[p], a * sizeof *t->lin_coef);
+    memcpy(t->w_facet + nw, t->pt_wf + t->pt_woff[p], b * sizeof *t->w_facet);
+    memcpy(t->w_coef + nw, t->pt_wc + t->pt_woff[p], b * sizeof *t->w_coef);
+    t->lin_off[k + 1] = nl += a;
+    t->w_off[k + 1] = nw += b;
     memcpy(t->normal + 3 * k, c->fn + 3 * i, 3 * sizeof(double));
     memcpy(t->target + 3 * k, c->fc + 3 * i, 3 * sizeof(double));
     t->weight[k] = wf;
@@ -690,30 +733,34 @@ static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
     const uint32_t *F = s->def->faces + 3 * c->bface[i];
     size_t l0 = nl, w0 = nw;
     for (int v = 0; v < 3; v++) {
-      size_t a, b, from = nl, wfrom = nw;
-      tffd_point_terms(map, F[v], t->lin_index + nl, t->lin_coef + nl, &a, t->w_facet + nw, t->w_coef + nw, &b);
       double beta = c->bbary[3 * i + v];
-      for (size_t j = from; j < from + a; j++) t->lin_coef[j] *= beta;
-      for (size_t j = wfrom; j < wfrom + b; j++) t->w_coef[j] *= beta;
-      nl += a;
-      nw += b;
+      for (size_t j = t->pt_loff[F[v]]; j < t->pt_loff[F[v] + 1]; j++, nl++) {
+        t->lin_index[nl] = t->pt_lin[j];
+        t->lin_coef[nl] = beta * t->pt_lc[j];
+      }
+      for (size_t j = t->pt_woff[F[v]]; j < t->pt_woff[F[v] + 1]; j++, nw++) {
+        t->w_facet[nw] = t->pt_wf[j];
+        t->w_coef[nw] = beta * t->pt_wc[j];
+      }
     }
     /* the three corners share most of their facets: merge the entries by index */
-    nl = l0 + merge_entries(t->lin_index + l0, t->lin_coef + l0, nl - l0, pos);
-    nw = w0 + merge_entries(t->w_facet + w0, t->w_coef + w0, nw - w0, pos);
+    nl = l0 + merge_entries(t->lin_index + l0, t->lin_coef + l0, nl - l0, t->pos);
+    nw = w0 + merge_entries(t->w_facet + w0, t->w_coef + w0, nw - w0, t->pos);
     t->lin_off[k + 1] = nl;
     t->w_off[k + 1] = nw;
     memcpy(t->normal + 3 * k, c->bn + 3 * i, 3 * sizeof(double));
     memcpy(t->target + 3 * k, c->bt + 3 * i, 3 * sizeof(double));
     t->weight[k] = wb;
   }
-  free(pos);
   return 0;
+oom:
+  snprintf(err, BL_ERRLEN, "not enough memory");
+  return -1;
 }
 
 static int lsq_round(fit_state_t *s, double *x, const lattice_fit_options_t *o, int *iterations, char err[BL_ERRLEN]) {
-  terms_t t;
-  if (build_terms(s, &t, err) != 0) return -1;
+  terms_t *t = &s->terms;
+  if (build_terms(s, t, err) != 0) return -1;
   fit_problem_t p = {
     .ncontrol = s->lat->control->nvertices,
     .x = x,
@@ -721,15 +768,15 @@ static int lsq_round(fit_state_t *s, double *x, const lattice_fit_options_t *o, 
     .nfacets = s->lat->control->nfaces,
     .facets = s->lat->control->faces,
     .nterms = s->c.nf + s->c.nb,
-    .lin_offsets = t.lin_off,
-    .lin_index = t.lin_index,
-    .lin_coef = t.lin_coef,
-    .w_offsets = t.w_off,
-    .w_facet = t.w_facet,
-    .w_coef = t.w_coef,
-    .normal = t.normal,
-    .target = t.target,
-    .weight = t.weight,
+    .lin_offsets = t->lin_off,
+    .lin_index = t->lin_index,
+    .lin_coef = t->lin_coef,
+    .w_offsets = t->w_off,
+    .w_facet = t->w_facet,
+    .w_coef = t->w_coef,
+    .normal = t->normal,
+    .target = t->target,
+    .weight = t->weight,
   };
   fit_solver_options_t so;
   fit_solver_defaults(&so);
@@ -742,7 +789,6 @@ static int lsq_round(fit_state_t *s, double *x, const lattice_fit_options_t *o, 
   so.direct = o->direct;
   fit_solver_summary_t sum;
   int rc = fit_solve(&p, &so, &sum, err, BL_ERRLEN);
-  terms_free(&t);
   *iterations = sum.iterations;
   return rc;
 }
@@ -867,6 +913,7 @@ done:
   free(s.fh);
   free(s.bh);
   corr_free(&s.c);
+  terms_free(&s.terms);
   free(s.lambda_p);
   free(s.scratch);
   free(s.grad);
