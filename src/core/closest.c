@@ -419,49 +419,62 @@ static inline void box_distances(const node4_t *n, const float p[3], float d2[4]
 #endif
 }
 
-/* Nearest first, depth first: the children of a node within reach are pushed farthest first, and a
- * popped entry is dropped when the reach has shrunk below its box distance since it was pushed. The reach
- * is the best distance so far plus the slack, so no primitive that could be closer is skipped. */
+/* Nearest first, depth first: at a node, the children within reach are found four boxes at a time; the
+ * traversal goes on into the nearest at once and pushes the others, farthest first; a popped entry is
+ * dropped when the reach has shrunk below its box distance since it was pushed. The reach is the best
+ * distance so far plus the slack, so no primitive that could be closer is skipped, and the answer does not
+ * depend on the order (ties go to the smallest id). */
 static void traverse(const bvh_t *t, query_t *q, int vertex) {
   if (!t->root) return;
   const float p[3] = {(float)q->p[0], (float)q->p[1], (float)q->p[2]};
   float r2 = reach2(q);
   struct { uintptr_t ref; float d2; } stack[STACK];
   int sp = 0;
-  stack[sp].ref = t->root;
-  stack[sp++].d2 = 0;
-  while (sp > 0) {
-    sp--;
-    if (stack[sp].d2 > r2) continue;
-    uintptr_t ref = stack[sp].ref;
+  uintptr_t ref = t->root;
+  for (;;) {
     if (IS_PRIM(ref)) {
       if (vertex) test_vertex(q, PRIM(ref));
       else test_face(q, PRIM(ref));
       r2 = reach2(q);
-      continue;
-    }
-    const node4_t *n = (const node4_t *)ref;
-    float d2[4];
-    box_distances(n, p, d2);
-    /* the children within reach, sorted by distance, descending (insertion sort of at most 4) */
-    uintptr_t cr[4];
-    float cd[4];
-    int k = 0;
-    for (int c = 0; c < 4; c++) {
-      if (!n->child[c] || !(d2[c] <= r2)) continue;
-      int j = k++;
-      while (j > 0 && cd[j - 1] < d2[c]) {
-        cd[j] = cd[j - 1];
-        cr[j] = cr[j - 1];
-        j--;
+    } else {
+      const node4_t *n = (const node4_t *)ref;
+      float d2[4];
+      box_distances(n, p, d2);
+      uintptr_t cr[4];
+      float cd[4];
+      int k = 0;
+      for (int c = 0; c < 4; c++)
+        if (n->child[c] && d2[c] <= r2) {
+          cr[k] = n->child[c];
+          cd[k++] = d2[c];
+        }
+      if (k > 0) {
+        int best = 0;
+        for (int j = 1; j < k; j++)
+          if (cd[j] < cd[best]) best = j;
+        uintptr_t next = cr[best];
+        cr[best] = cr[k - 1];
+        cd[best] = cd[k - 1];
+        k--;
+        /* the others, farthest first (at most 3) */
+        for (int i = 1; i < k; i++)
+          for (int j = i; j > 0 && cd[j - 1] < cd[j]; j--) {
+            float td = cd[j]; cd[j] = cd[j - 1]; cd[j - 1] = td;
+            uintptr_t tr = cr[j]; cr[j] = cr[j - 1]; cr[j - 1] = tr;
+          }
+        for (int j = 0; j < k && sp < STACK; j++) { /* never full: see STACK */
+          stack[sp].ref = cr[j];
+          stack[sp++].d2 = cd[j];
+        }
+        ref = next;
+        continue;
       }
-      cd[j] = d2[c];
-      cr[j] = n->child[c];
     }
-    for (int j = 0; j < k && sp < STACK; j++) { /* never full: see STACK */
-      stack[sp].ref = cr[j];
-      stack[sp++].d2 = cd[j];
-    }
+    do {
+      if (sp == 0) return;
+      sp--;
+    } while (stack[sp].d2 > r2);
+    ref = stack[sp].ref;
   }
 }
 
