@@ -206,8 +206,8 @@ class Compressed : public ceres::CostFunction {
   mutable Eigen::MatrixXd J_;
 };
 
-// Folds the weighted terms into Compressed's R, y, c0; false when H is not positive definite even with a
-// jitter of 1e-6 of its largest diagonal entry.
+// Folds the weighted terms into Compressed's R, y, c0; false (and the caller keeps one residual per term) when
+// H is not positive definite even with a jitter of 1e-6 of its largest diagonal entry.
 bool compress(const fit_problem_t *p, const std::vector<double> &omega, const std::vector<int> &vcol,
               const std::vector<int> &fcol, Eigen::Index m, Eigen::MatrixXd *R, Eigen::VectorXd *y, double *c0) {
   // H is made of 3 by 3 blocks sum w c_i c_j n n^T, each symmetric: the upper triangle of blocks, 6 numbers
@@ -258,9 +258,9 @@ bool compress(const fit_problem_t *p, const std::vector<double> &omega, const st
   unpack();
   double top = R->diagonal().maxCoeff();
   if (!(top > 0)) return false;
-  for (double jitter = 1e-12; jitter <= 1e-6; jitter *= 1e3) {
-    if (jitter > 1e-12) unpack();
-    R->diagonal().array() += jitter * top;
+  for (int attempt = 0; attempt < 3; attempt++) {
+    if (attempt > 0) unpack();
+    R->diagonal().array() += std::pow(1e3, attempt) * 1e-12 * top; // 1e-12, 1e-9, 1e-6
     Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Upper> llt(*R);
     if (llt.info() != Eigen::Success) continue;
     R->triangularView<Eigen::StrictlyLower>().setZero();
