@@ -23,7 +23,8 @@ align.compose = matmul
 
 local icp_options = {trim = true, samples = true, iterations = true, tolerance = true, scale = true, margin = true}
 
--- align.dataset(ds [, {reference = 1 | mesh, mirror = "auto" | false, ...icp options}]) -> aligned, report
+-- align.dataset(ds [, {reference = 1 | mesh, proximal = "moment" | "plateau", mirror = "auto" | false,
+--                      ...icp options}]) -> aligned, report
 function align.dataset(ds, opts)
   if type(ds) ~= "table" then error("bad argument #1 to 'dataset' (dataset expected, got " .. type(ds) .. ")", 2) end
   opts = opts or {}
@@ -31,7 +32,7 @@ function align.dataset(ds, opts)
   local icp = {}
   for k, v in pairs(opts) do
     if icp_options[k] then icp[k] = v
-    elseif k ~= "reference" and k ~= "mirror" then
+    elseif k ~= "reference" and k ~= "mirror" and k ~= "proximal" then
       error(string.format("bad argument #2 to 'dataset' (unknown option '%s')", tostring(k)), 2)
     end
   end
@@ -43,15 +44,19 @@ function align.dataset(ds, opts)
     error("bad argument #2 to 'dataset' (option 'mirror' must be \"auto\" or false)", 2)
   end
   icp.mirror = mirror == "auto"
+  icp.proximal = opts.proximal
   local ref, refidx = opts.reference or 1, nil
-  local fixed
+  local fixed, refM
   if math.type(ref) == "integer" then
     if ref < 1 or ref > n then
       error(string.format("bad argument #2 to 'dataset' (reference %d is not a sample: the dataset has %d)", ref, n), 2)
     end
     refidx = ref
     fixed = ds[ref].mesh:copy()
-    fixed:transform((align.pca(fixed)))
+    local ok, M = pcall(align.pca, fixed, opts.proximal ~= nil and {proximal = opts.proximal} or nil)
+    if not ok then error((tostring(M):gsub("^bad argument #2 to '[^']*'", "bad argument #2 to 'dataset'")), 2) end
+    fixed:transform(M)
+    refM = M
   elseif getmetatable(ref) == getmetatable(ds[1].mesh) then
     fixed = ref
   else
@@ -62,7 +67,7 @@ function align.dataset(ds, opts)
     local s = ds[i]
     local M, rms, iterations, info
     if i == refidx then
-      M, rms, iterations, info = align.pca(s.mesh), 0, 0, {mirrored = false}
+      M, rms, iterations, info = refM, 0, 0, {mirrored = false}
     else
       local ok, a, b, c, d = pcall(core.icp, s.mesh, fixed, icp)
       if not ok then error(string.format("cannot align sample '%s': %s", tostring(s.name), a), 2) end

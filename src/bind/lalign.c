@@ -50,12 +50,19 @@ static void check_matrix(lua_State *L, int idx, int arg, const char *what, doubl
     luaL_argerror(L, arg, lua_pushfstring(L, "%s: the last row of a transform must be 0 0 0 1", what));
 }
 
-/* align.pca(m) -> M, frame */
+/* align.pca(m [, {proximal = "moment" | "plateau"}]) -> M, frame */
 static int l_align_pca(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
+  static const char *const known[] = {"proximal", NULL};
+  static const char *const rules[] = {"moment", "plateau", NULL};
+  int rule = ALIGN_PROXIMAL_MOMENT;
+  if (!lua_isnoneornil(L, 2)) {
+    bl_checkoptions(L, 2, known);
+    rule = bl_optchoice(L, 2, "proximal", "moment", rules);
+  }
   align_frame_t f;
   char err[BL_ERRLEN];
-  if (align_pca_frame(m, &f, err) != 0) return luaL_error(L, "align.pca: %s", err);
+  if (align_pca_frame_rule(m, (align_proximal_t)rule, &f, err) != 0) return luaL_error(L, "align.pca: %s", err);
   double M[16];
   align_frame_matrix(&f, M);
   push_matrix(L, M);
@@ -69,6 +76,10 @@ static int l_align_pca(lua_State *L) {
   }
   bl_pushvec3(L, f.variance);
   lua_setfield(L, -2, "variance");
+  if (rule == ALIGN_PROXIMAL_PLATEAU) {
+    lua_pushnumber(L, f.plateau);
+    lua_setfield(L, -2, "plateau");
+  }
   lua_createtable(L, 0, 2);
   lua_pushboolean(L, f.ambiguous & 1);
   lua_setfield(L, -2, "x");
@@ -81,7 +92,8 @@ static int l_align_pca(lua_State *L) {
 /* align.icp(moving, fixed [, opts]) -> M, rms, iterations, info */
 static int l_align_icp(lua_State *L) {
   static const char *const known[] = {"scale", "mirror", "margin", "flips", "trim", "iterations", "samples",
-                                      "tolerance", "init", NULL};
+                                      "tolerance", "init", "proximal", NULL};
+  static const char *const rules[] = {"moment", "plateau", NULL};
   mesh_t *moving = lmesh_check(L, 1), *fixed = lmesh_check(L, 2);
   bl_checkoptions(L, 3, known);
   align_icp_options_t o;
@@ -89,6 +101,12 @@ static int l_align_icp(lua_State *L) {
   o.scale = bl_optboolean(L, 3, "scale", 0);
   o.mirror = bl_optboolean(L, 3, "mirror", 0);
   o.flips = bl_optboolean(L, 3, "flips", 1);
+  if (lua_istable(L, 3) && lua_getfield(L, 3, "proximal") != LUA_TNIL) {
+    lua_pop(L, 1);
+    o.proximal = bl_optchoice(L, 3, "proximal", "moment", rules);
+  } else if (lua_istable(L, 3)) {
+    lua_pop(L, 1);
+  }
   o.mirror_margin = bl_optnumber(L, 3, "margin", o.mirror_margin);
   luaL_argcheck(L, o.mirror_margin >= 0 && o.mirror_margin < 1, 3, "option 'margin' must be in [0, 1)");
   o.trim = bl_optnumber(L, 3, "trim", o.trim);
@@ -125,6 +143,7 @@ static int l_align_icp(lua_State *L) {
   lua_createtable(L, 8, 0);
   for (int k = 0; k < 8 && !o.init; k++) {
     if ((k & 3) >= (o.flips ? 4 : 1) || (k >= 4 && !o.mirror)) continue;
+    if (o.proximal >= 0 && (k == 1 || k == 2 || k == 6 || k == 7)) continue; /* turned the ends over */
     lua_pushnumber(L, r.start_rms[k]); /* by start number: 1-4 proper, 5-8 reflected */
     lua_rawseti(L, -2, k + 1);
   }

@@ -17,6 +17,7 @@ void align_icp_defaults(align_icp_options_t *o) {
   o->mirror_margin = 0.1;
   o->ambiguity = 0.3;
   o->flips = 1;
+  o->proximal = -1;
   o->trim = 0.1;
   o->max_iterations = 100;
   o->coarse_iterations = 10;
@@ -189,11 +190,12 @@ int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o,
   }
   align_frame_t fm, ff;
   char sub[BL_ERRLEN];
-  if (align_pca_frame(moving, &fm, sub) != 0) {
+  align_proximal_t rule = o->proximal < 0 ? ALIGN_PROXIMAL_MOMENT : (align_proximal_t)o->proximal;
+  if (align_pca_frame_rule(moving, rule, &fm, sub) != 0) {
     snprintf(err, BL_ERRLEN, "moving mesh: %.480s", sub);
     return -1;
   }
-  if (align_pca_frame(fixed, &ff, sub) != 0) {
+  if (align_pca_frame_rule(fixed, rule, &ff, sub) != 0) {
     snprintf(err, BL_ERRLEN, "fixed mesh: %.480s", sub);
     return -1;
   }
@@ -236,6 +238,7 @@ int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o,
     int nst = o->flips ? 4 : 1;
     for (int st = 0; st < 8; st++) {
       if ((st & 3) >= nst || (st >= 4 && !o->mirror)) continue;
+      if (o->proximal >= 0 && diag[st][2] < 0) continue; /* would turn the proximal end down */
       double F[16] = {0};
       for (int a = 0; a < 3; a++) F[5 * a] = s0 * diag[st][a];
       F[15] = 1;

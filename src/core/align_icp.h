@@ -34,6 +34,10 @@ typedef struct align_icp_options {
   double ambiguity;       /* 0.3: proper starts whose coarse RMS is within this fraction of the best are all
                            * refined, and the one with the least forward plus backward RMS is kept */
   int flips;              /* try the 4 axis flips (1); 0: only the frames as they are */
+  int proximal;           /* -1 (default): both frames by align_pca's moment rule, and every flip; or an
+                           * align_proximal_t: the frames by that rule, whose proximal ends are trusted, so
+                           * only the starts that keep them together are tried (the frames as they are and
+                           * the half turn about z, and with mirror their reflections in x and in y) */
   double trim;            /* fraction of correspondences dropped, in [0, 0.9]: 0.1 */
   int max_iterations;     /* of the refinement: 100 */
   int coarse_iterations;  /* per start: 10 */

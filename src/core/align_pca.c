@@ -99,7 +99,42 @@ static double third_moment(const mesh_t *m, const double c[3], const double e[3]
   return w > 0 ? s / w : 0;
 }
 
+/* The extent of the vertices along e, measured from c. */
+static void extent_along(const mesh_t *m, const double c[3], const double e[3], double *lo, double *hi) {
+  *lo = INFINITY;
+  *hi = -INFINITY;
+  for (size_t i = 0; i < m->nvertices; i++) {
+    const double *p = m->vertices + 3 * i;
+    double d[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]}, h = dot3(d, e);
+    if (h < *lo) *lo = h;
+    if (h > *hi) *hi = h;
+  }
+}
+
+/* Areas of the faces whose centroid lies within `band` of the extent from each end along e: lo and hi. */
+static void end_areas(const mesh_t *m, const double c[3], const double e[3], double band, double *lo, double *hi) {
+  double zlo, zhi;
+  extent_along(m, c, e, &zlo, &zhi);
+  double w = band * (zhi - zlo);
+  *lo = *hi = 0;
+  for (size_t f = 0; f < m->nfaces; f++) {
+    const uint32_t *t = m->faces + 3 * f;
+    const double *p[3] = {m->vertices + 3 * t[0], m->vertices + 3 * t[1], m->vertices + 3 * t[2]};
+    double h = 0;
+    for (int i = 0; i < 3; i++) {
+      double d[3] = {p[i][0] - c[0], p[i][1] - c[1], p[i][2] - c[2]};
+      h += dot3(d, e) / 3;
+    }
+    if (h > zhi - w) *hi += tri_area(p[0], p[1], p[2]);
+    if (h < zlo + w) *lo += tri_area(p[0], p[1], p[2]);
+  }
+}
+
 int align_pca_frame(const mesh_t *m, align_frame_t *fr, char err[BL_ERRLEN]) {
+  return align_pca_frame_rule(m, ALIGN_PROXIMAL_MOMENT, fr, err);
+}
+
+int align_pca_frame_rule(const mesh_t *m, align_proximal_t rule, align_frame_t *fr, char err[BL_ERRLEN]) {
   memset(fr, 0, sizeof *fr);
   double A = 0, c[3] = {0, 0, 0};
   for (size_t f = 0; f < m->nfaces; f++) {
@@ -147,20 +182,26 @@ int align_pca_frame(const mesh_t *m, align_frame_t *fr, char err[BL_ERRLEN]) {
   /* z: the end with more surface far out goes to +z (negative third moment means the long tail is at -z,
    * the bulk at +z; see the header for why that is the proximal end) */
   double kz = third_moment(m, c, ez, ez, 0, 0);
-  if (fabs(kz) < 1e-3 * pow(val[2], 1.5)) {
+  fr->third[2] = fabs(kz);
+  if (rule == ALIGN_PROXIMAL_PLATEAU) {
+    /* the end with more surface in its last 2 % of the extent: an articular plateau */
+    double lo, hi;
+    end_areas(m, c, ez, 0.02, &lo, &hi);
+    fr->plateau = hi >= lo ? (lo > 0 ? hi / lo : INFINITY) : (hi > 0 ? lo / hi : INFINITY);
+    kz = hi - lo;
+    if (!(fr->plateau >= 1.1)) kz = 0; /* within 10 %: not decided by the shape */
+  } else if (fabs(kz) < 1e-3 * pow(val[2], 1.5)) {
+    kz = 0;
+  }
+  if (kz == 0) {
     fr->ambiguous |= 4;
     kz = ez[2] < 0 ? -1 : 1;
   }
   if (kz < 0)
     for (int k = 0; k < 3; k++) ez[k] = -ez[k];
   /* the proximal region: faces whose centroid lies in the top quarter of the z extent */
-  double zlo = INFINITY, zhi = -INFINITY;
-  for (size_t i = 0; i < m->nvertices; i++) {
-    const double *p = m->vertices + 3 * i;
-    double d[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]}, h = dot3(d, ez);
-    if (h < zlo) zlo = h;
-    if (h > zhi) zhi = h;
-  }
+  double zlo, zhi;
+  extent_along(m, c, ez, &zlo, &zhi);
   double kx = third_moment(m, c, ex, ez, zhi - 0.25 * (zhi - zlo), 1);
   if (fabs(kx) < 1e-3 * pow(val[1], 1.5)) {
     fr->ambiguous |= 1;
@@ -177,7 +218,6 @@ int align_pca_frame(const mesh_t *m, align_frame_t *fr, char err[BL_ERRLEN]) {
   fr->variance[1] = val[0];
   fr->variance[2] = val[2];
   fr->third[0] = -fabs(kx);
-  fr->third[2] = fabs(kz);
   fr->area = A;
   return 0;
 }

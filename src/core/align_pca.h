@@ -6,15 +6,22 @@
  *
  * The frame: z is the eigenvector of C of the largest eigenvalue (the long axis), x that of the middle one,
  * y that of the smallest. The signs:
- *   z   k_z < 0: the end with more surface far from the centroid points to +z. For the long bones of
- *       bonelab (the synthetic metatarsus and femur, and real human femurs) that is the proximal end: the
- *       distal condyles or trochleae carry less surface beyond the centroid than the proximal head, neck
- *       and trochanter (or the hypotarsus and cotylae), which reach farther.
+ *   z   k_z < 0: the end with more surface far from the centroid points to +z (the moment rule). For the
+ *       femurs (synthetic and real) that is the proximal end: the distal condyles carry less surface beyond
+ *       the centroid than the proximal head, neck and trochanter, which reach farther.
  *   x   the third moment, along x, of the proximal region (the surface whose z in the frame is above
  *       0.25 of the extent from the top) is negative: the side with the bulk at greatest reach points to
  *       -x. For a femur this is the head on its neck (medial), so +x is lateral, as in synth_long_bone.h.
  *   y   z cross x (right-handed). So y is anterior for a bone of the generator's side (a right bone) and
  *       posterior for its mirror image; align_icp's mirror option tells the two apart.
+ * With the rule ALIGN_PROXIMAL_PLATEAU (align_pca_frame_rule), z instead points to the end with more surface
+ * within 2 % of the extent from its extreme: an articular plateau (the tibia's, the metatarsus's cotylae),
+ * where the other end is rounded (condyles, trochleae, malleoli). Neither rule suits every bone: measured
+ * on bonelab's bones, the moment rule puts the proximal end up on every synthetic pig femur and on all 21
+ * real human femurs, but on as few as 1 in 20 synthetic chicken metatarsi (whose third moment is
+ * within 0.03 of zero) and on neither real tibia; the plateau rule is right on the metatarsi (plateau ratio
+ * about 2), the tibiae (4.7) and fibulae (1.35) and wrong on femurs (0.2 to 0.9), whose rounded head is
+ * proximal. A plateau ratio under 1.1 does not decide.
  * When a third moment is too small to decide (below 1e-3 of the matching second moment to the power 1.5,
  * a nearly symmetric shape), the sign is the one that keeps the axis closest to the mesh's own +z (or +x);
  * `ambiguous` says which signs were so decided. ICP tries the flips anyway.
@@ -34,13 +41,21 @@ typedef struct align_frame {
   double centroid[3];   /* area-weighted centroid of the surface */
   double axes[3][3];    /* rows: the unit x, y, z axes of the frame in mesh coordinates */
   double variance[3];   /* the eigenvalues of C along x, y, z (mm^2): variance[2] >= variance[0] >= variance[1] */
-  double third[3];      /* the third moments that decided the signs of x (proximal region) and z; third[1] = 0 */
+  double third[3];      /* |third moments| along x (proximal region, negated) and z; third[1] = 0 */
+  double plateau;       /* with the plateau rule: the larger end's area over the other's (>= 1), else 0 */
   int ambiguous;        /* bit 0: the sign of x was not decided by the shape; bit 2: the sign of z */
   double area;
 } align_frame_t;
 
-/* The frame of m. */
+/* Which end of the long axis is proximal (goes to +z). */
+typedef enum align_proximal {
+  ALIGN_PROXIMAL_MOMENT = 0,  /* the third moment along z (femurs) */
+  ALIGN_PROXIMAL_PLATEAU = 1, /* the end with the articular plateau (metatarsi, tibiae) */
+} align_proximal_t;
+
+/* The frame of m, by the moment rule; align_pca_frame_rule by the given rule. */
 int align_pca_frame(const mesh_t *m, align_frame_t *f, char err[BL_ERRLEN]);
+int align_pca_frame_rule(const mesh_t *m, align_proximal_t rule, align_frame_t *f, char err[BL_ERRLEN]);
 
 /* M (4 by 4, row-major) maps m into its frame: the centroid to the origin, the axes onto x, y, z. */
 void align_frame_matrix(const align_frame_t *f, double M[16]);

@@ -93,6 +93,38 @@ static void pcaPutsTheFemurHeadUp(void) {
   }
 }
 
+/* The plateau rule puts the metatarsus's proximal end up, on every one of 20 bones (the moment rule does
+ * not: about half); and the femur's moment rule is not the plateau's (that would put its head down). */
+static void pcaPlateauPutsTheMetatarsusHeadUp(void) {
+  rng_t r;
+  rng_seed(&r, 12);
+  int moment_right = 0;
+  for (int s = 1; s <= 20; s++) {
+    mesh_t *m = bone(SYNTH_STYLE_METATARSUS, 5000, (uint64_t)s);
+    double P[16], M[16], T[16];
+    random_pose(&r, P);
+    char err[BL_ERRLEN];
+    mesh_transform(m, P);
+    align_frame_t f;
+    CHECK(align_pca_frame_rule(m, ALIGN_PROXIMAL_PLATEAU, &f, err) == 0);
+    align_frame_matrix(&f, M);
+    align_mat_mul(M, P, T);
+    CHECK(T[10] > 0.99);
+    CHECK(f.plateau > 1.5 && !(f.ambiguous & 4));
+    CHECK(align_pca(m, M, err) == 0);
+    align_mat_mul(M, P, T);
+    moment_right += T[10] > 0.99;
+    mesh_free(m);
+  }
+  fprintf(stderr, "metatarsus: the moment rule puts the head up on %d of 20\n", moment_right);
+  mesh_t *femur = bone(SYNTH_STYLE_FEMUR, 5000, 1);
+  align_frame_t f;
+  char err[BL_ERRLEN];
+  CHECK(align_pca_frame_rule(femur, ALIGN_PROXIMAL_PLATEAU, &f, err) == 0);
+  CHECK(f.axes[2][2] < -0.99); /* the femur's rounded head is not a plateau */
+  mesh_free(femur);
+}
+
 static void pcaRejectsShapesWithoutAxes(void) {
   char err[BL_ERRLEN];
   double M[16];
@@ -277,6 +309,7 @@ static void measureRejectsBadMeshes(void) {
 int main(void) {
   RUN(pcaFrameIsRightHandedAndCentred);
   RUN(pcaPutsTheFemurHeadUp);
+  RUN(pcaPlateauPutsTheMetatarsusHeadUp);
   RUN(pcaRejectsShapesWithoutAxes);
   RUN(icpRecoversRandomPoses);
   RUN(icpDetectsAMirroredBone);

@@ -36,4 +36,24 @@ assert(info.mirrored and rms < 0.05, string.format("mirrored copy: rms %.3f, mir
 local ds = bonelab.dataset.new({{name = "a", mesh = m[1]}, {name = "b", mesh = left}, {name = "c", mesh = m[3]}})
 local _, report = align.dataset(ds, {mirror = "auto"})
 assert(report[2].mirrored and not report[3].mirrored)
+
+-- The two proximal rules on the real bones, whose files have the body's superior direction along +z: the
+-- moment rule puts every femur's head up, the plateau rule the tibiae's plateau (and the moment rule would
+-- not).
+for i, f in ipairs(files) do
+  local _, fr = align.pca(m[i])
+  assert(fr.z[3] > 0.9, f .. ": the moment rule does not put the femoral head up")
+end
+for _, f in ipairs {"TibiaL", "TibiaR"} do
+  local file = h.shared_data("vhp-female/" .. f .. ".stl")
+  if not file then
+    h.skip_rest("the tibiae (BONELAB_SHARED_DATA/vhp-female) are not here")
+    break
+  end
+  local t = assert(mesh.load(file))
+  local _, fp = align.pca(t, {proximal = "plateau"})
+  assert(fp.z[3] > 0.9 and fp.plateau > 2, string.format("%s: plateau rule z %.2f, ratio %.2f", f, fp.z[3], fp.plateau))
+  local _, fr = align.pca(t)
+  assert(fr.z[3] < -0.9, f .. ": the moment rule puts the tibial plateau up")
+end
 print("ok")

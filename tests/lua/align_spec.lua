@@ -73,6 +73,21 @@ do
   h.near(M[3][3], 1, 1e-9)
 end
 
+-- proximal = "plateau": with a reference by index, every metatarsus lands with its proximal end up (the
+-- moment rule puts the reference, and so every sample, upside down about half the time)
+do
+  local ds = synth.population("chicken-metatarsus", {n = 6, seed = 3, pose = true, vertices = 6000})
+  local _, frame = align.pca(ds[1].mesh, {proximal = "plateau"})
+  assert(frame.plateau > 1.5 and not frame.ambiguous.z, "plateau ratio " .. tostring(frame.plateau))
+  for r = 1, 3 do
+    local al = align.dataset(ds, {reference = r, proximal = "plateau"})
+    for i = 1, #ds do
+      local up = al[i].pose[3][3] -- canonical +z in the aligned frame
+      assert(up > 0.98, string.format("reference %d: sample %d has its proximal end at %.2f of up", r, i, up))
+    end
+  end
+end
+
 -- mirror = "auto": a left femur among right ones is found and mirrored; the others are not
 do
   local ds = synth.population("pig-femur", {n = 3, seed = 4, pose = true, vertices = 8000})
@@ -102,6 +117,12 @@ do
   h.checkerr("option 'mirror' must be \"auto\" or false", align.dataset, ds, {mirror = "yes"})
   h.checkerr("unknown option 'refrence'", align.dataset, ds, {refrence = 1})
   h.checkerr("option 'reference' must be a sample index or a mesh", align.dataset, ds, {reference = "first"})
+  h.checkerr("option 'proximal': invalid value 'top' (expected one of \"moment\", \"plateau\")", align.pca, m,
+             {proximal = "top"})
+  h.checkerr("unknown option 'proximl'", align.pca, m, {proximl = "plateau"})
+  h.checkerr("option 'proximal': invalid value 'up'", align.icp, m, m, {proximal = "up"})
+  h.checkerr("bad argument #2 to 'dataset' (option 'proximal': invalid value 'top'", align.dataset, ds,
+             {proximal = "top"})
   -- an identity init is kept when it is right
   local M, rms = align.icp(m, m, {init = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}})
   assert(rms < 1e-6 and math.abs(M[1][1] - 1) < 1e-9)
