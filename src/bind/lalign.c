@@ -101,12 +101,9 @@ static int l_align_icp(lua_State *L) {
   o.scale = bl_optboolean(L, 3, "scale", 0);
   o.mirror = bl_optboolean(L, 3, "mirror", 0);
   o.flips = bl_optboolean(L, 3, "flips", 1);
-  if (lua_istable(L, 3) && lua_getfield(L, 3, "proximal") != LUA_TNIL) {
-    lua_pop(L, 1);
-    o.proximal = bl_optchoice(L, 3, "proximal", "moment", rules);
-  } else if (lua_istable(L, 3)) {
-    lua_pop(L, 1);
-  }
+  int has_proximal = lua_istable(L, 3) && lua_getfield(L, 3, "proximal") != LUA_TNIL;
+  if (lua_istable(L, 3)) lua_pop(L, 1);
+  if (has_proximal) o.proximal = bl_optchoice(L, 3, "proximal", "moment", rules);
   o.mirror_margin = bl_optnumber(L, 3, "margin", o.mirror_margin);
   luaL_argcheck(L, o.mirror_margin >= 0 && o.mirror_margin < 1, 3, "option 'margin' must be in [0, 1)");
   o.trim = bl_optnumber(L, 3, "trim", o.trim);
@@ -141,9 +138,8 @@ static int l_align_icp(lua_State *L) {
   lua_pushinteger(L, r.start + 1);
   lua_setfield(L, -2, "start");
   lua_createtable(L, 8, 0);
-  for (int k = 0; k < 8 && !o.init; k++) {
-    if ((k & 3) >= (o.flips ? 4 : 1) || (k >= 4 && !o.mirror)) continue;
-    if (o.proximal >= 0 && (k == 1 || k == 2 || k == 6 || k == 7)) continue; /* turned the ends over */
+  for (int k = 0; k < 8; k++) {
+    if (!r.tried[k]) continue;
     lua_pushnumber(L, r.start_rms[k]); /* by start number: 1-4 proper, 5-8 reflected */
     lua_rawseti(L, -2, k + 1);
   }

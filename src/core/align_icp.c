@@ -248,6 +248,7 @@ int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o,
       int it = run(&w, T, o, o->coarse_iterations, &rms, &rms_all, err);
       if (it < 0) goto done;
       r->start_rms[st] = rms;
+      r->tried[st] = 1;
       r->nstarts++;
       if (st < 4) {
         memcpy(starts[st], T, sizeof starts[st]);

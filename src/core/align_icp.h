@@ -58,6 +58,7 @@ typedef struct align_icp_result {
   int mirrored;           /* det(transform) < 0 */
   int nstarts;
   double start_rms[8];    /* the coarse trimmed RMS of every start tried */
+  unsigned char tried[8]; /* which starts were tried (by the options: flips, mirror, proximal, init) */
 } align_icp_result_t;
 
 void align_icp_defaults(align_icp_options_t *o);
