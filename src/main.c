@@ -3,6 +3,9 @@
  * require "bonelab". The pieces live in repl/: args (command line), run (chunks), repl (the loop). */
 #include <lauxlib.h>
 #include <lualib.h>
+#if defined(__GLIBC__) || defined(__linux__)
+#include <malloc.h>
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -97,7 +100,19 @@ static int protected_main(lua_State *L) {
   return 1;
 }
 
+/* Keeps freed memory for the next allocation instead of giving it back to the system at once: bonelab
+ * frees and allocates blocks of megabytes in turn (meshes, indices, fits), and a block freshly mapped from
+ * the system costs a page fault per 4 kB page on first touch, about 10 us each on a virtual machine. With
+ * glibc's defaults, blocks above its mmap threshold are mapped and unmapped every time. */
+static void keep_freed_memory(void) {
+#if defined(M_MMAP_THRESHOLD) && defined(M_TRIM_THRESHOLD)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  /* glibc's largest: below 32 MB, from the heap */
+  mallopt(M_TRIM_THRESHOLD, 256 << 20); /* give back only free space beyond 256 MB at the heap's top */
+#endif
+}
+
 int main(int argc, char **argv) {
+  keep_freed_memory();
   lua_State *L = luaL_newstate();
   if (L == NULL) {
     run_message("cannot create state: not enough memory");

@@ -8,19 +8,32 @@
 #include <float.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "radix_sort.h"
 
 #define CHUNK 2048 /* batch points per task: consecutive points share a warm start */
 
-/* A BVH built by Embree's builder (rtcBuildBVH) from our node and leaf callbacks; see node4_t. */
+/* A BVH built by Embree's builder (rtcBuildBVH) from our node and leaf callbacks; see node4_t. Its
+ * nodes are cut from one block of our own (see map_block), in the order the builder makes them, so that a
+ * subtree's nodes lie together; Embree's thread-local allocator serves only if the block runs out. */
 typedef struct bvh {
-  RTCBVH bvh;               /* owns the nodes; NULL until built */
+  RTCBVH bvh;               /* NULL until built */
   uintptr_t root;
+  char *nodes;              /* the block of nodes (map_block), or NULL */
+  size_t nodes_cap;         /* its size in bytes */
+  size_t nodes_mapped;      /* for unmap_block */
+  atomic_size_t nodes_used; /* bytes handed out so far, in runs of NODE_RUN nodes per builder thread */
+  unsigned build;           /* which build this is (build_count), for the threads' runs */
 } bvh_t;
+
+#define NODE_RUN 64         /* nodes a builder thread takes from the block at a time */
+
+static atomic_uint build_count;
 
 struct closest_index {
   const mesh_t *mesh;
@@ -46,6 +59,37 @@ static void on_device_error(void *user, enum RTCError code, const char *msg) {
 static void make_device(void) {
   device = rtcNewDevice(NULL);
   if (device) rtcSetDeviceErrorFunction(device, on_device_error, NULL);
+}
+
+/* ---- memory ---- */
+
+#define HUGE_PAGE ((size_t)2 << 20)
+
+/* A block of at least `size` bytes (64-byte aligned) for a BVH or its build. Large blocks are mapped
+ * directly, rounded up to whole 2 MB pages, with transparent huge pages asked for (madvise): a tree of a
+ * million faces touches tens of megabytes, and on a virtual machine every fresh 4 kB page costs a fault
+ * (about 10 us each on the machine of scripts/bench). Reserved pages that are never written cost nothing.
+ * Small blocks come from malloc, whose memory is mostly in use already. NULL when out of memory;
+ * *mapped receives the size to unmap (0: malloc's). */
+static void *map_block(size_t size, size_t *mapped) {
+  if (size < HUGE_PAGE) {
+    *mapped = 0;
+    return aligned_alloc(64, (size + 63) / 64 * 64);
+  }
+  size_t n = (size + HUGE_PAGE - 1) / HUGE_PAGE * HUGE_PAGE;
+  void *p = mmap(NULL, n, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED) return NULL;
+#ifdef MADV_HUGEPAGE
+  madvise(p, n, MADV_HUGEPAGE); /* a hint: without huge pages the block works the same */
+#endif
+  *mapped = n;
+  return p;
+}
+
+static void unmap_block(void *p, size_t mapped) {
+  if (!p) return;
+  if (mapped) munmap(p, mapped);
+  else free(p);
 }
 
 /* ---- the exact closest point on a triangle ---- */
@@ -199,8 +243,24 @@ typedef struct node4 {
 
 static void *create_node(RTCThreadLocalAllocator alloc, unsigned nchildren, void *user) {
   (void)nchildren;
-  (void)user;
-  node4_t *n = rtcThreadLocalAlloc(alloc, sizeof *n, 64);
+  /* Each builder thread takes runs of NODE_RUN nodes from the block, so that threads do not contend for
+   * one counter; a run belongs to one build of one tree. */
+  static _Thread_local struct { unsigned build; node4_t *next, *end; } run;
+  bvh_t *t = user;
+  node4_t *n = NULL;
+  if (t->nodes) {
+    if (run.build != t->build || run.next == run.end) {
+      size_t at = atomic_fetch_add_explicit(&t->nodes_used, NODE_RUN * sizeof *n, memory_order_relaxed);
+      run.build = t->build;
+      run.next = run.end = NULL;
+      if (at + NODE_RUN * sizeof *n <= t->nodes_cap) {
+        run.next = (node4_t *)(t->nodes + at);
+        run.end = run.next + NODE_RUN;
+      }
+    }
+    if (run.next != run.end) n = run.next++;
+  }
+  if (!n) n = rtcThreadLocalAlloc(alloc, sizeof *n, 64);
   if (!n) return NULL;
   for (int k = 0; k < 3; k++)
     for (int c = 0; c < 4; c++) {
@@ -228,9 +288,10 @@ static void set_bounds(void *node, const struct RTCBounds **bounds, unsigned nch
 
 /* A leaf of more than one primitive (the builder is asked for one per leaf, so this is a safeguard): a
  * small tree of nodes over them. */
-static void *leaf_tree(RTCThreadLocalAllocator alloc, const struct RTCBuildPrimitive *p, size_t n) {
+static void *leaf_tree(RTCThreadLocalAllocator alloc, const struct RTCBuildPrimitive *p, size_t n,
+                       bvh_t *t) {
   if (n == 1) return (void *)((uintptr_t)p[0].primID << 1 | 1u);
-  node4_t *node = create_node(alloc, 4, NULL);
+  node4_t *node = create_node(alloc, 4, t);
   if (!node) return NULL;
   size_t per = (n + 3) / 4;
   for (unsigned c = 0; c < 4 && c * per < n; c++) {
@@ -248,7 +309,7 @@ static void *leaf_tree(RTCThreadLocalAllocator alloc, const struct RTCBuildPrimi
       node->lo[k][c] = lo[k];
       node->hi[k][c] = hi[k];
     }
-    void *sub = leaf_tree(alloc, q, m);
+    void *sub = leaf_tree(alloc, q, m, t);
     if (!sub) return NULL;
     node->child[c] = (uintptr_t)sub;
   }
@@ -257,8 +318,7 @@ static void *leaf_tree(RTCThreadLocalAllocator alloc, const struct RTCBuildPrimi
 
 static void *create_leaf(RTCThreadLocalAllocator alloc, const struct RTCBuildPrimitive *prims, size_t n,
                          void *user) {
-  (void)user;
-  return n ? leaf_tree(alloc, prims, n) : NULL;
+  return n ? leaf_tree(alloc, prims, n, user) : NULL;
 }
 
 static void round_box(struct RTCBuildPrimitive *o, const double lo[3], const double hi[3]) {
@@ -276,7 +336,8 @@ static void round_box(struct RTCBuildPrimitive *o, const double lo[3], const dou
 /* Builds the BVH over n primitives, the box of primitive i from box(user, i, lo, hi). */
 static int build_bvh(bvh_t *out, size_t n, void (*box)(const mesh_t *, size_t, double[3], double[3]),
                      const mesh_t *m, char err[BL_ERRLEN]) {
-  struct RTCBuildPrimitive *prims = aligned_alloc(32, (n ? n : 1) * sizeof *prims); /* RTC_ALIGN(32) */
+  size_t prims_mapped = 0;
+  struct RTCBuildPrimitive *prims = map_block((n ? n : 1) * sizeof *prims, &prims_mapped); /* aligned */
   if (!prims) {
     snprintf(err, BL_ERRLEN, "cannot build the closest-point index: out of memory");
     return -1;
@@ -288,10 +349,18 @@ static int build_bvh(bvh_t *out, size_t n, void (*box)(const mesh_t *, size_t, d
     prims[i].geomID = 0;
     prims[i].primID = (unsigned)i;
   }
+  /* A 4-wide tree of one primitive per leaf has fewer inner nodes than primitives. */
+  out->nodes_cap = (n + 1 + 16 * NODE_RUN) * sizeof(node4_t); /* room for 16 threads' partial runs */
+  do out->build = atomic_fetch_add(&build_count, 1) + 1; /* never 0, the runs' initial value */
+  while (out->build == 0);
+  out->nodes = map_block(out->nodes_cap, &out->nodes_mapped);
+  atomic_store(&out->nodes_used, 0);
   device_error[0] = 0;
   out->bvh = rtcNewBVH(device);
   if (!out->bvh) {
-    free(prims);
+    unmap_block(prims, prims_mapped);
+    unmap_block(out->nodes, out->nodes_mapped);
+    out->nodes = NULL;
     snprintf(err, BL_ERRLEN, "cannot build the closest-point index: %s",
              device_error[0] ? device_error : "out of memory");
     return -1;
@@ -311,11 +380,14 @@ static int build_bvh(bvh_t *out, size_t n, void (*box)(const mesh_t *, size_t, d
   a.setNodeChildren = set_children;
   a.setNodeBounds = set_bounds;
   a.createLeaf = create_leaf;
+  a.userPtr = out;
   out->root = (uintptr_t)rtcBuildBVH(&a);
-  free(prims);
+  unmap_block(prims, prims_mapped);
   if (!out->root || rtcGetDeviceError(device) != RTC_ERROR_NONE || device_error[0]) {
     rtcReleaseBVH(out->bvh);
     out->bvh = NULL;
+    unmap_block(out->nodes, out->nodes_mapped);
+    out->nodes = NULL;
     out->root = 0;
     snprintf(err, BL_ERRLEN, "cannot build the closest-point index: %s",
              device_error[0] ? device_error : "embree failed");
@@ -565,6 +637,8 @@ void closest_index_free(void *index) {
   if (!ix) return;
   if (ix->faces.bvh) rtcReleaseBVH(ix->faces.bvh);
   if (ix->vertices.bvh) rtcReleaseBVH(ix->vertices.bvh);
+  unmap_block(ix->faces.nodes, ix->faces.nodes_mapped);
+  unmap_block(ix->vertices.nodes, ix->vertices.nodes_mapped);
   free(ix->face_normals);
   free(ix->edge_normals);
   free(ix->vertex_normals);
@@ -621,9 +695,9 @@ closest_index_t *closest_index_get(mesh_t *m, unsigned what, char err[BL_ERRLEN]
     m->index_version = m->version;
     m->index_free = closest_index_free;
   }
-  if ((what & CLOSEST_FACES) && !ix->faces.bvh && build_bvh(&ix->faces, m->nfaces, face_box, m, err) != 0)
+  if ((what & CLOSEST_FACES) && !ix->faces.root && build_bvh(&ix->faces, m->nfaces, face_box, m, err) != 0)
     return NULL;
-  if ((what & CLOSEST_VERTICES) && !ix->vertices.bvh &&
+  if ((what & CLOSEST_VERTICES) && !ix->vertices.root &&
       build_bvh(&ix->vertices, m->nvertices, vertex_box, m, err) != 0)
     return NULL;
   if ((what & CLOSEST_SIGNS) && !ix->face_normals) {

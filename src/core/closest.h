@@ -9,6 +9,10 @@
  * (Voronoi regions of the triangle: 3 vertex, 3 edge and 1 face region), so a query gives the same answer
  * as a brute-force loop over every face, to rounding.
  *
+ * The nodes live in one block of memory per tree, mapped with transparent huge pages when it is large
+ * (2 MB or more), and the builder's threads take runs of nodes from it; on a virtual machine, where each
+ * fresh 4 kB page costs a fault, this makes a first build about twice as fast.
+ *
  * The index is attached to the mesh (mesh->index) and reused while the mesh is unchanged
  * (index_version == version); closest_index_get rebuilds it after any change. Batch queries use OpenMP over
  * the available cores; a built index is read-only, so single queries from several threads are safe too. */
