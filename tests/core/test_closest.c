@@ -230,6 +230,51 @@ static void index_matches_brute_force_on_crowded_copies(void) {
   mesh_free(m);
 }
 
+/* A mesh large enough that the index takes its memory from mapped blocks (nodes and build primitives of
+ * 2 MB or more, with huge pages asked for) rather than from malloc: a bumpy sphere of 81920 faces. Batch,
+ * single and brute-force answers agree, and the nearest vertices too. */
+static void index_matches_brute_force_on_a_large_mesh(void) {
+  mesh_t *m = mesh_icosphere(1, 6);
+  CHECK(m != NULL && m->nfaces == 81920);
+  if (!m) return;
+  for (size_t i = 0; i < m->nvertices; i++) {
+    double s = 1 + 0.02 * (urand() - 0.5);
+    for (int k = 0; k < 3; k++) m->vertices[3 * i + k] *= s;
+  }
+  mesh_touch(m);
+  char err[BL_ERRLEN];
+  closest_index_t *ix = closest_index_get(m, CLOSEST_FACES | CLOSEST_VERTICES, err);
+  CHECK(ix != NULL);
+  if (!ix) return;
+  enum { N = 3000, CHECKED = 150 };
+  double *pts = malloc(3 * N * sizeof *pts);
+  for (int i = 0; i < 3 * N; i++) pts[i] = 2.4 * urand() - 1.2;
+  closest_hit_t *hits = malloc(N * sizeof *hits), *near = malloc(N * sizeof *near);
+  closest_batch(ix, pts, N, 0, hits);
+  closest_batch(ix, pts, N, 1, near);
+  int bad = 0;
+  for (int i = 0; i < N; i++) {
+    closest_hit_t one;
+    closest_point(ix, pts + 3 * i, &one);
+    if (one.distance != hits[i].distance || one.face != hits[i].face) bad++;
+    if (i < CHECKED) {
+      double ref = brute(m, pts + 3 * i), best = INFINITY;
+      if (fabs(hits[i].distance - ref) > 1e-9 * fmax(ref, 1e-12)) bad++;
+      for (size_t v = 0; v < m->nvertices; v++) {
+        double d = 0;
+        for (int k = 0; k < 3; k++) d += pow(pts[3 * i + k] - m->vertices[3 * v + k], 2);
+        best = fmin(best, sqrt(d));
+      }
+      if (fabs(near[i].distance - best) > 1e-12 * fmax(best, 1)) bad++;
+    }
+  }
+  CHECK(bad == 0);
+  free(pts);
+  free(hits);
+  free(near);
+  mesh_free(m);
+}
+
 static void nearest_vertex_matches_brute_force(void) {
   mesh_t *m = random_soup(1000);
   char err[BL_ERRLEN];
@@ -321,6 +366,7 @@ int main(void) {
   RUN(closest_degenerate_triangles);
   RUN(index_matches_brute_force_on_random_soup);
   RUN(index_matches_brute_force_on_crowded_copies);
+  RUN(index_matches_brute_force_on_a_large_mesh);
   RUN(nearest_vertex_matches_brute_force);
   RUN(index_is_reused_until_the_mesh_changes);
   RUN(sign_is_exact_on_closed_meshes);
