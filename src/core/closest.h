@@ -11,7 +11,8 @@
  *
  * The nodes live in one block of memory per tree, mapped with transparent huge pages when it is large
  * (2 MB or more), and the builder's threads take runs of nodes from it; on a virtual machine, where each
- * fresh 4 kB page costs a fault, this makes a first build about twice as fast.
+ * fresh 4 kB page costs a fault, this made a first build of 320k faces three times as fast (105 ms to
+ * 31-48 ms on the machine of scripts/bench) and a later one twice (57-63 ms to 21-27 ms).
  *
  * The index is attached to the mesh (mesh->index) and reused while the mesh is unchanged
  * (index_version == version); closest_index_get rebuilds it after any change. Batch queries use OpenMP over

@@ -106,6 +106,13 @@ program with exit status 1, after printing, on the standard error:
   bonelab: script.lua:12: message
   stack traceback:
           ...]]},
+    {title = "MEMORY", text = [[
+bonelab keeps the memory it frees for its next allocations rather than returning it to the system at
+once: meshes, indices and fits allocate and free blocks of megabytes in turn, and each page fresh from
+the system costs a fault when first touched (about 10 us on a virtual machine). Free space at the top of
+the heap goes back to the system once it exceeds 256 MB, so the resident size stays near its peak during
+a session. Closest-point hierarchies of 2 MB or more are mapped directly, with transparent huge pages
+asked for, and unmapped when their mesh is freed or its index is rebuilt after a change.]]},
     {title = "FILES", items = {
        {term = "~/.bonelab_history", text = [[The REPL's history, kept to its last 1000 entries.]]},
     }},
