@@ -12,9 +12,10 @@ Closest points come from an Embree 3 bounding-volume hierarchy over the faces wi
 double-precision point-to-triangle distance, so the values equal a brute-force loop over every face to
 rounding. The hierarchy of a mesh is built on first use and kept with the mesh until it changes, so
 comparing one mesh with many costs one build. Both cores are used. On the 2-core machine of
-scripts/bench/hausdorff, two 11.6k-vertex femurs take 0.023-0.027 s both ways, index builds included,
-two 160k-vertex meshes 0.21 s and two of a million vertices 1.75 s: 6.1 to 6.6 times less than CGAL's
-sequential max_distance_to_triangle_mesh on the same files. A hierarchy takes about 60 bytes per face.
+scripts/bench/hausdorff, two 11.6k-vertex femurs take 0.020-0.028 s both ways, index builds included,
+two 160k-vertex meshes 0.21-0.22 s and two of a million vertices 1.75 s: 5.8 to 7.4 times less than
+CGAL's sequential max_distance_to_triangle_mesh on the same files, over two runs. A hierarchy takes about
+60 bytes per face.
 
 Definitions. Each side has samples s_i with distances d_i and weights w_i (1, or the vertex areas with
 weighted = true). For one side: max = the largest d_i; mean = sum(w_i d_i) / sum(w_i); rms =
