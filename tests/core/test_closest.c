@@ -56,6 +56,17 @@ static double brute(const mesh_t *m, const double p[3]) {
   return best;
 }
 
+/* The distance from p to the nearest vertex of m, by a loop over every vertex. */
+static double brute_vertex(const mesh_t *m, const double p[3]) {
+  double best = INFINITY;
+  for (size_t v = 0; v < m->nvertices; v++) {
+    double d = 0;
+    for (int k = 0; k < 3; k++) d += pow(p[k] - m->vertices[3 * v + k], 2);
+    best = fmin(best, sqrt(d));
+  }
+  return best;
+}
+
 /* A soup of n random triangles in the unit cube, some of them slivers and some degenerate. */
 static mesh_t *random_soup(size_t n) {
   mesh_t *m = mesh_new(3 * n, n);
@@ -258,13 +269,8 @@ static void index_matches_brute_force_on_a_large_mesh(void) {
     closest_point(ix, pts + 3 * i, &one);
     if (one.distance != hits[i].distance || one.face != hits[i].face) bad++;
     if (i < CHECKED) {
-      double ref = brute(m, pts + 3 * i), best = INFINITY;
+      double ref = brute(m, pts + 3 * i), best = brute_vertex(m, pts + 3 * i);
       if (fabs(hits[i].distance - ref) > 1e-9 * fmax(ref, 1e-12)) bad++;
-      for (size_t v = 0; v < m->nvertices; v++) {
-        double d = 0;
-        for (int k = 0; k < 3; k++) d += pow(pts[3 * i + k] - m->vertices[3 * v + k], 2);
-        best = fmin(best, sqrt(d));
-      }
       if (fabs(near[i].distance - best) > 1e-12 * fmax(best, 1)) bad++;
     }
   }
@@ -288,12 +294,7 @@ static void nearest_vertex_matches_brute_force(void) {
   closest_batch(ix, pts, N, 1, hits);
   int bad = 0;
   for (int i = 0; i < N; i++) {
-    double best = INFINITY;
-    for (size_t v = 0; v < m->nvertices; v++) {
-      double d = 0;
-      for (int k = 0; k < 3; k++) d += pow(pts[3 * i + k] - m->vertices[3 * v + k], 2);
-      best = fmin(best, sqrt(d));
-    }
+    double best = brute_vertex(m, pts + 3 * i);
     if (fabs(hits[i].distance - best) > 1e-12 * fmax(best, 1)) bad++;
   }
   CHECK(bad == 0);
