@@ -43,6 +43,7 @@ add_library(bonelab_core STATIC
   core/measure.c
   core/sha256.c
   core/render.c
+  core/atomic_file.c
 )
 target_include_directories(bonelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(bonelab_core PRIVATE bonelab_shim PUBLIC OpenMP::OpenMP_C ${MATH_LIBRARY})

@@ -1,8 +1,8 @@
 /* lexperiment: the bonelab.experiment_core C module (see lexperiment.h).
  *
- * Atomic files: data goes to a temporary file in the destination's folder, is flushed and fsync'ed, renamed
- * over the destination, and the folder is fsync'ed, so that after a kill or a power loss the destination is
- * either absent or complete, never partial. */
+ * Atomic files (atomic_file.h): data goes to a temporary file in the destination's folder, is flushed and
+ * fsync'ed, renamed over the destination, and the folder is fsync'ed, so that after a kill or a power loss the
+ * destination is either absent or complete, never partial. */
 #include <errno.h>
 #include <fcntl.h>
 #include <lauxlib.h>
@@ -17,6 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "atomic_file.h"
 #include "bind_util.h"
 #include "sha256.h"
 #include "lexperiment.h"
@@ -57,32 +58,12 @@ static int fail_errno(lua_State *L, const char *what, const char *path) {
   return bl_fail(L, lua_pushfstring(L, "cannot %s '%s': %s", what, path, strerror(e)));
 }
 
-static int sync_dir_of(const char *path) {
-  char dir[4096];
-  const char *slash = strrchr(path, '/');
-  if (!slash) strcpy(dir, ".");
-  else if (slash == path) strcpy(dir, "/");
-  else {
-    size_t n = (size_t)(slash - path);
-    if (n >= sizeof dir) return -1;
-    memcpy(dir, path, n);
-    dir[n] = '\0';
-  }
-  int fd = open(dir, O_RDONLY);
-  if (fd < 0) return -1;
-  int r = fsync(fd);
-  close(fd);
-  return r;
-}
-
-/* Writes n bytes of each of the k buffers to path atomically. Returns 0 or -1 with errno. */
-static int write_atomic(const char *path, int k, const void *const *bufs, const size_t *lens) {
-  char tmp[4200];
-  if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp) {
-    errno = ENAMETOOLONG;
-    return -1;
-  }
-  int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+/* Writes n bytes of each of the k buffers to path atomically (atomic_file.h). Returns 0, or -1 with the
+ * reason in problem. */
+static int write_atomic(const char *path, int k, const void *const *bufs, const size_t *lens, char *problem,
+                        size_t len) {
+  char *tmp;
+  int fd = atomic_file_create(path, &tmp, problem, len);
   if (fd < 0) return -1;
   for (int i = 0; i < k; i++) {
     const char *p = bufs[i];
@@ -91,24 +72,27 @@ static int write_atomic(const char *path, int k, const void *const *bufs, const 
       ssize_t w = write(fd, p, left);
       if (w < 0) {
         if (errno == EINTR) continue;
-        int e = errno;
+        atomic_file_strerror(errno, problem, len);
         close(fd);
-        unlink(tmp);
-        errno = e;
+        atomic_file_discard(tmp);
         return -1;
       }
       p += w;
       left -= (size_t)w;
     }
   }
-  if (fsync(fd) != 0 || close(fd) != 0 || rename(tmp, path) != 0) {
-    int e = errno;
-    unlink(tmp);
-    errno = e;
+  if (close(fd) != 0) {
+    atomic_file_strerror(errno, problem, len);
+    atomic_file_discard(tmp);
     return -1;
   }
-  sync_dir_of(path); /* best effort: some file systems refuse to sync a folder */
-  return 0;
+  int status = atomic_file_commit(tmp, path, problem, len);
+  free(tmp);
+  return status;
+}
+
+static int fail_write(lua_State *L, const char *path, const char *problem) {
+  return bl_fail(L, lua_pushfstring(L, "cannot write '%s': %s", path, problem));
 }
 
 /* experiment_core.write_atomic(path, data) -> true | nil, message */
@@ -117,7 +101,8 @@ static int l_write_atomic(lua_State *L) {
   size_t len;
   const char *data = luaL_checklstring(L, 2, &len);
   const void *bufs[1] = {data};
-  if (write_atomic(path, 1, bufs, &len) != 0) return fail_errno(L, "write", path);
+  char problem[256];
+  if (write_atomic(path, 1, bufs, &len, problem, sizeof problem) != 0) return fail_write(L, path, problem);
   lua_pushboolean(L, 1);
   return 1;
 }
@@ -133,7 +118,8 @@ static int l_save_mesh(lua_State *L) {
   const void *bufs[4] = {mesh_magic, counts, m->vertices, m->faces};
   size_t lens[4] = {sizeof mesh_magic, sizeof counts, m->nvertices * 3 * sizeof(double),
                     m->nfaces * 3 * sizeof(uint32_t)};
-  if (write_atomic(path, 4, bufs, lens) != 0) return fail_errno(L, "write", path);
+  char problem[256];
+  if (write_atomic(path, 4, bufs, lens, problem, sizeof problem) != 0) return fail_write(L, path, problem);
   lua_pushboolean(L, 1);
   return 1;
 }

@@ -19,6 +19,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "atomic_file.h"
 #include "colormap.h"
 #include "meshio.h"
 #include "mesh_precheck.h"
@@ -41,11 +42,7 @@ static void fail(char err[BL_ERRLEN], const char *verb, const char *path, const 
 }
 
 /* strerror, lower-cased, for messages in our convention */
-static const char *system_error(int e, char buf[128]) {
-  snprintf(buf, 128, "%s", strerror(e));
-  for (char *c = buf; *c; c++) *c = (char)tolower((unsigned char)*c);
-  return buf;
-}
+static const char *system_error(int e, char buf[128]) { return atomic_file_strerror(e, buf, 128); }
 
 static const char *extension(const char *path) {
   const char *slash = strrchr(path, '/');
@@ -228,7 +225,7 @@ static int write_vtp(const mesh_t *m, int fd, int binary, const char *active, ch
     return -1;
   }
   int status = mesh_vtp_write(m, out, binary, active);
-  if (fflush(out) != 0 || fsync(fileno(out)) != 0) status = -1;
+  if (fflush(out) != 0) status = -1;
   int e = errno;
   if (fclose(out) != 0) status = -1, e = errno;
   if (status != 0) snprintf(problem, BL_ERRLEN, "%s", system_error(e ? e : EIO, sys));
@@ -237,7 +234,6 @@ static int write_vtp(const mesh_t *m, int fd, int binary, const char *active, ch
 
 static int write_openmesh(const mesh_t *m, const char *tmp, int fd, int binary, const mesh_field_t *field,
                           const mesh_save_options_t *opts, colormap_kind_t kind, char *problem) {
-  char sys[128];
   close(fd); /* OpenMesh opens the file by name */
   meshio_data_t d = {m->nvertices, m->nfaces, m->vertices, m->faces};
   meshio_write_options_t w = {binary, NULL, NULL, NULL};
@@ -257,20 +253,11 @@ static int write_openmesh(const mesh_t *m, const char *tmp, int fd, int binary, 
   }
   int status = meshio_write(tmp, &d, &w, problem, BL_ERRLEN);
   free(rgb);
-  if (status != 0) return -1;
-  /* flushed to disk before the rename, so that a crash cannot leave an empty file under the final name */
-  int rd = open(tmp, O_RDONLY);
-  if (rd < 0 || fsync(rd) != 0) {
-    snprintf(problem, BL_ERRLEN, "%s", system_error(errno, sys));
-    if (rd >= 0) close(rd);
-    return -1;
-  }
-  close(rd);
-  return 0;
+  return status != 0 ? -1 : 0;
 }
 
 int mesh_save(const mesh_t *m, const char *path, const mesh_save_options_t *opts, char err[BL_ERRLEN]) {
-  char problem[BL_ERRLEN], sys[128];
+  char problem[BL_ERRLEN];
   const char *format = mesh_format_of(path);
   if (!format) {
     const char *ext = extension(path);
@@ -297,41 +284,18 @@ int mesh_save(const mesh_t *m, const char *path, const mesh_save_options_t *opts
     return -1;
   }
 
-  /* dir/.name.XXXXXX.ext: same directory (rename is atomic only within a file system), same extension
-   * (OpenMesh picks its writer by it), hidden while it is being written */
-  size_t len = strlen(path);
-  char *tmp = malloc(len + 16);
-  if (!tmp) {
-    fail(err, "save", path, "not enough memory");
-    return -1;
-  }
-  const char *slash = strrchr(path, '/');
-  size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-  const char *base = path + dirlen;
-  const char *ext = strrchr(base, '.');
-  snprintf(tmp, len + 16, "%.*s.%.*s.XXXXXX%s", (int)dirlen, path, (int)(ext - base), base, ext);
-  int fd = mkstemps(tmp, (int)strlen(ext));
+  char *tmp;
+  int fd = atomic_file_create(path, &tmp, problem, BL_ERRLEN);
   if (fd < 0) {
-    fail(err, "save", path, "%s", system_error(errno, sys));
-    free(tmp);
+    fail(err, "save", path, "%s", problem);
     return -1;
   }
-  /* mkstemps makes the file 0600; a saved mesh gets the permissions any new file would */
-  mode_t mask = umask(0);
-  umask(mask);
-  fchmod(fd, 0666 & ~mask);
-
   int status = strcmp(format, "vtp") == 0
                    ? write_vtp(m, fd, binary, field ? field->name : NULL, problem)
                    : write_openmesh(m, tmp, fd, binary, field, opts, kind, problem);
-  if (status == 0 && rename(tmp, path) != 0) {
-    snprintf(problem, BL_ERRLEN, "%s", system_error(errno, sys));
-    status = -1;
-  }
-  if (status != 0) {
-    unlink(tmp);
-    fail(err, "save", path, "%s", problem);
-  }
+  if (status == 0) status = atomic_file_commit(tmp, path, problem, BL_ERRLEN);
+  else unlink(tmp);
+  if (status != 0) fail(err, "save", path, "%s", problem);
   free(tmp);
   return status;
 }

@@ -69,7 +69,8 @@ typedef struct mesh_save_options {
 mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL_ERRLEN]);
 /* Saves m to path, the format chosen by the extension. The file is written to a temporary name beside path
  * (".name.XXXXXX.ext"), flushed to disk and renamed over path, so a failure never leaves a half-written file
- * and never touches an existing one. opts may be NULL. Returns 0, or -1 with a message. */
+ * and never touches an existing one; a path that is a device, a FIFO or a folder is refused (atomic_file.h).
+ * opts may be NULL. Returns 0, or -1 with a message. */
 int mesh_save(const mesh_t *m, const char *path, const mesh_save_options_t *opts, char err[BL_ERRLEN]);
 /* "stl", "ply", "obj", "off", "vtp" or NULL for an unknown extension (case-insensitive). */
 const char *mesh_format_of(const char *path);

@@ -1,6 +1,7 @@
 /* render: z-buffered orthographic views of a mesh coloured by a per-vertex value, PNG out (see render.h). */
 #include "render.h"
 
+#include <errno.h>
 #include <float.h>
 #include <math.h>
 #include <png.h>
@@ -8,7 +9,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "atomic_file.h"
 #include "mesh_geometry.h"
 
 #define SUPERSAMPLE 2
@@ -413,27 +416,24 @@ nomem:
 
 /* ---- PNG ---- */
 
-int render_write_png(const render_image_t *img, const char *path, char err[BL_ERRLEN]) {
-  FILE *f = fopen(path, "wb");
-  if (!f) {
-    snprintf(err, BL_ERRLEN, "cannot write '%s'", path);
-    return -1;
-  }
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+/* libpng reports a failed write through its error function: keep the reason (errno of the failed fwrite)
+ * for the message, and print nothing on stderr */
+static void png_failed(png_structp png, png_const_charp msg) {
+  (void)msg;
+  png_longjmp(png, 1);
+}
+
+static int write_png_rows(const render_image_t *img, FILE *f, png_bytep *rows) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, png_failed, NULL);
   png_infop info = png ? png_create_info_struct(png) : NULL;
-  png_bytep *rows = malloc((size_t)img->height * sizeof *rows);
-  if (!png || !info || !rows) {
+  if (!png || !info) {
     png_destroy_write_struct(&png, &info);
-    free(rows);
-    fclose(f);
-    snprintf(err, BL_ERRLEN, "cannot write '%s': not enough memory", path);
+    errno = ENOMEM;
     return -1;
   }
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    free(rows);
-    fclose(f);
-    snprintf(err, BL_ERRLEN, "cannot write '%s': libpng failed", path);
+    if (errno == 0) errno = EIO;
     return -1;
   }
   png_init_io(png, f);
@@ -444,10 +444,36 @@ int render_write_png(const render_image_t *img, const char *path, char err[BL_ER
   png_write_image(png, rows);
   png_write_end(png, NULL);
   png_destroy_write_struct(&png, &info);
-  free(rows);
-  if (fclose(f) != 0) {
-    snprintf(err, BL_ERRLEN, "cannot write '%s': the file could not be closed", path);
-    return -1;
-  }
   return 0;
+}
+
+/* Atomically (atomic_file.h): a failed write leaves an existing image as it was. */
+int render_write_png(const render_image_t *img, const char *path, char err[BL_ERRLEN]) {
+  char problem[256], *tmp;
+  int fd = atomic_file_create(path, &tmp, problem, sizeof problem);
+  FILE *f = fd >= 0 ? fdopen(fd, "wb") : NULL;
+  png_bytep *rows = f ? malloc((size_t)img->height * sizeof *rows) : NULL;
+  int status = -1;
+  if (fd < 0) {
+    /* problem says why */
+  } else if (!f || !rows) {
+    atomic_file_strerror(f ? ENOMEM : errno, problem, sizeof problem);
+  } else {
+    errno = 0;
+    status = write_png_rows(img, f, rows);
+    if (status == 0 && fflush(f) != 0) status = -1;
+    if (status != 0) atomic_file_strerror(errno ? errno : EIO, problem, sizeof problem);
+  }
+  free(rows);
+  if (f && fclose(f) != 0 && status == 0) {
+    atomic_file_strerror(errno, problem, sizeof problem);
+    status = -1;
+  } else if (!f && fd >= 0) {
+    close(fd);
+  }
+  if (status == 0) status = atomic_file_commit(tmp, path, problem, sizeof problem);
+  else if (tmp) unlink(tmp);
+  free(tmp);
+  if (status != 0) snprintf(err, BL_ERRLEN, "cannot write '%s': %s", path, problem);
+  return status;
 }

@@ -70,7 +70,8 @@ int render_text_width(const char *text, int scale);
  * 4 to 10 of them; writes at most max ticks and the number of decimals a label needs. Returns the count. */
 int render_ticks(double lo, double hi, double *ticks, int max, int *decimals);
 
-/* Writes an 8-bit RGB PNG. */
+/* Writes an 8-bit RGB PNG, atomically: a failure leaves no partial file and an existing one as it was
+ * (atomic_file.h). Returns 0, or -1 and "cannot write 'path': why" in err. */
 int render_write_png(const render_image_t *img, const char *path, char err[BL_ERRLEN]);
 
 #ifdef __cplusplus

@@ -1,5 +1,8 @@
 /* test_render: the rasterizer (what is drawn where, visibility, colours), the font, the ticks, PNG output. */
+#include <dirent.h>
+#include <signal.h>
 #include <stdlib.h>
+#include <sys/resource.h>
 
 #include "mesh_primitives.h"
 #include "render.h"
@@ -187,7 +190,47 @@ static void pngIsWrittenWithItsSignatureAndSize(void) {
   CHECK(head[23] == 30);
   remove(path);
   CHECK(render_write_png(img, "/nonexistent/dir/x.png", err) != 0);
-  CHECK_CONTAINS(err, "cannot write '/nonexistent/dir/x.png'");
+  CHECK_CONTAINS(err, "cannot write '/nonexistent/dir/x.png': no such file or directory");
+  render_image_free(img);
+}
+
+static int hidden_files_in_cwd(void) {
+  DIR *d = opendir(".");
+  int n = 0;
+  for (struct dirent *e; d && (e = readdir(d));) n += e->d_name[0] == '.' && strcmp(e->d_name, ".") && strcmp(e->d_name, "..");
+  if (d) closedir(d);
+  return n;
+}
+
+/* A write that fails half-way (here a file size limit, as a full disk would) keeps the old image and leaves
+ * no temporary file: PNGs are written atomically. */
+static void pngWriteFailureKeepsTheOldFile(void) {
+  render_image_t *img = render_image_new(400, 300, white);
+  unsigned x = 12345;
+  for (size_t i = 0; i < 400 * 300 * 3; i++) img->rgb[i] = (unsigned char)((x = x * 1103515245u + 12345u) >> 24);
+  const char *path = "test_render_keep.png";
+  FILE *f = fopen(path, "wb");
+  CHECK(f && fputs("old", f) >= 0 && fclose(f) == 0);
+  int before = hidden_files_in_cwd();
+  struct rlimit old, small;
+  getrlimit(RLIMIT_FSIZE, &old);
+  small = old;
+  small.rlim_cur = 16384; /* the noise does not compress: the image is about 360 kB */
+  void (*was)(int) = signal(SIGXFSZ, SIG_IGN);
+  setrlimit(RLIMIT_FSIZE, &small);
+  char err[BL_ERRLEN];
+  int r = render_write_png(img, path, err);
+  setrlimit(RLIMIT_FSIZE, &old);
+  signal(SIGXFSZ, was);
+  CHECK(r != 0);
+  CHECK_CONTAINS(err, "cannot write 'test_render_keep.png': file too large");
+  char back[8] = {0};
+  f = fopen(path, "rb");
+  CHECK(f && fread(back, 1, sizeof back, f) == 3);
+  if (f) fclose(f);
+  CHECK(strcmp(back, "old") == 0);
+  CHECK(hidden_files_in_cwd() == before);
+  remove(path);
   render_image_free(img);
 }
 
@@ -199,5 +242,6 @@ int main(void) {
   RUN(textDrawsGlyphsInTheirCells);
   RUN(ticksAreRoundAndCoverTheRange);
   RUN(pngIsWrittenWithItsSignatureAndSize);
+  RUN(pngWriteFailureKeepsTheOldFile);
   return TEST_SUMMARY();
 }

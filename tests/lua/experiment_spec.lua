@@ -58,7 +58,13 @@ local function core_helpers()
   local f = io.open(dir .. "/a/f.txt")
   assert(f:read("a") == "hello")
   f:close()
-  helper.checkfail("cannot write", core.write_atomic(dir .. "/none/f.txt", "x"))
+  helper.checkfail("cannot write '" .. dir .. "/none/f.txt': no such file or directory",
+                   core.write_atomic(dir .. "/none/f.txt", "x"))
+  -- the tables, cells and caches written through write_atomic refuse a FIFO or a device rather than replace it
+  assert(os.execute("mkfifo '" .. dir .. "/fifo.md'"))
+  helper.checkfail("cannot write '" .. dir .. "/fifo.md': not a regular file", core.write_atomic(dir .. "/fifo.md", "x"))
+  assert(os.execute("test -p '" .. dir .. "/fifo.md'"), "the FIFO is still there")
+  helper.checkfail("cannot write '" .. dir .. "/a': is a directory", core.write_atomic(dir .. "/a", "x"))
   assert(core.claim(dir .. "/claim") == true and core.claim(dir .. "/claim") == false)
   local m = ds[1].mesh
   assert(core.save_mesh(dir .. "/m.blm", m))

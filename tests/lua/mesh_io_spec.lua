@@ -90,6 +90,16 @@ write("keep.off", "precious")
 checkfail("cannot save mesh", sphere:save(at("keep.off"), { field = "deviation" }))
 assert(read(at("keep.off")) == "precious")
 
+-- a destination that is not a regular file (a FIFO here, a device such as /dev/null alike) is refused, not
+-- replaced by the rename
+assert(os.execute("mkfifo '" .. at("fifo.stl") .. "'"))
+checkfail("cannot save mesh '" .. at("fifo.stl") .. "': not a regular file", sphere:save(at("fifo.stl")))
+assert(os.execute("test -p '" .. at("fifo.stl") .. "'"), "the FIFO is still there")
+checkfail("cannot save mesh '" .. dir .. ".stl': is a directory", (function()
+  assert(os.execute("mkdir -p '" .. dir .. ".stl'"))
+  return sphere:save(dir .. ".stl")
+end)())
+
 -- misuse raises
 checkerr("(string expected, got nil)", mesh.load, nil)
 checkerr("units", mesh.load, at("a.stl"), { units = "furlong" })

@@ -127,7 +127,9 @@ default views are the front (seen from +y, the head to the right) and the back (
 synth's canonical frame; views = {{right = {x, y, z}, up = {x, y, z}, label = "..."}, ...} gives up to 4
 others (right and up perpendicular). The views are stacked when the bone is wider than tall, side by side
 otherwise, all at one scale. Without values the mesh is drawn bone-white without a colour bar. Raises on
-misuse; returns nil and a message when the file cannot be written.]]},
+misuse; returns nil and "cannot write 'path': why" when the file cannot be written. The file is written
+to a temporary name beside path, synced and renamed, so a failure never leaves a partial image and an
+existing one stays as it was.]]},
     {name = "experiment.render.ticks", usage = "experiment.render.ticks(lo, hi) -> {t1, ...}, decimals",
      text = [[The colour bar's ticks over [lo, hi]: multiples of 1, 2, 2.5 or 5 times a power of ten, at most 8.]]},
   },

@@ -30,7 +30,8 @@ it the active scalars of a VTP file; colormap is "diverging" (blue-grey-red, for
 default) or "sequential"; range = {min, max} sets the colours' range (default: symmetric about 0 for
 the diverging map, the field's own range for the sequential one). Coordinates are written as single
 precision floats, except in VTP (doubles). The file is written to a temporary name beside path, synced
-and renamed, so a failure never leaves a partial file and an existing file stays as it was.]]},
+and renamed, so a failure never leaves a partial file and an existing file stays as it was. A path
+that is a device (/dev/null), a FIFO or a folder is refused ("not a regular file"), not replaced.]]},
     {name = "mesh.from", usage = "mesh.from(vertices, faces) -> m",
      text = [[Builds a mesh from a table of {x, y, z} and a table of {i, j, k} 1-based vertex indices.]]},
     {name = "mesh.icosphere", usage = "mesh.icosphere([radius = 1 [, level = 3]]) -> m",
