@@ -49,40 +49,40 @@ end
 
 local function fmt(x) return string.format("%.17g", x) end
 
--- ds:save(dir) -> true, or nil and a message
+-- ds:save(dir) -> true, or nil and a message. Every file is written atomically, the meshes first and the
+-- two tables last, so a save that fails half-way leaves the tables of the folder's previous contents whole.
 function methods.save(ds, dir)
   if type(dir) ~= "string" then error("bad argument #1 to 'save' (directory name expected)", 2) end
   local made, why = mkdir(dir .. "/clean")
   if not made then return nil, string.format("cannot save dataset to '%s': %s", dir, why) end
   local names = param_names(ds)
-  local pf = io.open(dir .. "/params.csv", "w")
-  local mf = io.open(dir .. "/manifest.csv", "w")
-  if not pf or not mf then return nil, string.format("cannot write in directory '%s'", dir) end
-  pf:write("name,", table.concat(names, ","), "\n")
-  mf:write("name,file,clean,pose\n")
+  local params = {"name," .. table.concat(names, ",")}
+  local manifest = {"name,file,clean,pose"}
   for i = 1, #ds do
     local s = ds[i]
     local file = s.name .. ".stl"
     local ok, err = s.mesh:save(dir .. "/" .. file)
-    if not ok then pf:close(); mf:close(); return nil, err end
+    if not ok then return nil, err end
     local clean = ""
     if s.clean then
       clean = "clean/" .. file
       ok, err = s.clean:save(dir .. "/" .. clean)
-      if not ok then pf:close(); mf:close(); return nil, err end
+      if not ok then return nil, err end
     end
     local pose = {}
     for r = 1, 4 do for c = 1, 4 do pose[#pose + 1] = fmt((s.pose or {})[r] and s.pose[r][c] or (r == c and 1 or 0)) end end
-    mf:write(s.name, ",", file, ",", clean, ",", table.concat(pose, " "), "\n")
+    manifest[#manifest + 1] = table.concat({s.name, file, clean, table.concat(pose, " ")}, ",")
     local row = {s.name}
     for _, k in ipairs(names) do
       local v = (s.params or {})[k]
       row[#row + 1] = v and fmt(v) or ""
     end
-    pf:write(table.concat(row, ","), "\n")
+    params[#params + 1] = table.concat(row, ",")
   end
-  pf:close()
-  mf:close()
+  for _, t in ipairs({{"params.csv", params}, {"manifest.csv", manifest}}) do
+    local ok, err = store.write_atomic(dir .. "/" .. t[1], table.concat(t[2], "\n") .. "\n")
+    if not ok then return nil, err end
+  end
   return true
 end
 

@@ -9,6 +9,13 @@ local dir = helper.tmpdir()
 assert(ds:save(dir))
 -- a folder that cannot be made: nil and a message naming it, nothing raised
 helper.checkfail("cannot save dataset to '/proc/bonelab-no/x': cannot make folder", ds:save("/proc/bonelab-no/x"))
+-- a save that fails half-way (a mesh that cannot be written) leaves the folder's tables as they were
+local read = helper.read
+local before = {params = read(dir .. "/params.csv"), manifest = read(dir .. "/manifest.csv")}
+local broken = dataset.new({ds.samples[1], {name = "missing/folder", mesh = ds[2].mesh, params = {length = 1}}})
+helper.checkfail("cannot save mesh '" .. dir .. "/missing/folder.stl': no such file or directory", broken:save(dir))
+assert(read(dir .. "/params.csv") == before.params, "params.csv is as it was")
+assert(read(dir .. "/manifest.csv") == before.manifest, "manifest.csv is as it was")
 local back = assert(dataset.load(dir))
 assert(#back == 3)
 for i = 1, 3 do

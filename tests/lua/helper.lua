@@ -21,6 +21,14 @@ function helper.near(a, b, tol)
   assert(math.abs(a - b) <= tol, string.format("%.17g is not within %g of %.17g", a, tol, b))
 end
 
+-- The whole contents of a file (asserts that it opens).
+function helper.read(path)
+  local f = assert(io.open(path, "rb"))
+  local text = f:read("a")
+  f:close()
+  return text
+end
+
 -- A fresh scratch directory for the spec's files.
 function helper.tmpdir()
   local p = os.tmpname()

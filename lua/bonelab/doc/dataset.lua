@@ -21,7 +21,9 @@ Reads a folder written by ds:save, or any folder of scans with an optional param
 Fails, returning nil and a message, on an unreadable or empty folder, a mesh that does not load, or a
 params.csv cell that is not a number.]]},
     {name = "ds:save", usage = "ds:save(dir) -> true | nil, message",
-     text = [[Writes the meshes as binary STL (single precision), params.csv and manifest.csv into dir (created).]]},
+     text = [[Writes the meshes as binary STL (single precision), params.csv and manifest.csv into dir (created).
+Each file is written atomically, the meshes first and the two tables last, so a save that fails half-way
+(a full disk) returns nil and a message naming the file, and leaves the tables of the folder as they were.]]},
     {name = "ds:column", usage = "ds:column(name) -> values",
      text = [[The values of one parameter in sample order (nil where unknown).]]},
   },
