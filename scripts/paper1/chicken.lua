@@ -6,9 +6,11 @@
 -- the paper does not report. Results, tables and figures go to RESULTS/paper1-chicken (default: results/);
 -- a second run reads them from there.
 local bl = require "bonelab"
+local args = dofile(arg[0]:match("^(.*/)") .. "args.lua")
 
-local root = (arg and arg[1]) or "results"
-local dir = root .. "/paper1-chicken"
+local root = args.parse("chicken.lua [RESULTS]", "Section 4.1 of the first paper (Tables 1 and 2, Figures 4, 6 and 7) on " ..
+                        "the synthetic chicken metatarsi, into RESULTS/paper1-chicken (default: results/).", 0, 1)
+local dir = args.folder("chicken.lua", (root or "results") .. "/paper1-chicken")
 
 local ds = bl.synth.population("chicken-metatarsus", {n = 13, seed = 1})
 
@@ -29,7 +31,7 @@ local files = {}
 local function save(tbl, name)
   for _, ext in ipairs({"md", "csv", "tex", "html"}) do
     local path = string.format("%s/tables/%s.%s", dir, name, ext)
-    assert(tbl:save(path))
+    args.check("chicken.lua", tbl:save(path))
     files[#files + 1] = path
   end
 end

@@ -5,9 +5,11 @@
 -- bone 10); then the same grid evaluated leave-one-out. The paper does not name its pig template: bone 1 is.
 -- Results, tables and figures go to RESULTS/paper1-pig (default: results/).
 local bl = require "bonelab"
+local args = dofile(arg[0]:match("^(.*/)") .. "args.lua")
 
-local root = (arg and arg[1]) or "results"
-local dir = root .. "/paper1-pig"
+local root = args.parse("pig.lua [RESULTS]", "Section 4.2 of the first paper (Table 3, Figure 8) on the synthetic pig " ..
+                        "femurs, into RESULTS/paper1-pig (default: results/).", 0, 1)
+local dir = args.folder("pig.lua", (root or "results") .. "/paper1-pig")
 
 local ds = bl.synth.population("pig-femur", {n = 10, seed = 1})
 local models = {
@@ -18,7 +20,9 @@ local ex = bl.experiment.new{data = ds, template = 1, models = models, evaluate 
 ex:run{jobs = 2}
 
 local function save(tbl, name)
-  for _, ext in ipairs({"md", "csv", "tex", "html"}) do assert(tbl:save(string.format("%s/tables/%s.%s", dir, name, ext))) end
+  for _, ext in ipairs({"md", "csv", "tex", "html"}) do
+    args.check("pig.lua", tbl:save(string.format("%s/tables/%s.%s", dir, name, ext)))
+  end
 end
 
 print("\n## Table 3 (all samples)\n")

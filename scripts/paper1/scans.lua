@@ -5,21 +5,20 @@
 -- evaluated on every sample and leave-one-out. Prints the maximum and 95% deviation tables and writes them,
 -- with Figures 6 and 7 and a deviation map, to RESULTS/paper1-scans-NAME (default: results/).
 local bl = require "bonelab"
+local args = dofile(arg[0]:match("^(.*/)") .. "args.lua")
 
-local src = arg and arg[1]
-if not src then
-  io.stderr:write("usage: bonelab scripts/paper1/scans.lua DIR [RESULTS]\n")
-  os.exit(2)
-end
+local src, root = args.parse("scans.lua DIR [RESULTS]", "The first paper's experiment (Section 4) on the folder of scans " ..
+                             "DIR, into RESULTS/paper1-scans-NAME (default: results/).", 1, 2)
 local name = src:gsub("/+$", ""):match("([^/]+)$")
-local dir = ((arg and arg[2]) or "results") .. "/paper1-scans-" .. name
+if not name then args.fail("scans.lua", string.format("'%s' is not a folder name", src)) end
 
-local ds = assert(bl.dataset.load(src))
+local ds, err = bl.dataset.load(src)
+if not ds then args.fail("scans.lua", err) end
 local n = #ds
 if n < 7 then
-  io.stderr:write(string.format("scans.lua: %d samples in '%s': the grid needs at least 7 (5 parameters + 2)\n", n, src))
-  os.exit(1)
+  args.fail("scans.lua", string.format("%d samples in '%s': the grid needs at least 7 (5 parameters + 2)", n, src))
 end
+local dir = args.folder("scans.lua", (root or "results") .. "/paper1-scans-" .. name)
 local half = math.max(5, n // 2 + 1)
 local template = (n + 1) // 2
 local models = {
@@ -37,7 +36,7 @@ for _, e in ipairs({"all", "loo"}) do
     local t = ex:table{metric = metric, evaluate = e}
     print("\n" .. tostring(t))
     local base = string.format("%s/tables/%s%s", dir, metric, e == "loo" and "-loo" or "")
-    for _, ext in ipairs({"md", "csv", "tex", "html"}) do assert(t:save(base .. "." .. ext)) end
+    for _, ext in ipairs({"md", "csv", "tex", "html"}) do args.check("scans.lua", t:save(base .. "." .. ext)) end
   end
   ex:plot{metric = "p95", evaluate = e, models = {1, 4, 7}, path = dir .. "/figures/control-vertices" .. (e == "loo" and "-loo" or ""),
           title = "95% deviation by number of control vertices (" .. e .. ")"}

@@ -26,3 +26,5 @@ set_tests_properties(program/man_renders PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME program/doc_coverage
          COMMAND bonelab ${PROGRAM_TESTS}/doc_coverage.lua ${PROJECT_SOURCE_DIR}/lua/bonelab/doc)
 add_test(NAME program/make_population COMMAND sh ${PROGRAM_TESTS}/make_population_test.sh $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR})
+add_test(NAME program/paper1_scripts
+         COMMAND sh ${PROGRAM_TESTS}/paper1_scripts_test.sh $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR})
