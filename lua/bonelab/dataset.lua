@@ -143,8 +143,22 @@ local function list_scans(dir)
 end
 
 -- dataset.load(dir [, opts]) -> ds, or nil and a message. opts are passed to mesh.load (e.g. units).
+-- nil when dir is a folder, else why it is not one: reading a folder fails with EISDIR (21) on Linux
+local function not_a_folder(dir)
+  local f, err = io.open(dir, "r")
+  if not f then
+    if err:sub(1, #dir + 2) == dir .. ": " then err = err:sub(#dir + 3) end
+    return err:sub(1, 1):lower() .. err:sub(2)
+  end
+  local _, _, code = f:read(1)
+  f:close()
+  if code ~= 21 then return "not a folder" end
+end
+
 function dataset.load(dir, opts)
   if type(dir) ~= "string" then error("bad argument #1 to 'load' (directory name expected)", 2) end
+  local why = not_a_folder(dir)
+  if why then return nil, string.format("cannot load dataset '%s': %s", dir, why) end
   local params, perr = read_params(dir .. "/params.csv")
   if not params then return nil, perr end
   local samples = {}

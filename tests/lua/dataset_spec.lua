@@ -9,6 +9,9 @@ local dir = helper.tmpdir()
 assert(ds:save(dir))
 -- a folder that cannot be made: nil and a message naming it, nothing raised
 helper.checkfail("cannot save dataset to '/proc/bonelab-no/x': cannot make folder", ds:save("/proc/bonelab-no/x"))
+-- a folder that is missing or is a file: nil and a message that says so
+helper.checkfail("cannot load dataset '" .. dir .. "/none': no such file or directory", dataset.load(dir .. "/none"))
+helper.checkfail("cannot load dataset '" .. dir .. "/params.csv': not a folder", dataset.load(dir .. "/params.csv"))
 -- a save that fails half-way (a mesh that cannot be written) leaves the folder's tables as they were
 local read = helper.read
 local before = {params = read(dir .. "/params.csv"), manifest = read(dir .. "/manifest.csv")}

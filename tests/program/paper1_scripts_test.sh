@@ -36,6 +36,8 @@ done
 expect "scans --help" 0 "usage: bonelab scripts/paper1/scans.lua DIR [RESULTS]" -- "$BONELAB" "$S/scans.lua" --help
 expect "scans without DIR" 2 "scans.lua: too few arguments" -- "$BONELAB" "$S/scans.lua"
 expect "scans unknown option" 2 "scans.lua: unknown option '-n'" -- "$BONELAB" "$S/scans.lua" -n 3 dir
+expect "scans missing folder" 1 "scans.lua: cannot load dataset '$tmp/none': no such file or directory" -- \
+  "$BONELAB" "$S/scans.lua" "$tmp/none"
 mkdir "$tmp/empty"
 expect "scans empty folder" 1 "scans.lua: no scans (.stl, .ply, .obj, .off) in '$tmp/empty'" -- "$BONELAB" "$S/scans.lua" "$tmp/empty"
 mkdir "$tmp/few" && echo 'assert(mesh.icosphere(10, 2):save(... .. "/a.stl"))' | "$BONELAB" - "$tmp/few" ||

@@ -18,8 +18,9 @@ cell is an unknown value.]],
     {name = "dataset.load", usage = "dataset.load(dir [, mesh_load_opts]) -> ds | nil, message",
      text = [[
 Reads a folder written by ds:save, or any folder of scans with an optional params.csv, in file-name order.
-Fails, returning nil and a message, on an unreadable or empty folder, a mesh that does not load, or a
-params.csv cell that is not a number.]]},
+Fails, returning nil and a message, on a missing, unreadable or empty folder, a path that is not a folder
+("cannot load dataset 'dir': not a folder"), a mesh that does not load, or a params.csv cell that is not
+a number.]]},
     {name = "ds:save", usage = "ds:save(dir) -> true | nil, message",
      text = [[Writes the meshes as binary STL (single precision), params.csv and manifest.csv into dir (created).
 Each file is written atomically, the meshes first and the two tables last, so a save that fails half-way
