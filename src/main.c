@@ -6,6 +6,8 @@
 #if defined(__GLIBC__) || defined(__linux__)
 #include <malloc.h>
 #endif
+#include <ctype.h>
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -111,8 +113,24 @@ static void keep_freed_memory(void) {
 #endif
 }
 
+/* Output that could not be written (a full disk under `bonelab script.lua > table.md`) is a failure: stdio
+ * keeps the error until the end, so it is checked at exit (after os.exit too), as GNU's close_stdout does. */
+static void check_stdout(void) {
+  int failed = fflush(stdout) != 0; /* then errno says why; an earlier failed write left only ferror */
+  if (!failed && !ferror(stdout)) return;
+  char msg[160] = "cannot write standard output";
+  if (failed) {
+    size_t n = strlen(msg);
+    snprintf(msg + n, sizeof msg - n, ": %s", strerror(errno));
+    for (char *c = msg; *c; c++) *c = (char)tolower((unsigned char)*c);
+  }
+  run_message(msg);
+  _exit(EXIT_FAILURE);
+}
+
 int main(int argc, char **argv) {
   keep_freed_memory();
+  atexit(check_stdout);
   lua_State *L = luaL_newstate();
   if (L == NULL) {
     run_message("cannot create state: not enough memory");

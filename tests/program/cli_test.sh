@@ -84,6 +84,14 @@ stderr_has "syntax error" "bonelab: $tmp/syntax.lua:1: unexpected symbol near '=
 expect "missing script" 1 "" -- "$BONELAB" "$tmp/none.lua"
 stderr_has "missing script" "bonelab: cannot open $tmp/none.lua"
 expect "os.exit" 3 "" -- "$BONELAB" -e 'os.exit(3)'
+if [ -c /dev/full ]; then
+  "$BONELAB" -e 'print("a table")' >/dev/full 2>"$tmp/err"
+  [ $? -eq 1 ] || fail "stdout on a full disk: exit status 0"
+  stderr_has "stdout on a full disk" "bonelab: cannot write standard output"
+  "$BONELAB" -e 'io.write("x") os.exit(0)' >/dev/full 2>"$tmp/err"
+  [ $? -eq 1 ] || fail "stdout on a full disk, os.exit: exit status 0"
+  stderr_has "stdout on a full disk, os.exit" "bonelab: cannot write standard output: no space left on device"
+fi
 expect "error stops the options" 1 "" -- "$BONELAB" -e 'error("first")' -e 'print("never")'
 
 expect "modules are globals and require" 0 "true	true" -- "$BONELAB" -e \

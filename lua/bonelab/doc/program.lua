@@ -127,7 +127,8 @@ into bonelab, as in lua(1). -E ignores them.]]},
     }},
     {title = "EXIT STATUS", text = [[
 0 when the options, the script and the REPL have run without an uncaught error; 1 after an uncaught error
-or a wrong command line; the status given to os.exit otherwise.]]},
+or a wrong command line, and when the standard output could not be written (a full disk: "bonelab: cannot
+write standard output", with the reason when it is known); the status given to os.exit otherwise.]]},
     {title = "SEE ALSO", text = [[lua(1), readline(3). The papers behind bonelab's method are in papers/ of its
 source tree.]]},
   },
