@@ -30,4 +30,7 @@ grep -q "unknown preset dog (known: chicken-metatarsus, pig-femur)" "$dir/out" |
 grep -q "n must be a positive integer, got -3" "$dir/out" || fail "message: $(cat "$dir/out")"
 "$SRC/scripts/make-population" > "$dir/out" 2>&1
 [ $? -eq 2 ] && grep -q usage "$dir/out" || fail "no arguments should print the usage and exit 2"
+"$SRC/scripts/make-population" --help > "$dir/out" 2>&1 || fail "--help should exit 0"
+grep -q "^usage: scripts/make-population PRESET DIR" "$dir/out" || fail "--help: $(cat "$dir/out")"
+[ ! -e "$dir/x" ] && [ ! -e "$dir/y" ] || fail "a refused command line made a folder"
 echo "make_population_test: ok"
