@@ -63,7 +63,7 @@ static int fail_errno(lua_State *L, const char *what, const char *path) {
 static int write_atomic(const char *path, int k, const void *const *bufs, const size_t *lens, char *problem,
                         size_t len) {
   char *tmp;
-  int fd = atomic_file_create(path, &tmp, problem, len);
+  int fd = atomic_file_create(path, 0, &tmp, problem, len);
   if (fd < 0) return -1;
   for (int i = 0; i < k; i++) {
     const char *p = bufs[i];

@@ -24,7 +24,7 @@ static int failed(int e, char *problem, size_t len) {
   return -1;
 }
 
-int atomic_file_create(const char *path, char **tmp, char *problem, size_t len) {
+int atomic_file_create(const char *path, int keep_extension, char **tmp, char *problem, size_t len) {
   *tmp = NULL;
   struct stat st;
   if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
@@ -37,8 +37,8 @@ int atomic_file_create(const char *path, char **tmp, char *problem, size_t len) 
   const char *slash = strrchr(path, '/');
   size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
   const char *base = path + dirlen;
-  const char *ext = strrchr(base, '.');
-  if (!ext || ext == base) ext = base + strlen(base); /* no extension (or a hidden name): none kept */
+  const char *ext = keep_extension ? strrchr(base, '.') : NULL;
+  if (!ext || ext == base) ext = base + strlen(base); /* none kept (or none, or a hidden name) */
   snprintf(name, n + 16, "%.*s.%.*s.XXXXXX%s", (int)dirlen, path, (int)(ext - base), base, ext);
   int fd = mkstemps(name, (int)strlen(ext));
   if (fd < 0) {

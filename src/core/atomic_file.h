@@ -1,9 +1,10 @@
 /* atomic_file: files that are complete or absent, for every writer of results (meshes, PNG images, the
  * experiment's tables, cells and caches).
  *
- * The data goes to a temporary file beside the destination, dir/.name.XXXXXX.ext: the same folder, since a
- * rename is atomic only within one file system; the same extension, since writers such as OpenMesh choose
- * the format by it; hidden while it is being written. It is synced to disk and renamed over the
+ * The data goes to a temporary file beside the destination, dir/.name.ext.XXXXXX: the same folder, since a
+ * rename is atomic only within one file system; hidden, and without the destination's extension, so that
+ * neither a listing of results (*.lua, *.png) nor a reader counts it. Writers that choose the format by
+ * the extension (OpenMesh) ask for dir/.name.XXXXXX.ext instead. It is synced to disk and renamed over the
  * destination, and the folder is synced. After a write error (a full disk), a kill or a power loss the
  * destination is the old file or the new one, never a partial one, and no temporary file is left behind
  * by an error.
@@ -19,11 +20,11 @@
 extern "C" {
 #endif
 
-/* Creates the temporary file of path, open for writing, with the permissions any new file gets (0666 less
+/* Creates the temporary file of path (ending in path's extension when keep_extension), open for writing, with the permissions any new file gets (0666 less
  * the umask). Returns its descriptor, which the caller closes, and sets *tmp to its name (malloc'ed: the
  * caller frees it). On failure returns -1, sets *tmp to NULL and writes the reason, lower case ("no such
  * file or directory", "not a regular file"), to problem (len bytes). */
-int atomic_file_create(const char *path, char **tmp, char *problem, size_t len);
+int atomic_file_create(const char *path, int keep_extension, char **tmp, char *problem, size_t len);
 
 /* Once the temporary file tmp is written and closed: syncs it to disk, renames it over path and syncs the
  * folder. Returns 0, or -1 with the reason in problem; the temporary file is then removed. */

@@ -285,7 +285,7 @@ int mesh_save(const mesh_t *m, const char *path, const mesh_save_options_t *opts
   }
 
   char *tmp;
-  int fd = atomic_file_create(path, &tmp, problem, BL_ERRLEN);
+  int fd = atomic_file_create(path, 1, &tmp, problem, BL_ERRLEN);
   if (fd < 0) {
     fail(err, "save", path, "%s", problem);
     return -1;

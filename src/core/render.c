@@ -450,7 +450,7 @@ static int write_png_rows(const render_image_t *img, FILE *f, png_bytep *rows) {
 /* Atomically (atomic_file.h): a failed write leaves an existing image as it was. */
 int render_write_png(const render_image_t *img, const char *path, char err[BL_ERRLEN]) {
   char problem[256], *tmp;
-  int fd = atomic_file_create(path, &tmp, problem, sizeof problem);
+  int fd = atomic_file_create(path, 0, &tmp, problem, sizeof problem);
   FILE *f = fd >= 0 ? fdopen(fd, "wb") : NULL;
   png_bytep *rows = f ? malloc((size_t)img->height * sizeof *rows) : NULL;
   int status = -1;
