@@ -2,6 +2,7 @@
 -- (95% deviation against the bone number). gnuplot draws them; its data file (.dat) and script (.gp) stay
 -- beside the images, so that a user can restyle a figure and run `gnuplot NAME.gp` again.
 local core = require "bonelab.experiment_core"
+local quote = require("bonelab.store").quote
 
 local plot = {}
 
@@ -101,27 +102,50 @@ function plot.deviation(ex, opts)
   end
   local plotcmd = "plot " .. table.concat(series, ", \\\n     ")
   local files = {path .. ".dat", path .. ".gp"}
-  for _, fmt in ipairs(formats) do
-    local term
+  local terminals = {}
+  for k, fmt in ipairs(formats) do
     if fmt == "png" then
-      term = terms:find("pngcairo", 1, true) and "pngcairo" or "png"
-      gp[#gp + 1] = string.format("set terminal %s size %d,%d noenhanced", term, width, height)
+      terminals[k] = string.format("set terminal %s size %d,%d noenhanced",
+                                   terms:find("pngcairo", 1, true) and "pngcairo" or "png", width, height)
     elseif fmt == "svg" then
-      gp[#gp + 1] = string.format("set terminal svg size %d,%d noenhanced", width, height)
+      terminals[k] = string.format("set terminal svg size %d,%d noenhanced", width, height)
     else
       error(string.format("bad argument #1 to 'plot' (option 'formats': unknown format '%s': png, svg)", tostring(fmt)), 3)
     end
-    gp[#gp + 1] = string.format("set output '%s.%s'", base, fmt)
-    gp[#gp + 1] = plotcmd
-    gp[#gp + 1] = "unset output"
     files[#files + 1] = path .. "." .. fmt
   end
-  ok, err = core.write_atomic(path .. ".gp", table.concat(gp, "\n") .. "\n")
+  -- the script's text with its outputs named by name(fmt)
+  local function script(name)
+    local lines = table.move(gp, 1, #gp, 1, {})
+    for k, fmt in ipairs(formats) do
+      lines[#lines + 1] = terminals[k]
+      lines[#lines + 1] = string.format("set output '%s'", name(fmt))
+      lines[#lines + 1] = plotcmd
+      lines[#lines + 1] = "unset output"
+    end
+    return table.concat(lines, "\n") .. "\n"
+  end
+  ok, err = core.write_atomic(path .. ".gp", script(function(fmt) return base .. "." .. fmt end))
   if not ok then return nil, err end
-  local cmd = string.format("cd '%s' && gnuplot '%s.gp' 2>&1", (dir or "."):gsub("'", "'\\''"), base:gsub("'", "'\\''"))
+  -- gnuplot draws into hidden temporary names, renamed over the figures only when it succeeded, so that a
+  -- failure (a full disk, gnuplot killed) leaves the old figures whole and no partial one
+  local function tmp(ext) return string.format(".%s.%s.%d", base, ext, core.getpid()) end
+  local in_dir = (dir and dir .. "/" or "")
+  ok, err = core.write_atomic(in_dir .. tmp("gp"), script(tmp))
+  if not ok then return nil, err end
+  local cmd = string.format("cd %s && gnuplot %s 2>&1", quote(dir or "."), quote(tmp("gp")))
   local p = io.popen(cmd, "r")
   local out = p and p:read("a") or ""
   local success = p and p:close()
+  os.remove(in_dir .. tmp("gp"))
+  for _, fmt in ipairs(formats) do
+    if success and not core.exists(in_dir .. tmp(fmt)) then success, out = false, "no " .. fmt .. " was written" end
+  end
+  for _, fmt in ipairs(formats) do
+    local moved, why = success and os.rename(in_dir .. tmp(fmt), path .. "." .. fmt)
+    if success and not moved then success, out = false, why end
+    os.remove(in_dir .. tmp(fmt))
+  end
   if not success then
     return nil, string.format("gnuplot failed on '%s.gp' (the data and the script are kept): %s", path, out)
   end

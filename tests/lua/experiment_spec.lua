@@ -112,6 +112,15 @@ local function tiny_grid_in_process()
     local text = f:read("a")
     f:close()
     assert(text:find("\n4\t", 1, true))
+    -- a redraw that fails (gnuplot stops at a broken label, after it has drawn) keeps the figures as they
+    -- were and leaves no temporary file
+    for _, ext in ipairs({"png", "svg"}) do assert(core.write_atomic(dir .. "/fig/p95." .. ext, "old")) end
+    helper.checkfail("gnuplot failed on '" .. dir .. "/fig/p95.gp'",
+                     ex:plot{path = dir .. "/fig/p95", models = {1}, labels = {"a\nb"}})
+    for _, ext in ipairs({"png", "svg"}) do assert(helper.read(dir .. "/fig/p95." .. ext) == "old", ext) end
+    local ls = io.popen("ls -A '" .. dir .. "/fig'")
+    for name in ls:lines() do assert(name:sub(1, 1) ~= ".", "a temporary file is left: " .. name) end
+    ls:close()
   else
     io.stderr:write("experiment_spec: no gnuplot figure: ", err, "\n")
   end

@@ -95,7 +95,9 @@ Figures 6 and 7: the metric per bone, one series per model, drawn by gnuplot (pn
 PATH.png and PATH.svg, with the data (PATH.dat: a row per bone, a column per model) and the script (PATH.gp)
 kept beside them, so that `gnuplot NAME.gp` in that folder redraws a restyled figure. A series is labelled
 by what sets its model apart from the others of the figure (its control vertices, parameter set or number
-of samples) unless labels gives them. Returns nil and gnuplot's message when gnuplot fails or is missing.]]},
+of samples) unless labels gives them. Returns nil and gnuplot's message when gnuplot fails or is missing.
+gnuplot draws into hidden temporary files beside PATH, renamed over the figures only when it succeeds, so
+a failed redraw leaves the old figures as they were.]]},
     {name = "ex:deviation_map", usage = "ex:deviation_map{model =, bone =, path = [, evaluate =, range = {min, max}, title =, width =, height =]} -> files, h | nil, message",
      text = [[
 Figures 4 and 8: the bone predicted by a model (trained as the evaluation says), coloured by its signed
