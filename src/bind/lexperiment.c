@@ -54,8 +54,9 @@ static int l_hash_mesh(lua_State *L) {
 }
 
 static int fail_errno(lua_State *L, const char *what, const char *path) {
-  int e = errno;
-  return bl_fail(L, lua_pushfstring(L, "cannot %s '%s': %s", what, path, strerror(e)));
+  char why[128];
+  atomic_file_strerror(errno, why, sizeof why);
+  return bl_fail(L, lua_pushfstring(L, "cannot %s '%s': %s", what, path, why));
 }
 
 /* Writes n bytes of each of the k buffers to path atomically (atomic_file.h). Returns 0, or -1 with the

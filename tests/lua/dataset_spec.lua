@@ -8,7 +8,8 @@ assert(#ds == 3 and tostring(ds) == "dataset: 3 samples")
 local dir = helper.tmpdir()
 assert(ds:save(dir))
 -- a folder that cannot be made: nil and a message naming it, nothing raised
-helper.checkfail("cannot save dataset to '/proc/bonelab-no/x': cannot make folder", ds:save("/proc/bonelab-no/x"))
+helper.checkfail("cannot save dataset to '/proc/bonelab-no/x': cannot make folder '/proc/bonelab-no': no such file or directory",
+                 ds:save("/proc/bonelab-no/x"))
 -- a folder that is missing or is a file: nil and a message that says so
 helper.checkfail("cannot load dataset '" .. dir .. "/none': no such file or directory", dataset.load(dir .. "/none"))
 helper.checkfail("cannot load dataset '" .. dir .. "/params.csv': not a folder", dataset.load(dir .. "/params.csv"))

@@ -30,7 +30,7 @@ for s in chicken pig; do
   expect "$s -h" 0 "usage: bonelab scripts/paper1/$s.lua [RESULTS]" -- "$BONELAB" "$S/$s.lua" -h
   expect "$s unknown option" 2 "$s.lua: unknown option '--jobs'" -- "$BONELAB" "$S/$s.lua" --jobs 3
   expect "$s too many" 2 "$s.lua: too many arguments" -- "$BONELAB" "$S/$s.lua" a b
-  expect "$s results in a file" 1 "$s.lua: cannot make folder '$tmp/file/paper1-$s'" -- "$BONELAB" "$S/$s.lua" "$tmp/file"
+  expect "$s results in a file" 1 "$s.lua: cannot make folder '$tmp/file/paper1-$s': not a directory" -- "$BONELAB" "$S/$s.lua" "$tmp/file"
 done
 [ -e "$tmp/--help" ] && fail "--help made a results folder"
 expect "scans --help" 0 "usage: bonelab scripts/paper1/scans.lua DIR [RESULTS]" -- "$BONELAB" "$S/scans.lua" --help
