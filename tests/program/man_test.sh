@@ -16,6 +16,11 @@ up_to_date)
     echo "man page out of date: run build/src/bonelab scripts/gen-man > man/man1/bonelab.1 (or cmake --build build --target man), and commit it"
     exit 1
   fi
+  # it takes no arguments: --help prints the usage instead of a page, anything else is refused
+  (cd "$root" && "$bonelab" scripts/gen-man --help) >"$new" 2>&1 && grep -q "^usage: bonelab scripts/gen-man" "$new" ||
+    { echo "scripts/gen-man --help: $(cat "$new")"; exit 1; }
+  (cd "$root" && "$bonelab" scripts/gen-man -x) >"$new" 2>&1
+  [ $? -eq 2 ] && grep -q "unknown argument '-x'" "$new" || { echo "scripts/gen-man -x: $(cat "$new")"; exit 1; }
   echo "man page up to date"
   ;;
 renders)
