@@ -26,6 +26,16 @@ static lattice_t *check_lattice(lua_State *L, int arg) {
   return u->lat;
 }
 
+/* The lattice at arg, for a method that reads its template: the core keeps a pointer to the template's
+ * mesh_t, which m:close() frees while the userdata (the lattice's user value) lives on. */
+static lattice_t *check_lattice_template(lua_State *L, int arg) {
+  lattice_t *lat = check_lattice(L, arg);
+  lua_getiuservalue(L, arg, 1);
+  if (lmesh_test(L, -1) != lat->tmpl) luaL_error(L, "attempt to use a lattice whose template mesh is closed");
+  lua_pop(L, 1);
+  return lat;
+}
+
 /* Reads a table of n points {x, y, z} at arg into a new array (freed by the caller), or raises. The array
  * is a Lua userdata on the stack, so that an error does not leak it. */
 static double *check_points(lua_State *L, int arg, size_t n, const char *what) {
@@ -119,7 +129,7 @@ static int l_lattice_nfacets(lua_State *L) {
 }
 
 static int l_lattice_deform(lua_State *L) {
-  lattice_t *lat = check_lattice(L, 1);
+  lattice_t *lat = check_lattice_template(L, 1);
   const double *x = check_points(L, 2, lat->control->nvertices, "deform");
   char err[BL_ERRLEN];
   mesh_t *m = lattice_deform(lat, x, err);
@@ -193,7 +203,7 @@ static const char *const methods[] = {"lsq", "descent", NULL};
 static const char *const losses[] = {"none", "huber", "cauchy", NULL};
 
 static int l_lattice_fit(lua_State *L) {
-  lattice_t *lat = check_lattice(L, 1);
+  lattice_t *lat = check_lattice_template(L, 1);
   mesh_t *target = lmesh_check(L, 2);
   bl_checkoptions(L, 3, fit_options);
   lattice_fit_options_t o;

@@ -98,6 +98,14 @@ do
   lat:close()
   lat:close()
   checkerr("attempt to use a closed lattice", lat.nvertices, lat)
+  -- the core keeps a pointer to the template: closing it must not leave the lattice reading freed memory
+  local t2 = mesh.icosphere(10, 1)
+  local lat2 = lattice.new(t2, {vertices = 9})
+  local x = lat2:control():vertices()
+  t2:close()
+  checkerr("attempt to use a lattice whose template mesh is closed", lat2.deform, lat2, x)
+  checkerr("attempt to use a lattice whose template mesh is closed", lat2.fit, lat2, mesh.icosphere(10, 1))
+  assert(lat2:nvertices() == 9)
 end
 
 print("lattice_spec: ok")
