@@ -174,7 +174,10 @@ static int l_rng_integer(lua_State *L) {
   lua_Integer a = 1, b = luaL_checkinteger(L, 2);
   if (!lua_isnoneornil(L, 3)) a = b, b = luaL_checkinteger(L, 3);
   luaL_argcheck(L, a <= b, 2, "empty interval");
-  lua_pushinteger(L, a + (lua_Integer)rng_below(r, (uint64_t)(b - a) + 1));
+  /* in unsigned arithmetic: b - a overflows a lua_Integer when the interval spans more than half its range */
+  uint64_t span = (uint64_t)b - (uint64_t)a;
+  uint64_t k = span == UINT64_MAX ? rng_next(r) : rng_below(r, span + 1);
+  lua_pushinteger(L, (lua_Integer)((uint64_t)a + k));
   return 1;
 }
 

@@ -63,6 +63,13 @@ for _ = 1, 100 do
   local u = r1:uniform(2, 4)
   assert(u >= 2 and u < 4)
 end
+-- intervals wider than half the integers (b - a overflows): no overflow, values inside
+for _ = 1, 20 do
+  assert(math.type(r1:integer(math.mininteger, math.maxinteger)) == "integer")
+  assert(r1:integer(-1, math.maxinteger) >= -1)
+  assert(r1:integer(math.mininteger, 0) <= 0)
+end
+assert(r1:integer(math.maxinteger, math.maxinteger) == math.maxinteger)
 
 -- populations: every preset over several seeds
 for _, preset in ipairs {"chicken-metatarsus", "pig-femur"} do
