@@ -1,6 +1,7 @@
 /* bind_util: argument checks and conversions shared by every binding. */
 #include "bind_util.h"
 
+#include <limits.h>
 #include <math.h>
 #include <string.h>
 
@@ -106,6 +107,13 @@ lua_Integer bl_optinteger(lua_State *L, int arg, const char *name, lua_Integer d
   if (!isint || lua_type(L, -1) != LUA_TNUMBER) opterror(L, arg, name, "integer");
   lua_pop(L, 1);
   return x;
+}
+
+int bl_optint(lua_State *L, int arg, const char *name, int def) {
+  lua_Integer x = bl_optinteger(L, arg, name, def);
+  if (x < INT_MIN || x > INT_MAX)
+    luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': %I is out of range", name, x));
+  return (int)x;
 }
 
 int bl_optboolean(lua_State *L, int arg, const char *name, int def) {

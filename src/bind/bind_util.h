@@ -26,6 +26,8 @@ void bl_pushvec3(lua_State *L, const double v[3]);
 void bl_checkoptions(lua_State *L, int arg, const char *const known[]); /* raises on an unknown option */
 double bl_optnumber(lua_State *L, int arg, const char *name, double def);
 lua_Integer bl_optinteger(lua_State *L, int arg, const char *name, lua_Integer def);
+/* bl_optinteger for a C int: a value outside int's range raises (a cast would turn 2^32 + 1 into 1). */
+int bl_optint(lua_State *L, int arg, const char *name, int def);
 int bl_optboolean(lua_State *L, int arg, const char *name, int def);
 const char *bl_optstring(lua_State *L, int arg, const char *name, const char *def);
 /* One of the strings of `lst`, returned as its index (like luaL_checkoption, for an option field). */

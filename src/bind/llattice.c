@@ -208,15 +208,15 @@ static int l_lattice_fit(lua_State *L) {
   bl_checkoptions(L, 3, fit_options);
   lattice_fit_options_t o;
   lattice_fit_defaults(&o, (lattice_method_t)bl_optchoice(L, 3, "method", "lsq", methods));
-  o.rounds = (int)bl_optinteger(L, 3, "rounds", o.rounds);
-  o.iterations = (int)bl_optinteger(L, 3, "iterations", o.iterations);
+  o.rounds = bl_optint(L, 3, "rounds", o.rounds);
+  o.iterations = bl_optint(L, 3, "iterations", o.iterations);
   o.tolerance = bl_optnumber(L, 3, "tolerance", o.tolerance);
   o.loss = (lattice_loss_t)bl_optchoice(L, 3, "loss", "huber", losses);
   o.loss_scale = bl_optnumber(L, 3, "loss_scale", o.loss_scale);
   o.regularize = bl_optnumber(L, 3, "regularize", o.regularize);
   o.backward_weight = bl_optnumber(L, 3, "backward_weight", o.backward_weight);
   o.reject = bl_optnumber(L, 3, "reject", o.reject);
-  o.threads = (int)bl_optinteger(L, 3, "threads", o.threads);
+  o.threads = bl_optint(L, 3, "threads", o.threads);
   lua_Integer samples = bl_optinteger(L, 3, "samples", (lua_Integer)o.samples);
   luaL_argcheck(L, samples >= 0, 3, "samples must not be negative (0: every vertex)");
   o.samples = (size_t)samples;

@@ -171,7 +171,7 @@ static int l_regression_fit(lua_State *L) {
   bl_checkoptions(L, 3, fit_options);
   regression_options_t o;
   regression_defaults(&o, (regression_kind_t)bl_optchoice(L, 3, "kind", "linear", kinds));
-  o.degree = (int)bl_optinteger(L, 3, "degree", o.degree);
+  o.degree = bl_optint(L, 3, "degree", o.degree);
   o.interactions = bl_optboolean(L, 3, "interactions", 1);
   o.rcond = bl_optnumber(L, 3, "rcond", o.rcond);
   int quiet = bl_optboolean(L, 3, "quiet", 0);
@@ -492,7 +492,7 @@ static int l_regression_restore(lua_State *L) {
   if (version != STATE_VERSION)
     luaL_argerror(L, 1, lua_pushfstring(L, "state version %I is not %d", version, STATE_VERSION));
   regression_kind_t kind = (regression_kind_t)bl_optchoice(L, 1, "kind", "linear", kinds);
-  int degree = (int)bl_optinteger(L, 1, "degree", 1);
+  int degree = bl_optint(L, 1, "degree", 1);
   int interactions = bl_optboolean(L, 1, "interactions", 1);
   double lambda = bl_optnumber(L, 1, "lambda", 0);
   if (lua_getfield(L, 1, "center") != LUA_TTABLE) luaL_argerror(L, 1, "field 'center': a list of numbers expected");

@@ -76,8 +76,8 @@ static int l_render_png(lua_State *L) {
   bl_checkoptions(L, 3, png_options);
   render_options_t o;
   render_defaults(&o);
-  o.width = (int)bl_optinteger(L, 3, "width", o.width);
-  o.height = (int)bl_optinteger(L, 3, "height", o.height);
+  o.width = bl_optint(L, 3, "width", o.width);
+  o.height = bl_optint(L, 3, "height", o.height);
   o.colorbar = bl_optboolean(L, 3, "colorbar", o.colorbar);
   o.title = bl_optstring(L, 3, "title", NULL);
   o.unit = bl_optstring(L, 3, "unit", "mm");

@@ -93,6 +93,8 @@ do
   checkerr("not aligned", lat.fit, lat, t:copy():translate(500, 0, 0))
   checkerr("(bonelab.mesh expected, got table)", lat.fit, lat, {})
   checkerr("option 'method': invalid value 'fast'", lat.fit, lat, t, {method = "fast"})
+  -- 2^32 + 1 rounds were cast to 1 round
+  checkerr("option 'rounds': 4294967297 is out of range", lat.fit, lat, t, {rounds = 2^32 + 1})
   t:translate(1, 0, 0)
   checkerr("the template changed since the lattice was made", lat.deform, lat, lat:control():vertices())
   lat:close()

@@ -137,6 +137,8 @@ do -- misuse
   checkerr("option 'lambda' is for kind = \"ridge\"", regression.fit, P, Y, {lambda = 1})
   checkerr("option 'kind': invalid value 'cubic'", regression.fit, P, Y, {kind = "cubic"})
   checkerr("a linear regression has degree 1", regression.fit, P, Y, {degree = 2})
+  -- a degree beyond a C int is reported as given, not as its truncation (2^32 + 2 would have been 2)
+  checkerr("option 'degree': 4294967298 is out of range", regression.fit, P, Y, {kind = "poly", degree = 2^32 + 2})
   checkerr("option 'names': 'length' appears twice", regression.fit, rows, Y, {names = {"length", "length"}})
   checkerr("rows keyed by name need opts.names", regression.fit, rows, Y)
   local reg = regression.fit(P, Y, {quiet = true})
