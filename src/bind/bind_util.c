@@ -92,7 +92,8 @@ double bl_optnumber(lua_State *L, int arg, const char *name, double def) {
   int isnum = 0;
   double x = lua_tonumberx(L, -1, &isnum);
   if (!isnum || lua_type(L, -1) != LUA_TNUMBER) opterror(L, arg, name, "number");
-  if (!isfinite(x)) opterror(L, arg, name, "finite number");
+  if (!isfinite(x))
+    luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': finite number expected, got %f", name, x));
   lua_pop(L, 1);
   return x;
 }

@@ -101,6 +101,8 @@ checkerr("level must be in 0..9", mesh.icosphere, 1, 12)
 checkerr("radius must be positive", mesh.cylinder, -1, 2)
 checkerr("unknown option 'welding'", b.repair, b, {welding = true})
 checkerr("option 'weld': boolean expected, got string", b.repair, b, {weld = "yes"})
+-- a non-finite number option names its value, not its type ("got number")
+checkerr("option 'tolerance': finite number expected, got inf", b.repair, b, {tolerance = math.huge})
 checkerr("12 values expected (one per vertex), got 1", s.set_field, s, "x", {1})
 checkerr("invalid value 'inch'", mesh.load, "x.stl", {units = "inch"})
 
