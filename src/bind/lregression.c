@@ -60,7 +60,9 @@ static double take_value(lua_State *L, int arg, size_t i, const char *what) {
 
 /* Parameter names at index `names` (a list of distinct strings), returns k. */
 static size_t check_names(lua_State *L, int names, int arg) {
-  luaL_checktype(L, names, LUA_TTABLE);
+  if (!lua_istable(L, names))
+    luaL_argerror(L, arg, lua_pushfstring(L, "option 'names': a list of parameter names expected, got %s",
+                                          luaL_typename(L, names)));
   size_t k = (size_t)luaL_len(L, names);
   if (k == 0) luaL_argerror(L, arg, "option 'names': a non-empty list of parameter names expected");
   for (size_t j = 1; j <= k; j++) {

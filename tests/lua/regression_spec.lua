@@ -141,6 +141,9 @@ do -- misuse
   checkerr("option 'degree': 4294967298 is out of range", regression.fit, P, Y, {kind = "poly", degree = 2^32 + 2})
   checkerr("option 'names': 'length' appears twice", regression.fit, rows, Y, {names = {"length", "length"}})
   checkerr("rows keyed by name need opts.names", regression.fit, rows, Y)
+  -- was "bad argument #4 to 'fit' (table expected, got string)": a stack slot, not the user's argument
+  checkerr("bad argument #3 to 'bonelab.regression.fit' (option 'names': a list of parameter names expected, got string)",
+           regression.fit, rows, Y, {names = "length"})
   local reg = regression.fit(P, Y, {quiet = true})
   reg:close()
   checkerr("attempt to use a closed regression", reg.predict, reg, {1, 2, 3})
