@@ -26,12 +26,23 @@ static regression_t *check_regression(lua_State *L, int arg) {
   return u->r;
 }
 
-/* The closed userdata, on the stack, with the names (or nil) at index `names` as user value 1. */
+/* The closed userdata, on the stack, with a copy of the names (or nil) at index `names` as user value 1: the
+ * caller's table stays the caller's, so that changing it later does not rename the parameters. */
 static lregression_t *new_userdata(lua_State *L, int names) {
+  names = lua_absindex(L, names);
   lregression_t *u = lua_newuserdatauv(L, sizeof *u, 2);
   u->r = NULL;
   luaL_setmetatable(L, BL_REGRESSION);
-  lua_pushvalue(L, names);
+  if (lua_istable(L, names)) {
+    lua_Integer k = luaL_len(L, names);
+    lua_createtable(L, (int)k, 0);
+    for (lua_Integer j = 1; j <= k; j++) {
+      lua_geti(L, names, j);
+      lua_rawseti(L, -2, j);
+    }
+  } else {
+    lua_pushnil(L);
+  }
   lua_setiuservalue(L, -2, 1);
   lua_newtable(L);
   lua_setiuservalue(L, -2, 2);

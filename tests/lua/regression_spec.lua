@@ -144,6 +144,12 @@ do -- misuse
   -- was "bad argument #4 to 'fit' (table expected, got string)": a stack slot, not the user's argument
   checkerr("bad argument #3 to 'bonelab.regression.fit' (option 'names': a list of parameter names expected, got string)",
            regression.fit, rows, Y, {names = "length"})
+  -- the regression keeps its own copy of the names: changing the caller's table later renames nothing
+  local nm = {"length", "head_width", "tail_width"}
+  local named = regression.fit(rows, Y, {names = nm, quiet = true})
+  nm[1] = "width"
+  assert(named.names[1] == "length" and named:info().names[1] == "length")
+  assert(#named:predict({length = 81, head_width = 15, tail_width = 14}) == 4)
   local reg = regression.fit(P, Y, {quiet = true})
   reg:close()
   checkerr("attempt to use a closed regression", reg.predict, reg, {1, 2, 3})
