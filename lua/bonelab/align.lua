@@ -26,7 +26,8 @@ local icp_options = {trim = true, samples = true, iterations = true, tolerance =
 -- align.dataset(ds [, {reference = 1 | mesh, proximal = "moment" | "plateau", mirror = "auto" | false,
 --                      ...icp options}]) -> aligned, report
 function align.dataset(ds, opts)
-  if type(ds) ~= "table" then error("bad argument #1 to 'dataset' (dataset expected, got " .. type(ds) .. ")", 2) end
+  local why = dataset.invalid(ds)
+  if why then error("bad argument #1 to 'dataset' (" .. why .. ")", 2) end
   opts = opts or {}
   if type(opts) ~= "table" then error("bad argument #2 to 'dataset' (options table expected)", 2) end
   local icp = {}

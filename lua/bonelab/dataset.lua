@@ -14,14 +14,36 @@ end
 meta.__len = function(ds) return #rawget(ds, "samples") end
 meta.__tostring = function(ds) return string.format("dataset: %d samples", #ds) end
 
+local function typename(v)
+  local mt = getmetatable(v)
+  return type(mt) == "table" and type(mt.__name) == "string" and mt.__name or type(v)
+end
+
+-- What is wrong with ds as a list of samples (a dataset, or a plain list of {name =, mesh =, ...}), or nil:
+-- the functions that take a dataset raise with it, naming their own argument.
+function dataset.invalid(ds)
+  if type(ds) ~= "table" then return "dataset expected, got " .. typename(ds) end
+  for i = 1, #ds do
+    local s = ds[i]
+    if type(s) ~= "table" then return string.format("sample %d is a %s, not a table {name =, mesh =}", i, typename(s)) end
+    if typename(s.mesh) ~= "bonelab.mesh" then return string.format("sample %d: mesh expected, got %s", i, typename(s.mesh)) end
+    if s.clean ~= nil and typename(s.clean) ~= "bonelab.mesh" then
+      return string.format("sample %d: clean mesh expected, got %s", i, typename(s.clean))
+    end
+  end
+  return nil
+end
+
 -- dataset.new(samples) -> ds; samples is a list of {name =, mesh =, clean =, pose =, params =}
 function dataset.new(samples)
   if type(samples) ~= "table" then error("bad argument #1 to 'new' (table of samples expected)", 2) end
   for i, s in ipairs(samples) do
-    if type(s.name) ~= "string" or s.mesh == nil then
+    if type(s) == "table" and (type(s.name) ~= "string" or s.mesh == nil) then
       error(string.format("bad argument #1 to 'new' (sample %d needs a name and a mesh)", i), 2)
     end
   end
+  local why = dataset.invalid(samples)
+  if why then error("bad argument #1 to 'new' (" .. why .. ")", 2) end
   return setmetatable({samples = samples}, meta)
 end
 

@@ -2,6 +2,7 @@
 -- parameters (measure.long_bone), and the parameter table of a dataset: measured, given (the dataset's own
 -- values, from params.csv), or a mix of both (measure.params).
 local core = require "bonelab.measure_core"
+local dataset = require "bonelab.dataset"
 
 local measure = {long_bone = core.long_bone, check = core.check, names = core.names}
 
@@ -21,7 +22,8 @@ end
 
 -- measure.params(ds [, names [, {given = true | {names}}]]) -> rows, names
 function measure.params(ds, names, opts)
-  if type(ds) ~= "table" then error("bad argument #1 to 'params' (dataset expected, got " .. type(ds) .. ")", 2) end
+  local why = dataset.invalid(ds)
+  if why then error("bad argument #1 to 'params' (" .. why .. ")", 2) end
   if names == nil then names = core.names end
   if type(names) == "string" then names = {names} end
   if type(names) ~= "table" then error("bad argument #2 to 'params' (list of parameter names expected)", 2) end

@@ -25,6 +25,8 @@ local function misuse()
   helper.checkerr("table of options expected", experiment.new, 3)
   helper.checkerr("unknown option 'model'", new, {data = ds, model = {}})
   helper.checkerr("option 'data'", new, {models = {}})
+  helper.checkerr("bad argument #1 to 'new' (option 'data': sample 1: mesh expected, got string)", new,
+                  {data = {{name = "a", mesh = "a.stl"}}, models = {{vertices = 6, params = "1"}}})
   helper.checkerr("option 'template': a sample index (1..4)", new, {data = ds, template = 9, models = {{vertices = 6, params = "1"}}})
   helper.checkerr("option 'models'", new, {data = ds, models = {}})
   helper.checkerr("model 1: option 'vertices'", new, {data = ds, models = {{params = "1"}}})

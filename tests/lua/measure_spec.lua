@@ -92,6 +92,7 @@ do
   h.checkerr("sample 'chicken-metatarsus-2' has no given value of 'bmi'", measure.params, ds, {"bmi"}, {given = true})
   h.checkerr("given parameter 'length' is not among the names asked", measure.params, ds, {"head_width"}, {given = {"length"}})
   h.checkerr("unknown option 'gven'", measure.params, ds, nil, {gven = true})
+  h.checkerr("bad argument #1 to 'params' (sample 1 is a number, not a table {name =, mesh =})", measure.params, {5})
 end
 
 -- bad input: tiny, open, not in a bone frame, unknown names

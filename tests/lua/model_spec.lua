@@ -157,6 +157,8 @@ do -- misuse
            {samples = {1, 2, 3}})
   checkerr("option 'samples': 14 is not a sample index (1..13)", train, {samples = {1, 2, 3, 14}})
   checkerr("unknown option 'vertex'", train, {vertex = 3})
+  checkerr("bad argument #1 to 'train' (option 'data': sample 2 is a number, not a table {name =, mesh =})", train,
+           {data = {pure[1], 2, 3, 4, 5}})
   checkerr("option 'template': 20 is not a sample (1..13)", train, {template = 20})
   checkerr("option 'vertices': an integer >= 4 expected", train, {vertices = 2.5})
   local holey = {}

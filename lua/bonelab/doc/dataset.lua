@@ -14,7 +14,14 @@ comes in. In params.csv the first column may give the file name with or without 
 cell is an unknown value.]],
   entries = {
     {name = "dataset.new", usage = "dataset.new(samples) -> ds",
-     text = [[A dataset of a list of {name =, mesh =, clean =, pose =, params =} tables.]]},
+     text = [[
+A dataset of a list of {name =, mesh =, clean =, pose =, params =} tables. Raises on a sample that is not
+a table, has no name or whose mesh (or clean mesh) is not a mesh.]]},
+    {name = "dataset.invalid", usage = "dataset.invalid(ds) -> nil | why",
+     text = [[
+nil when ds is a list of samples (a dataset or a plain list of {name =, mesh =, ...}), else what is wrong
+("sample 2: mesh expected, got number"). The functions that take a dataset (measure.params,
+align.dataset, model.train, experiment.new) raise with this message.]]},
     {name = "dataset.load", usage = "dataset.load(dir [, mesh_load_opts]) -> ds | nil, message",
      text = [[
 Reads a folder written by ds:save, or any folder of scans with an optional params.csv, in file-name order.
