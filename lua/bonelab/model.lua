@@ -242,6 +242,15 @@ function model.train(opts)
   local vertices = opts.vertices
   if math.type(vertices) ~= "integer" or vertices < 4 then fail("option 'vertices': an integer >= 4 expected") end
   local beta = opts.beta or 2
+  if math.type(beta) == nil or not (beta > 0 and beta < math.huge) then fail("option 'beta': a positive number expected") end
+  for _, k in ipairs{"fit", "units"} do
+    if opts[k] ~= nil and type(opts[k]) ~= "table" then
+      fail(string.format("option '%s': a table expected, got %s", k, type(opts[k])))
+    end
+  end
+  if opts.align ~= nil and type(opts.align) ~= "boolean" and type(opts.align) ~= "table" then
+    fail("option 'align': true, false or a table of align.dataset options expected")
+  end
   local n = #ds
   local samples = opts.samples
   if samples == nil then

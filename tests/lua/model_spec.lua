@@ -157,6 +157,10 @@ do -- misuse
            {samples = {1, 2, 3}})
   checkerr("option 'samples': 14 is not a sample index (1..13)", train, {samples = {1, 2, 3, 14}})
   checkerr("unknown option 'vertex'", train, {vertex = 3})
+  -- option types, before any work (were "bad argument #1 to 'for iterator'" and "attempt to index a number value")
+  checkerr("bad argument #1 to 'train' (option 'fit': a table expected, got number)", train, {fit = 5})
+  checkerr("bad argument #1 to 'train' (option 'units': a table expected, got string)", train, {units = "mm"})
+  checkerr("bad argument #1 to 'train' (option 'beta': a positive number expected)", train, {beta = "2"})
   checkerr("bad argument #1 to 'train' (option 'data': sample 2 is a number, not a table {name =, mesh =})", train,
            {data = {pure[1], 2, 3, 4, 5}})
   checkerr("option 'template': 20 is not a sample (1..13)", train, {template = 20})
