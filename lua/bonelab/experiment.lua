@@ -84,6 +84,9 @@ local function resolve_model(j, m, sets, n)
       bad(string.format("model %d: unknown parameter set '%s' (known: %s)", j, set, table.concat(known, ", ")))
     end
   elseif type(set) == "table" and #set > 0 then
+    for r, k in ipairs(set) do
+      if type(k) ~= "string" then bad(string.format("model %d: option 'params': item %d is not a string", j, r)) end
+    end
     names = set
     set = table.concat(set, "+")
   else
@@ -114,6 +117,7 @@ local function resolve_model(j, m, sets, n)
   end
   local reg = m.regression or "linear"
   if type(reg) == "string" then reg = {kind = reg} end
+  if type(reg) ~= "table" then bad(string.format("model %d: option 'regression': a kind or a table of regression options expected", j)) end
   return {vertices = m.vertices, names = names, set = set, samples = list, regression = reg,
           label = m.name or tostring(j)}
 end
@@ -132,6 +136,19 @@ function experiment.new(opts)
   local template = opts.template or 1
   if math.type(template) ~= "integer" or template < 1 or template > n then
     bad(string.format("option 'template': a sample index (1..%d) expected", n))
+  end
+  for _, k in ipairs{"sets", "metrics", "fit", "distance"} do
+    if opts[k] ~= nil and type(opts[k]) ~= "table" then bad(string.format("option '%s': a table expected, got %s", k, type(opts[k]))) end
+  end
+  if opts.evaluate ~= nil and type(opts.evaluate) ~= "table" and type(opts.evaluate) ~= "string" then
+    bad("option 'evaluate': \"all\", \"loo\" or a list of them expected")
+  end
+  if opts.dir ~= nil and type(opts.dir) ~= "string" then bad("option 'dir': a folder name expected") end
+  if opts.beta ~= nil and (math.type(opts.beta) == nil or not (opts.beta > 0 and opts.beta < math.huge)) then
+    bad("option 'beta': a positive number expected")
+  end
+  if opts.align ~= nil and type(opts.align) ~= "boolean" and type(opts.align) ~= "table" then
+    bad("option 'align': true, false or a table of align.dataset options expected")
   end
   local sets = {}
   for k, v in pairs(experiment.sets) do sets[k] = v end

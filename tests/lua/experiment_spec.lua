@@ -25,6 +25,14 @@ local function misuse()
   helper.checkerr("table of options expected", experiment.new, 3)
   helper.checkerr("unknown option 'model'", new, {data = ds, model = {}})
   helper.checkerr("option 'data'", new, {models = {}})
+  -- option types (were "attempt to index a number value", or accepted and failing in the workers)
+  local one = {{vertices = 6, params = "1"}}
+  helper.checkerr("bad argument #1 to 'new' (option 'metrics': a table expected, got string)", new,
+                  {data = ds, metrics = "max", models = one})
+  helper.checkerr("bad argument #1 to 'new' (option 'fit': a table expected, got number)", new, {data = ds, fit = 1, models = one})
+  helper.checkerr("bad argument #1 to 'new' (option 'dir': a folder name expected)", new, {data = ds, dir = 5, models = one})
+  helper.checkerr("bad argument #1 to 'new' (model 1: option 'params': item 1 is not a string)", new,
+                  {data = ds, models = {{vertices = 6, params = {1}}}})
   helper.checkerr("bad argument #1 to 'new' (option 'data': sample 1: mesh expected, got string)", new,
                   {data = {{name = "a", mesh = "a.stl"}}, models = {{vertices = 6, params = "1"}}})
   helper.checkerr("option 'template': a sample index (1..4)", new, {data = ds, template = 9, models = {{vertices = 6, params = "1"}}})
