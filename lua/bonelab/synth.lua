@@ -102,11 +102,11 @@ local identity = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}
 local known = {n = true, seed = true, vertices = true, variation = true, pose = true, noise = true, holes = true}
 
 local function range_of(v, what)
-  if type(v) == "number" then return v, v end
-  if type(v) == "table" and type(v[1]) == "number" and type(v[2]) == "number" and v[1] <= v[2] then
-    return v[1], v[2]
-  end
-  error(string.format("bad option '%s' to 'population' (number or {min, max} expected)", what), 3)
+  local n = math.tointeger(v)
+  if n then return n, n end
+  local lo, hi = type(v) == "table" and math.tointeger(v[1]), type(v) == "table" and math.tointeger(v[2])
+  if lo and hi and lo <= hi then return lo, hi end
+  error(string.format("bad option '%s' to 'population' (integer or {min, max} of integers expected)", what), 3)
 end
 
 -- synth.population(preset [, opts]) -> dataset
@@ -119,6 +119,7 @@ function synth.population(preset_name, opts)
     error(string.format("unknown preset '%s' (known: %s)", tostring(preset_name), table.concat(list, ", ")), 2)
   end
   opts = opts or {}
+  if type(opts) ~= "table" then error("bad argument #2 to 'population' (options table expected, got " .. type(opts) .. ")", 2) end
   for k in pairs(opts) do
     if not known[k] then error(string.format("bad option to 'population' (unknown option '%s')", tostring(k)), 2) end
   end
@@ -128,13 +129,22 @@ function synth.population(preset_name, opts)
   if math.type(seed) ~= "integer" then error("bad option 'seed' to 'population' (integer expected)", 2) end
   local vlo, vhi = range_of(opts.vertices or 20000, "vertices")
   local variation = opts.variation or 0.03
+  if type(variation) ~= "number" then error("bad option 'variation' to 'population' (number expected)", 2) end
   local noise = opts.noise or 0
-  if type(noise) ~= "number" or noise < 0 then error("bad option 'noise' to 'population' (sigma in mm expected)", 2) end
+  if type(noise) ~= "number" or not (noise >= 0 and noise < math.huge) then
+    error("bad option 'noise' to 'population' (sigma in mm expected)", 2)
+  end
   local holes = opts.holes
   if holes == true then holes = {} end
   if type(holes) == "number" then holes = {count = holes} end
   if holes ~= nil and holes ~= false and type(holes) ~= "table" then
     error("bad option 'holes' to 'population' (true, a count or {count =, radius =} expected)", 2)
+  end
+  for k, v in pairs(holes or {}) do
+    if (k ~= "count" and k ~= "radius") or type(v) ~= "number" then
+      error(string.format("bad option 'holes' to 'population' (true, a count or {count =, radius =} expected, got key '%s')",
+                          tostring(k)), 2)
+    end
   end
 
   local C = {}

@@ -110,5 +110,14 @@ local again = synth.population("pig-femur", {n = 2, seed = 4, vertices = 5000, p
 assert(again[2].params.length == scans[2].params.length and again[2].mesh:nvertices() == scans[2].mesh:nvertices())
 helper.checkerr("unknown preset 'cow' (known: chicken-metatarsus, pig-femur)", synth.population, "cow")
 helper.checkerr("unknown option 'size'", synth.population, "pig-femur", {size = 3})
+-- misuse raised library errors ("for iterator", "bad argument #1 to 'integer'"), named the internal
+-- long_bone, or was accepted (noise = NaN added no noise, holes = {bogus = 1} was ignored)
+helper.checkerr("bad argument #2 to 'population' (options table expected, got number)", synth.population, "pig-femur", 5)
+helper.checkerr("bad option 'vertices' to 'population' (integer or {min, max} of integers expected)", synth.population,
+                "pig-femur", {vertices = {5000.5, 6000}})
+helper.checkerr("bad option 'noise' to 'population' (sigma in mm expected)", synth.population, "pig-femur", {noise = 0 / 0})
+helper.checkerr("bad option 'variation' to 'population' (number expected)", synth.population, "pig-femur",
+                {variation = "high"})
+helper.checkerr("{count =, radius =} expected, got key 'bogus')", synth.population, "pig-femur", {holes = {bogus = 1}})
 helper.checkerr("bad option 'n'", synth.population, "pig-femur", {n = 0})
 print("ok")

@@ -88,8 +88,8 @@ r:uniform([a, b]), r:normal([mean [, sd]]), r:integer([a,] b), r:seed() (a fresh
 A dataset of n bones of a preset: "chicken-metatarsus" (13 by default, length 80 +- 5 mm) or "pig-femur"
 (10, 205 +- 12 mm). Parameters are drawn from a multivariate normal (synth.presets[preset].mean and .sd;
 sizes correlate 0.8 with length and 0.7 with each other, angles are independent), each bone gets its own
-smooth shape variation (variation, default 0.03). vertices is a number or a range {min, max} (samples not
-in correspondence). pose = true gives each mesh a random rigid pose (ds[i].pose maps clean to mesh);
+smooth shape variation (variation, default 0.03). vertices is an integer or a range {min, max} of integers (samples
+not in correspondence). pose = true gives each mesh a random rigid pose (ds[i].pose maps clean to mesh);
 noise = sigma adds surface noise; holes = true, a count or {count =, radius =} punches holes. ds[i].clean
 is always the noise-free canonical mesh, and ds[i].params its ground truth. From the shell,
 scripts/make-population PRESET DIR [n] [seed] writes such a population (posed, 0.05 mm noise, holes) as a
