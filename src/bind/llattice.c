@@ -79,8 +79,8 @@ static int l_lattice_new(lua_State *L) {
   if (lua_istable(L, 2)) {
     lua_getfield(L, 2, "control");
     if (!lua_isnil(L, -1)) {
-      control = lmesh_test(L, -1);
-      if (!control) luaL_argerror(L, 2, "option 'control': mesh expected");
+      if (!luaL_testudata(L, -1, BL_MESH)) luaL_argerror(L, 2, "option 'control': mesh expected");
+      control = lmesh_check(L, -1); /* a closed mesh: "attempt to use a closed mesh" */
     }
     lua_pop(L, 1);
   }

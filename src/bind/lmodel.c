@@ -16,9 +16,8 @@ static int l_hash(lua_State *L) {
     const char *s = lua_tolstring(L, 1, &n);
     sha256_update(&h, s, n);
   } else {
-    mesh_t *m = lmesh_test(L, 1);
-    if (!m) return luaL_typeerror(L, 1, "mesh or string");
-    sha256_mesh(&h, m);
+    if (!luaL_testudata(L, 1, BL_MESH)) return luaL_typeerror(L, 1, "mesh or string");
+    sha256_mesh(&h, lmesh_check(L, 1)); /* a closed mesh: "attempt to use a closed mesh" */
   }
   char out[65];
   sha256_hex(&h, out);

@@ -107,6 +107,8 @@ do
   t2:close()
   checkerr("attempt to use a lattice whose template mesh is closed", lat2.deform, lat2, x)
   checkerr("attempt to use a lattice whose template mesh is closed", lat2.fit, lat2, mesh.icosphere(10, 1))
+  -- a closed control mesh was "option 'control': mesh expected"
+  checkerr("attempt to use a closed mesh", lattice.new, mesh.icosphere(10, 1), {control = t2})
   assert(lat2:nvertices() == 9)
 end
 

@@ -157,6 +157,10 @@ do -- misuse
            {samples = {1, 2, 3}})
   checkerr("option 'samples': 14 is not a sample index (1..13)", train, {samples = {1, 2, 3, 14}})
   checkerr("unknown option 'vertex'", train, {vertex = 3})
+  -- a closed mesh was "mesh or string expected, got bonelab.mesh"
+  local shut = bl.mesh.box()
+  shut:close()
+  checkerr("attempt to use a closed mesh", model.hash, shut)
   -- option types, before any work (were "bad argument #1 to 'for iterator'" and "attempt to index a number value")
   checkerr("bad argument #1 to 'train' (option 'fit': a table expected, got number)", train, {fit = 5})
   checkerr("bad argument #1 to 'train' (option 'units': a table expected, got string)", train, {units = "mm"})
