@@ -150,6 +150,9 @@ static size_t read_weights(lua_State *L, int arg, int has_regions, int64_t **lab
     if (!isnum || lua_type(L, -1) != LUA_TNUMBER || !isfinite(w))
       luaL_argerror(L, arg, lua_pushfstring(L, "option 'weights': weight of label %I must be a finite number",
                                             label));
+    if (w < 0) /* H_total is a weighted sum of distances: a negative weight would reward a deviation */
+      luaL_argerror(L, arg, lua_pushfstring(L, "option 'weights': weight of label %I must not be negative (got %f)",
+                                            label, w));
     (*labels)[i] = (int64_t)label;
     (*weights)[i] = w;
   }

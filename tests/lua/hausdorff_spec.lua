@@ -123,6 +123,9 @@ checkerr("option 'regions': label 2 of labels_a is not an integer", hausdorff, a
 checkerr("option 'weights' needs option 'regions'", hausdorff, a, b, {weights = {[1] = 1}})
 checkerr("option 'weights': weight for label 9, which is not a region", hausdorff, a, bb,
          {regions = {labels_by_sign(a), labels_by_sign(bb)}, weights = {[9] = 1}})
+-- a negative weight gave a negative total
+checkerr("option 'weights': weight of label 1 must not be negative (got -0.5)", hausdorff, a, bb,
+         {regions = {labels_by_sign(a), labels_by_sign(bb)}, weights = {[1] = -0.5}})
 checkerr("region 1 has samples in mesh b but no faces in mesh a", hausdorff, a, bb,
          {regions = {{7, 7, 7, 7, 7, 7, 7, 7}, labels_by_sign(bb)}})
 checkerr("percentile in [0, 100] expected, got 150", r.percentile, r, 150)

@@ -63,8 +63,8 @@ sample takes the label of the nearest corner of its face.
 Raises on misuse, naming the option: an unknown option, a wrong type, samples or density without
 sampling = "surface", weighted with surface sampling, signed in vertex mode, label tables of the wrong
 length or with non-integers, a region present in one mesh and missing from the other, weights without
-regions or for a label that is not a region. Raises on an empty mesh ("mesh a has no vertices"), a target
-without faces ("mesh b has no faces") and non-finite coordinates.]]},
+regions, for a label that is not a region, or negative. Raises on an empty mesh ("mesh a has no
+vertices"), a target without faces ("mesh b has no faces") and non-finite coordinates.]]},
     {name = "hausdorff.compute", usage = "hausdorff.compute(a, b [, opts]) -> r",
      text = [[The same function as hausdorff(a, b [, opts]): the module table is callable.]]},
     {name = "r.max", usage = "r.max, r.mean, r.rms, r.p95, r.min, r.n, r.weight",
