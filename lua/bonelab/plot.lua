@@ -51,6 +51,16 @@ function plot.deviation(ex, opts)
   local e = opts.evaluate or ex.evaluate[1]
   if not ex.results[e] then error(string.format("bad argument #1 to 'plot' (the experiment was not evaluated '%s')", tostring(e)), 3) end
   if type(opts.path) ~= "string" then error("bad argument #1 to 'plot' (option 'path': a file name without extension expected)", 3) end
+  for _, k in ipairs{"models", "formats", "labels"} do
+    if opts[k] ~= nil and type(opts[k]) ~= "table" then
+      error(string.format("bad argument #1 to 'plot' (option '%s': a list expected, got %s)", k, type(opts[k])), 3)
+    end
+  end
+  for _, k in ipairs{"width", "height"} do
+    if opts[k] ~= nil and not (type(opts[k]) == "number" and math.tointeger(opts[k]) and opts[k] > 0) then
+      error(string.format("bad argument #1 to 'plot' (option '%s': a positive integer of pixels expected)", k), 3)
+    end
+  end
   local models = opts.models
   if not models then
     models = {}

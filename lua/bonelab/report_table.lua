@@ -29,12 +29,20 @@ function report_table.new(ex, opts)
   if opts.metric and opts.metrics then error("bad argument #1 to 'table' (give either 'metric' or 'metrics')", 3) end
   local metrics = opts.metrics or {opts.metric or "max"}
   if type(metrics) == "string" then metrics = {metrics} end
+  if type(metrics) ~= "table" then error("bad argument #1 to 'table' (option 'metrics': a list of metric names expected)", 3) end
   for _, k in ipairs(metrics) do
     if not metric_labels[k] then error(string.format("bad argument #1 to 'table' (unknown metric '%s')", tostring(k)), 3) end
   end
   local e = opts.evaluate or ex.evaluate[1]
   if not ex.results[e] then
     error(string.format("bad argument #1 to 'table' (the experiment was not evaluated '%s')", tostring(e)), 3)
+  end
+  if opts.models ~= nil and type(opts.models) ~= "table" then
+    error("bad argument #1 to 'table' (option 'models': a list of model indices expected)", 3)
+  end
+  local digits = opts.digits or 2
+  if not (type(digits) == "number" and math.tointeger(digits) and digits >= 0 and digits <= 99) then
+    error("bad argument #1 to 'table' (option 'digits': an integer from 0 to 99 expected)", 3)
   end
   local models = opts.models
   if not models then
@@ -44,7 +52,6 @@ function report_table.new(ex, opts)
   for _, j in ipairs(models) do
     if not ex.models[j] then error(string.format("bad argument #1 to 'table' (no model %s)", tostring(j)), 3) end
   end
-  local digits = opts.digits or 2
   local n = #ex.data
   local t = setmetatable({metrics = metrics, evaluate = e, models = {}, rows = {}, digits = digits,
                           grouped = #metrics > 1 or opts.metrics ~= nil}, Table)

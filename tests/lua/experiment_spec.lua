@@ -135,6 +135,10 @@ local function tiny_grid_in_process()
     io.stderr:write("experiment_spec: no gnuplot figure: ", err, "\n")
   end
   helper.checkerr("unknown option 'metrc'", ex.plot, ex, {metrc = "max", path = "x"})
+  helper.checkerr("bad argument #1 to 'plot' (option 'models': a list expected, got number)", ex.plot, ex,
+                  {models = 1, path = "x"})
+  helper.checkerr("bad argument #1 to 'plot' (option 'width': a positive integer of pixels expected)", ex.plot, ex,
+                  {width = "wide", path = "x"})
   local map, h = ex:deviation_map{model = 1, bone = 4, path = dir .. "/map/bone4"}
   assert(map, h)
   assert(#map == 3 and h.max > 0)

@@ -131,6 +131,11 @@ local function misuse()
   helper.checkerr("unknown metric 'p99'", report_table.new, ex, {metric = "p99"})
   helper.checkerr("give either 'metric' or 'metrics'", report_table.new, ex, {metric = "max", metrics = {"max"}})
   helper.checkerr("no model 3", report_table.new, ex, {models = {3}})
+  -- were "attempt to index a number value" and a string.format error from library code
+  helper.checkerr("bad argument #1 to 'table' (option 'models': a list of model indices expected)", report_table.new, ex,
+                  {models = 1})
+  helper.checkerr("bad argument #1 to 'table' (option 'digits': an integer from 0 to 99 expected)", report_table.new, ex,
+                  {digits = "2"})
   ex.evaluate = {"all"}
   ex.results.loo = nil
   helper.checkerr("not evaluated 'loo'", report_table.new, ex, {evaluate = "loo"})
