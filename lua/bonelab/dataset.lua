@@ -14,10 +14,7 @@ end
 meta.__len = function(ds) return #rawget(ds, "samples") end
 meta.__tostring = function(ds) return string.format("dataset: %d samples", #ds) end
 
-local function typename(v)
-  local mt = getmetatable(v)
-  return type(mt) == "table" and type(mt.__name) == "string" and mt.__name or type(v)
-end
+local typename = require("bonelab.argcheck").typename
 
 -- What is wrong with ds as a list of samples (a dataset, or a plain list of {name =, mesh =, ...}), or nil:
 -- the functions that take a dataset raise with it, naming their own argument.

@@ -10,6 +10,7 @@
 -- go through model.lua's cache in the same folder, which model.train shares.
 local core = require "bonelab.experiment_core"
 local store = require "bonelab.store"
+local argcheck = require "bonelab.argcheck"
 local hausdorff = require "bonelab.hausdorff"
 local dataset = require "bonelab.dataset"
 
@@ -563,6 +564,7 @@ end
 
 -- ex:run([{jobs = 2}]) -> ex: computes every cell without a result, then reads them all
 function Experiment.run(ex, opts)
+  argcheck.self(ex, meta, "run")
   opts = opts or {}
   if type(opts) ~= "table" then error("bad argument #1 to 'run' (options table expected)", 2) end
   for k in pairs(opts) do
@@ -597,6 +599,7 @@ end
 
 -- ex:result(model, sample [, evaluate]) -> {max =, p95 =, mean =, rms =} | {error =}
 function Experiment.result(ex, j, i, e)
+  argcheck.self(ex, meta, "result")
   if not ex.results then error("the experiment has not been run (ex:run() first)", 2) end
   e = e or ex.evaluate[1]
   local r = ex.results[e]
@@ -609,6 +612,7 @@ end
 
 -- ex:model(j [, sample left out]) -> the trained model (through the cache: no fit is redone)
 function Experiment.model(ex, j, leave_out)
+  argcheck.self(ex, meta, "model")
   local m = ex.models[j]
   if not m then error(string.format("bad argument #1 to 'model' (no model %s)", tostring(j)), 2) end
   local prep = prepare(ex)
@@ -622,6 +626,7 @@ end
 
 -- ex:sample(i) -> the sample's mesh as the experiment uses it (aligned), and its parameters
 function Experiment.sample(ex, i)
+  argcheck.self(ex, meta, "sample")
   local prep = prepare(ex)
   local s = prep.task.samples[i]
   if not s then error(string.format("bad argument #1 to 'sample' (no sample %s)", tostring(i)), 2) end
@@ -630,6 +635,7 @@ end
 
 -- ex:deviation_map{model =, bone =, path =, evaluate =, range =, width =, height =} -> files
 function Experiment.deviation_map(ex, opts)
+  argcheck.self(ex, meta, "deviation_map")
   if type(opts) ~= "table" then error("bad argument #1 to 'deviation_map' (table of options expected)", 2) end
   local j, i, path = opts.model, opts.bone, opts.path
   if not ex.models[j] then error(string.format("bad argument #1 to 'deviation_map' (option 'model': no model %s)", tostring(j)), 2) end
@@ -666,10 +672,12 @@ function Experiment.deviation_map(ex, opts)
 end
 
 function Experiment.table(ex, opts)
+  argcheck.self(ex, meta, "table")
   return require("bonelab.report_table").new(ex, opts)
 end
 
 function Experiment.plot(ex, opts)
+  argcheck.self(ex, meta, "plot")
   return require("bonelab.plot").deviation(ex, opts)
 end
 
@@ -680,6 +688,7 @@ end
 
 -- Kills the workers of a run that the calling chunk abandoned (an error while polling kills them already).
 function Experiment.close(ex)
+  argcheck.self(ex, meta, "close")
   for _, pid in ipairs(ex.workers or {}) do core.kill(pid, "term") end
   ex.workers = nil
 end

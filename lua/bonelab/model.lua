@@ -11,6 +11,7 @@ local hausdorff = require "bonelab.hausdorff"
 local dataset = require "bonelab.dataset"
 local core = require "bonelab.model_core"
 local store = require "bonelab.store"
+local argcheck = require "bonelab.argcheck"
 
 local align = require "bonelab.align"
 local measure = require "bonelab.measure"
@@ -405,11 +406,13 @@ end
 
 -- mdl:predict(p | i) -> mesh, in the frame of the (aligned) template
 function Model.predict(mdl, p)
+  argcheck.self(mdl, Model, "predict")
   return mdl.lattice:deform(control_for(mdl, p))
 end
 
 -- mdl:control(p | i) -> the predicted control points
 function Model.control(mdl, p)
+  argcheck.self(mdl, Model, "control")
   return control_for(mdl, p)
 end
 
@@ -425,6 +428,7 @@ end
 -- mdl:loo([hausdorff options]) -> results: per training sample {sample, name, max, p95, mean, fit = {...}},
 -- and results.summary, results.fit_summary (averages over the samples; worst = the largest max)
 function Model.loo(mdl, hopts)
+  argcheck.self(mdl, Model, "loo")
   if not mdl.data then return nil, "a loaded model has no training samples: no leave-one-out" end
   local loo = mdl.regression:loo()
   local out = {}
@@ -467,6 +471,7 @@ end
 
 -- mdl:save(path) -> true | nil, message
 function Model.save(mdl, path)
+  argcheck.self(mdl, Model, "save")
   if type(path) ~= "string" then error("bad argument #1 to 'save' (file name expected)", 2) end
   local st = mdl.regression:state()
   local out = {model.FORMAT .. " " .. model.VERSION}

@@ -135,6 +135,8 @@ local function tiny_grid_in_process()
     io.stderr:write("experiment_spec: no gnuplot figure: ", err, "\n")
   end
   helper.checkerr("unknown option 'metrc'", ex.plot, ex, {metrc = "max", path = "x"})
+  -- was "attempt to get length of a nil value (local 'ds')"
+  helper.checkerr("bad argument #1 to 'run' (bonelab.experiment expected, got table)", ex.run, {jobs = 0})
   helper.checkerr("bad argument #1 to 'plot' (option 'models': a list expected, got number)", ex.plot, ex,
                   {models = 1, path = "x"})
   helper.checkerr("bad argument #1 to 'plot' (option 'width': a positive integer of pixels expected)", ex.plot, ex,

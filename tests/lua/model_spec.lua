@@ -161,6 +161,8 @@ do -- misuse
   local shut = bl.mesh.box()
   shut:close()
   checkerr("attempt to use a closed mesh", model.hash, shut)
+  -- a method called without its object was "attempt to index a nil value (field 'lattice')"
+  checkerr("bad argument #1 to 'predict' (bonelab.model expected, got table)", mdl.predict, {length = 80})
   -- option types, before any work (were "bad argument #1 to 'for iterator'" and "attempt to index a number value")
   checkerr("bad argument #1 to 'train' (option 'fit': a table expected, got number)", train, {fit = 5})
   checkerr("bad argument #1 to 'train' (option 'units': a table expected, got string)", train, {units = "mm"})
