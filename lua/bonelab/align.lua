@@ -19,7 +19,22 @@ local function matmul(A, B)
   end
   return C
 end
-align.compose = matmul
+
+local function check_matrix(M, n)
+  local ok = type(M) == "table"
+  for r = 1, 4 do
+    ok = ok and type(M[r]) == "table"
+    for c = 1, 4 do ok = ok and type(M[r][c]) == "number" end
+  end
+  if not ok then error(string.format("bad argument #%d to 'compose' (4x4 matrix expected: 4 rows of 4 numbers)", n), 3) end
+end
+
+-- align.compose(A, B) -> A B (4x4 matrices as 4 rows of 4 numbers, the shape align.pca and mesh:transform use)
+function align.compose(A, B)
+  check_matrix(A, 1)
+  check_matrix(B, 2)
+  return matmul(A, B)
+end
 
 local icp_options = {trim = true, samples = true, iterations = true, tolerance = true, scale = true, margin = true}
 

@@ -116,6 +116,9 @@ do
   h.checkerr("reference 5 is not a sample", align.dataset, ds, {reference = 5})
   h.checkerr("option 'mirror' must be \"auto\" or false", align.dataset, ds, {mirror = "yes"})
   h.checkerr("unknown option 'refrence'", align.dataset, ds, {refrence = 1})
+  -- was "attempt to index a nil value (local 'A')" from align.lua
+  h.checkerr("bad argument #2 to 'compose' (4x4 matrix expected: 4 rows of 4 numbers)", align.compose,
+             {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}, {{1, 0, 0}})
   h.checkerr("bad argument #1 to 'dataset' (sample 2: mesh expected, got nil)", align.dataset, {ds[1], {name = "x"}})
   h.checkerr("option 'reference' must be a sample index or a mesh", align.dataset, ds, {reference = "first"})
   h.checkerr("option 'proximal': invalid value 'top' (expected one of \"moment\", \"plateau\")", align.pca, m,
