@@ -50,6 +50,11 @@ static void pushroot(lua_State *L, int arg) {
 
 static const char *const side_names[] = {"symmetric", "forward", "backward", NULL};
 
+/* The side a view shows: the root of a one-sided result (symmetric = false) is its forward side. */
+static const char *side_name(const view_t *v) {
+  return v->which == HD_SYMMETRIC && !v->node->symmetric ? side_names[HD_FORWARD] : side_names[v->which];
+}
+
 /* ---- options ---- */
 
 static int64_t *read_labels(lua_State *L, int arg, int t, int item, const mesh_t *m, const char *name) {
@@ -296,7 +301,7 @@ static int l_index(lua_State *L) {
     return 1;
   }
   if (strcmp(key, "side") == 0) {
-    lua_pushstring(L, side_names[v->which]);
+    lua_pushstring(L, side_name(v));
     return 1;
   }
   return 0;
@@ -371,7 +376,7 @@ static int l_tostring(lua_State *L) {
   }
   const stats_summary_t *s = hd_summary(v->node, v->which, 0);
   if (s->n == 0) {
-    lua_pushfstring(L, "hausdorff (%s): no samples", side_names[v->which]);
+    lua_pushfstring(L, "hausdorff (%s): no samples", side_name(v));
     return 1;
   }
   double p95 = NAN;
@@ -379,7 +384,7 @@ static int l_tostring(lua_State *L) {
   hd_percentile(v->node, v->which, 95, &p95, err);
   char buf[256];
   snprintf(buf, sizeof buf, "hausdorff (%s, %zu samples): max %.4g, p95 %.4g, mean %.4g, rms %.4g mm",
-           side_names[v->which], s->n, s->max, p95, s->mean, s->rms);
+           side_name(v), s->n, s->max, p95, s->mean, s->rms);
   lua_pushstring(L, buf);
   return 1;
 }

@@ -52,6 +52,8 @@ assert(c2[3] == 8)
 local f = hausdorff(a, b, {symmetric = false})
 near(f.max, 1)
 assert(f.backward == nil)
+-- it says so (it said "symmetric")
+assert(f.side == "forward" and tostring(f):find("^hausdorff %(forward, "), tostring(f))
 
 -- the first paper's definition: nearest vertices only
 near(hausdorff(a, b, {mode = "vertex"}).forward.max, math.sqrt(3))
