@@ -223,6 +223,9 @@ static int l_lattice_fit(lua_State *L) {
   luaL_argcheck(L, o.rounds >= 1 && o.iterations >= 1, 3, "rounds and iterations must be at least 1");
   luaL_argcheck(L, o.regularize >= 0 && o.backward_weight >= 0 && o.loss_scale >= 0 && o.tolerance >= 0, 3,
                 "tolerance, loss_scale, regularize and backward_weight must not be negative");
+  /* the core reads reject <= 0 and threads <= 0 as their defaults: a negative value would pass unnoticed */
+  luaL_argcheck(L, o.reject >= 0, 3, "option 'reject' must not be negative (0: 0.1 of the template's diagonal)");
+  luaL_argcheck(L, o.threads >= 1, 3, "option 'threads' must be at least 1");
   size_t nc = lat->control->nvertices;
   double *x;
   if (lua_istable(L, 3) && lua_getfield(L, 3, "start") != LUA_TNIL) {

@@ -95,6 +95,9 @@ do
   checkerr("option 'method': invalid value 'fast'", lat.fit, lat, t, {method = "fast"})
   -- 2^32 + 1 rounds were cast to 1 round
   checkerr("option 'rounds': 4294967297 is out of range", lat.fit, lat, t, {rounds = 2^32 + 1})
+  -- were read as their defaults
+  checkerr("option 'reject' must not be negative", lat.fit, lat, t, {reject = -1})
+  checkerr("option 'threads' must be at least 1", lat.fit, lat, t, {threads = -2})
   t:translate(1, 0, 0)
   checkerr("the template changed since the lattice was made", lat.deform, lat, lat:control():vertices())
   lat:close()
