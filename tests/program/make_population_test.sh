@@ -28,6 +28,15 @@ grep -q "unknown preset dog (known: chicken-metatarsus, pig-femur)" "$dir/out" |
 "$SRC/scripts/make-population" pig-femur "$dir/y" -3 > "$dir/out" 2>&1
 [ $? -eq 2 ] || fail "a negative count should exit 2"
 grep -q "n must be a positive integer, got -3" "$dir/out" || fail "message: $(cat "$dir/out")"
+# counts are decimal: Lua's tonumber would read 0x10 as 16, 1e1 as 10
+for c in 0x10 1e1 2.0 " 3" +3 0; do
+  "$SRC/scripts/make-population" pig-femur "$dir/y" "$c" > "$dir/out" 2>&1
+  [ $? -eq 2 ] || fail "the count '$c' should exit 2: $(cat "$dir/out")"
+  grep -qF "n must be a positive integer, got $c" "$dir/out" && grep -q "^usage: scripts/make-population" "$dir/out" ||
+    fail "the count '$c': $(cat "$dir/out")"
+done
+"$SRC/scripts/make-population" pig-femur "$dir/y" 2 0x1 > "$dir/out" 2>&1
+[ $? -eq 2 ] && grep -qF "seed must be a positive integer, got 0x1" "$dir/out" || fail "the seed 0x1: $(cat "$dir/out")"
 "$SRC/scripts/make-population" > "$dir/out" 2>&1
 [ $? -eq 2 ] && grep -q usage "$dir/out" || fail "no arguments should print the usage and exit 2"
 "$SRC/scripts/make-population" --help > "$dir/out" 2>&1 || fail "--help should exit 0"
