@@ -1,9 +1,11 @@
 -- args: the command line of the scripts of scripts/paper1, checked before anything is computed: -h or
 -- --help prints the usage; an unknown option or a wrong number of arguments prints it on stderr and exits
--- 2; a results folder that cannot be made, or a file that cannot be written, exits 1 with the reason.
+-- 2; a results folder that cannot be made or written in, or a file that cannot be written, exits 1 with the
+-- reason.
 --   local args = dofile(arg[0]:match("^(.*/)") .. "args.lua")
 --   local dir = args.parse("pig.lua [RESULTS]", "what it reproduces", 0, 1)
 local store = require "bonelab.store"
+local core = require "bonelab.experiment_core"
 
 local args = {}
 
@@ -40,10 +42,28 @@ function args.parse(usage, about, min, max)
   return table.unpack(list, 1, max)
 end
 
--- Makes the results folder (and its parents) before the experiment runs, or fails naming it.
+-- Why a file cannot be written in dir, or nil: one is made and removed.
+local function write_error(dir)
+  local probe = string.format("%s/.write-check-%d", dir, core.getpid())
+  local f, err = io.open(probe, "w")
+  -- io.open's message names the file: "PATH: Permission denied"
+  if not f then return err:sub(1, #probe + 2) == probe .. ": " and err:sub(#probe + 3) or err end
+  local written, werr = f:write("made by scripts/paper1/args.lua, which removes it\n")
+  local closed, cerr = f:close()
+  os.remove(probe)
+  if not written then return werr end
+  if not closed then return cerr end
+  return nil
+end
+
+-- Makes the results folder (and its parents) before the experiment runs, and checks that a file can be
+-- written in it: a folder that exists but cannot be written (read-only, another user's) would otherwise
+-- fail in the library, with a traceback, once the population is made. Fails naming the folder.
 function args.folder(name, dir)
   local ok, err = store.mkdir(dir)
   if not ok then args.fail(name, err) end
+  local why = write_error(dir)
+  if why then args.fail(name, string.format("cannot write in '%s': %s", dir, (why:gsub("^%u", string.lower)))) end
   return dir
 end
 

@@ -1,8 +1,8 @@
 #!/bin/sh
 # paper1_scripts_test: the command line of scripts/paper1/*.lua, checked before anything is computed: -h and
 # --help print the usage (exit 0); an unknown option or a wrong number of arguments prints it on stderr
-# (exit 2); a results folder that cannot be made and a folder of scans that does not load say why (exit 1),
-# without a Lua traceback.
+# (exit 2); a results folder that cannot be made or written in and a folder of scans that does not load say
+# why (exit 1), without a Lua traceback.
 #   usage: paper1_scripts_test.sh BONELAB SOURCE_DIR
 set -u
 BONELAB=$1
@@ -44,6 +44,32 @@ mkdir "$tmp/few" && echo 'assert(mesh.icosphere(10, 2):save(... .. "/a.stl"))' |
   fail "cannot write a scan"
 expect "scans too few samples" 1 "scans.lua: 1 samples in '$tmp/few': the grid needs at least 7" -- \
   "$BONELAB" "$S/scans.lua" "$tmp/few"
+
+# a results folder that exists but cannot be written in: found by args.folder, before the experiment. Root
+# is not bound by permissions, so as root the scripts run as nobody (setpriv), or the check is skipped.
+mkdir "$tmp/seven" && echo 'for i = 1, 7 do assert(mesh.icosphere(10, 1):save(... .. "/s" .. i .. ".stl")) end' |
+  "$BONELAB" - "$tmp/seven" || fail "cannot write the scans"
+mkdir -p "$tmp/ro/paper1-chicken" "$tmp/ro/paper1-pig" "$tmp/ro/paper1-scans-seven"
+chmod 555 "$tmp/ro"/paper1-*
+chmod 755 "$tmp"
+as=
+if [ "$(id -u)" -eq 0 ]; then
+  as="setpriv --reuid=65534 --regid=65534 --clear-groups"
+  command -v setpriv >/dev/null && $as "$BONELAB" "$S/pig.lua" --help >/dev/null 2>&1 || as=skip
+fi
+if [ "$as" = skip ]; then
+  echo "skipped: a folder that cannot be written in (root, and setpriv cannot run bonelab as nobody)"
+else
+  for s in chicken pig; do
+    expect "$s results not writable" 1 "$s.lua: cannot write in '$tmp/ro/paper1-$s': permission denied" -- \
+      $as "$BONELAB" "$S/$s.lua" "$tmp/ro"
+  done
+  expect "scans results not writable" 1 "scans.lua: cannot write in '$tmp/ro/paper1-scans-seven': permission denied" -- \
+    $as "$BONELAB" "$S/scans.lua" "$tmp/seven" "$tmp/ro"
+fi
+# a folder that can be written in is left as it was
+expect "args.folder" 0 "$tmp/made/here" -- "$BONELAB" -e "print(dofile('$S/args.lua').folder('x.lua', '$tmp/made/here'))"
+[ -z "$(ls -A "$tmp/made/here")" ] || fail "args.folder left a file: $(ls -A "$tmp/made/here")"
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures checks failed"
