@@ -1,9 +1,13 @@
--- args: the command line of the scripts of scripts/paper1, checked before anything is computed: -h or
--- --help prints the usage; an unknown option or a wrong number of arguments prints it on stderr and exits
--- 2; a results folder that cannot be made or written in, or a file that cannot be written, exits 1 with the
--- reason.
+-- args: the command line and the exit status of the scripts of scripts/paper1. Before anything is computed:
+-- -h or --help prints the usage; an unknown option or a wrong number of arguments prints it on stderr and
+-- exits 2; a results folder that cannot be made or written in exits 1 with the reason. Then a table or figure
+-- that cannot be written is reported as it fails (args.check), the rest of the work is done, and
+-- args.finish, at the end, exits 1 saying how many failed.
 --   local args = dofile(arg[0]:match("^(.*/)") .. "args.lua")
---   local dir = args.parse("pig.lua [RESULTS]", "what it reproduces", 0, 1)
+--   local root = args.parse("pig.lua [RESULTS]", "what it reproduces", 0, 1)
+--   local dir = args.folder("pig.lua", (root or "results") .. "/paper1-pig")
+--   args.check("pig.lua", tbl:save(dir .. "/table.md"))
+--   args.finish("pig.lua")
 local store = require "bonelab.store"
 local core = require "bonelab.experiment_core"
 
@@ -11,9 +15,14 @@ local args = {}
 
 local function usage_line(usage) return "usage: bonelab scripts/paper1/" .. usage .. "\n" end
 
+-- The message without the newlines that gnuplot's output leaves at its end.
+local function say(name, message)
+  io.stderr:write(name, ": ", (tostring(message):gsub("%s+$", "")), "\n")
+end
+
 -- Ends the script: "NAME: message" on stderr, exit status 1.
 function args.fail(name, message)
-  io.stderr:write(name, ": ", tostring(message), "\n")
+  say(name, message)
   os.exit(1)
 end
 
@@ -67,10 +76,26 @@ function args.folder(name, dir)
   return dir
 end
 
--- ok or args.fail: for the results of tbl:save and the like (true | nil, message).
+-- The results (files, figures) that were written and that failed, for args.finish.
+local results = {written = 0, failed = 0}
+
+-- For the results of tbl:save, ex:plot and the like (ok | nil, message): a failure is reported at once
+-- ("NAME: message" on stderr) and counted, and the script goes on with the rest of its work; ok is returned.
 function args.check(name, ok, err)
-  if not ok then args.fail(name, err) end
+  if ok then
+    results.written = results.written + 1
+  else
+    results.failed = results.failed + 1
+    say(name, err)
+  end
   return ok
+end
+
+-- The end of the script: exit status 1, "NAME: K of N results failed", when args.check saw a failure.
+function args.finish(name)
+  if results.failed > 0 then
+    args.fail(name, string.format("%d of %d results failed (see above)", results.failed, results.written + results.failed))
+  end
 end
 
 return args

@@ -31,8 +31,7 @@ local files = {}
 local function save(tbl, name)
   for _, ext in ipairs({"md", "csv", "tex", "html"}) do
     local path = string.format("%s/tables/%s.%s", dir, name, ext)
-    args.check("chicken.lua", tbl:save(path))
-    files[#files + 1] = path
+    if args.check("chicken.lua", tbl:save(path)) then files[#files + 1] = path end
   end
 end
 
@@ -48,18 +47,15 @@ print(t2)
 save(t2, "table2-p95")
 
 local figs = {}
-local function plot(name, opts)
-  local f, err = ex:plot(opts)
-  if f then for _, p in ipairs(f) do figs[#figs + 1] = p end
-  else io.stderr:write("chicken.lua: ", err, "\n") end
+local function keep(f, err)
+  if args.check("chicken.lua", f, err) then for _, p in ipairs(f) do figs[#figs + 1] = p end end
 end
+local function plot(name, opts) keep(ex:plot(opts)) end
 plot("fig6", {metric = "p95", models = {2, 8, 13}, path = dir .. "/figures/fig6-control-vertices",
               title = "Fig. 6: 95% deviation between models with different numbers of control vertices"})
 plot("fig7", {metric = "p95", models = {8, 9, 10, 11, 12}, path = dir .. "/figures/fig7-parameter-sets",
               title = "Fig. 7: 95% deviation between models with different sets of parameters"})
-local map, err = ex:deviation_map{model = 8, bone = 10, path = dir .. "/figures/fig4-bone10"}
-if map then for _, p in ipairs(map) do figs[#figs + 1] = p end
-else io.stderr:write("chicken.lua: ", err, "\n") end
+keep(ex:deviation_map{model = 8, bone = 10, path = dir .. "/figures/fig4-bone10"})
 
 section("Table 1, leave-one-out: maximum deviation")
 local l1 = ex:table{metric = "max", evaluate = "loo",
@@ -80,3 +76,4 @@ local s = ex.stats
 print(string.format("\n%d cells (%d computed, %d from the results folder) in %.1f s", s.cells, s.computed, s.cached, s.time))
 print("tables:  " .. dir .. "/tables/ (" .. #files .. " files: Markdown, CSV, LaTeX, HTML)")
 print("figures: " .. dir .. "/figures/ (" .. #figs .. " files: PNG, SVG, gnuplot data and scripts, PLY, VTP)")
+args.finish("chicken.lua")

@@ -35,10 +35,10 @@ local l3 = ex:table{metrics = {"max", "p95", "mean"}, evaluate = "loo",
                     title = "Deviation between actual and predicted pig bones (mm), leave-one-out"}
 print(l3)
 save(l3, "table3-loo")
-local map, err = ex:deviation_map{model = 2, bone = 10, path = dir .. "/figures/fig8-bone10"}
-if not map then io.stderr:write("pig.lua: ", err, "\n") end
+args.check("pig.lua", ex:deviation_map{model = 2, bone = 10, path = dir .. "/figures/fig8-bone10"})
 
 local s = ex.stats
 print(string.format("\n%d cells (%d computed, %d from the results folder) in %.1f s", s.cells, s.computed, s.cached, s.time))
 print("tables:  " .. dir .. "/tables/ (Markdown, CSV, LaTeX, HTML)")
 print("figures: " .. dir .. "/figures/ (the deviation map of bone 10: PNG, PLY, VTP)")
+args.finish("pig.lua")

@@ -32,19 +32,21 @@ local ex = bl.experiment.new{data = ds, template = template, models = models, ev
 ex:run{jobs = 2}
 
 for _, e in ipairs({"all", "loo"}) do
+  local loo = e == "loo" and "-loo" or ""
   for _, metric in ipairs({"max", "p95"}) do
     local t = ex:table{metric = metric, evaluate = e}
     print("\n" .. tostring(t))
-    local base = string.format("%s/tables/%s%s", dir, metric, e == "loo" and "-loo" or "")
+    local base = string.format("%s/tables/%s%s", dir, metric, loo)
     for _, ext in ipairs({"md", "csv", "tex", "html"}) do args.check("scans.lua", t:save(base .. "." .. ext)) end
   end
-  ex:plot{metric = "p95", evaluate = e, models = {1, 4, 7}, path = dir .. "/figures/control-vertices" .. (e == "loo" and "-loo" or ""),
-          title = "95% deviation by number of control vertices (" .. e .. ")"}
-  ex:plot{metric = "p95", evaluate = e, models = {2, 4, 5, 6}, path = dir .. "/figures/parameter-sets" .. (e == "loo" and "-loo" or ""),
-          title = "95% deviation by set of parameters (" .. e .. ")"}
+  args.check("scans.lua", ex:plot{metric = "p95", evaluate = e, models = {1, 4, 7}, path = dir .. "/figures/control-vertices" .. loo,
+                                  title = "95% deviation by number of control vertices (" .. e .. ")"})
+  args.check("scans.lua", ex:plot{metric = "p95", evaluate = e, models = {2, 4, 5, 6}, path = dir .. "/figures/parameter-sets" .. loo,
+                                  title = "95% deviation by set of parameters (" .. e .. ")"})
 end
-ex:deviation_map{model = 4, bone = n, evaluate = "loo", path = dir .. "/figures/map-bone" .. n}
+args.check("scans.lua", ex:deviation_map{model = 4, bone = n, evaluate = "loo", path = dir .. "/figures/map-bone" .. n})
 local s = ex.stats
 print(string.format("\n%d samples of '%s', template %d (%s); %d cells (%d computed) in %.1f s", n, src, template,
                     tostring(ds[template].name), s.cells, s.computed, s.time))
 print("tables and figures: " .. dir)
+args.finish("scans.lua")

@@ -2,7 +2,8 @@
 # paper1_scripts_test: the command line of scripts/paper1/*.lua, checked before anything is computed: -h and
 # --help print the usage (exit 0); an unknown option or a wrong number of arguments prints it on stderr
 # (exit 2); a results folder that cannot be made or written in and a folder of scans that does not load say
-# why (exit 1), without a Lua traceback.
+# why (exit 1), without a Lua traceback. Then the whole scripts on tiny grids (paper1_tiny.lua): a table or
+# figure that cannot be written is reported, the rest is written, and the exit status is 1.
 #   usage: paper1_scripts_test.sh BONELAB SOURCE_DIR
 set -u
 BONELAB=$1
@@ -70,6 +71,56 @@ fi
 # a folder that can be written in is left as it was
 expect "args.folder" 0 "$tmp/made/here" -- "$BONELAB" -e "print(dofile('$S/args.lua').folder('x.lua', '$tmp/made/here'))"
 [ -z "$(ls -A "$tmp/made/here")" ] || fail "args.folder left a file: $(ls -A "$tmp/made/here")"
+
+# results that cannot be written (gnuplot fails, a deviation map's PNG is a folder): each failure is reported
+# as it happens, the rest is written, and the script ends with exit status 1 saying how many failed. The
+# grids are made tiny (paper1_tiny.lua) and gnuplot is a script that fails.
+tiny=@$2/tests/program/paper1_tiny.lua
+mkdir "$tmp/bin" && printf '#!/bin/sh\necho "gnuplot: broken on purpose" >&2\nexit 1\n' >"$tmp/bin/gnuplot" &&
+  chmod +x "$tmp/bin/gnuplot" || fail "cannot write the broken gnuplot"
+broken="env PATH=$tmp/bin:$PATH BONELAB_INIT=$tiny"
+# has LINE...: every fixed line in the output of the last expect (shown without its tables when one lacks)
+has() { for l in "$@"; do grep -qxF -- "$l" "$tmp/out" || fail "output lacks the line '$l': $(grep -v '^|' "$tmp/out")"; done; }
+# written DIR N: N table files and no file left by the folder check
+written() {
+  n=$(find "$1/tables" -type f | wc -l)
+  [ "$n" -eq "$2" ] || fail "$1/tables: $n files, expected $2"
+  [ -z "$(ls -A "$1" | grep write-check)" ] || fail "$1: the folder check left a file"
+}
+gp="(the data and the script are kept): gnuplot: broken on purpose"
+mkdir -p "$tmp/res/paper1-chicken/figures/fig4-bone10.png" "$tmp/res/paper1-pig/figures/fig8-bone10.png" \
+  "$tmp/res/paper1-pig/tables/table3.md"
+expect "chicken, figures fail" 1 "chicken.lua: 5 of 21 results failed (see above)" -- $broken "$BONELAB" "$S/chicken.lua" "$tmp/res"
+has "chicken.lua: gnuplot failed on '$tmp/res/paper1-chicken/figures/fig6-control-vertices.gp' $gp" \
+    "chicken.lua: gnuplot failed on '$tmp/res/paper1-chicken/figures/fig7-parameter-sets-loo.gp' $gp" \
+    "chicken.lua: cannot write '$tmp/res/paper1-chicken/figures/fig4-bone10.png': is a directory"
+written "$tmp/res/paper1-chicken" 16
+[ -s "$tmp/res/paper1-chicken/figures/fig7-parameter-sets-loo.dat" ] || fail "chicken: the last figure's data is missing"
+expect "pig, a table and the map fail" 1 "pig.lua: 2 of 9 results failed (see above)" -- \
+  $broken "$BONELAB" "$S/pig.lua" "$tmp/res"
+has "pig.lua: cannot write '$tmp/res/paper1-pig/tables/table3.md': is a directory" \
+    "pig.lua: cannot write '$tmp/res/paper1-pig/figures/fig8-bone10.png': is a directory"
+written "$tmp/res/paper1-pig" 7
+echo 'assert(synth.population("chicken-metatarsus", {n = 7, seed = 3, vertices = 500}):save(...))' |
+  "$BONELAB" - "$tmp/scans7" || fail "cannot write the scans"
+expect "scans, figures fail" 1 "scans.lua: 4 of 21 results failed (see above)" -- \
+  $broken "$BONELAB" "$S/scans.lua" "$tmp/scans7" "$tmp/res"
+has "scans.lua: gnuplot failed on '$tmp/res/paper1-scans-scans7/figures/control-vertices.gp' $gp" \
+    "scans.lua: gnuplot failed on '$tmp/res/paper1-scans-scans7/figures/parameter-sets-loo.gp' $gp"
+written "$tmp/res/paper1-scans-scans7" 16
+[ -s "$tmp/res/paper1-scans-scans7/figures/map-bone7.png" ] || fail "scans: the deviation map is missing"
+# the same runs, from the results folder, with nothing in the way: exit status 0
+rmdir "$tmp/res/paper1-chicken/figures/fig4-bone10.png" "$tmp/res/paper1-pig/figures/fig8-bone10.png" \
+  "$tmp/res/paper1-pig/tables/table3.md"
+if command -v gnuplot >/dev/null; then
+  expect "chicken, again" 0 "0 computed" -- env BONELAB_INIT="$tiny" "$BONELAB" "$S/chicken.lua" "$tmp/res"
+  expect "scans, again" 0 "tables and figures: $tmp/res/paper1-scans-scans7" -- \
+    env BONELAB_INIT="$tiny" "$BONELAB" "$S/scans.lua" "$tmp/scans7" "$tmp/res"
+else
+  echo "skipped: the runs that draw every figure (gnuplot is not installed)"
+fi
+expect "pig, again" 0 "0 computed" -- env BONELAB_INIT="$tiny" "$BONELAB" "$S/pig.lua" "$tmp/res"
+grep -q "failed" "$tmp/out" && fail "pig, again: a failure: $(cat "$tmp/out")"
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures checks failed"
