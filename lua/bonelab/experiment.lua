@@ -652,7 +652,10 @@ function Experiment.deviation_map(ex, opts)
   local values = h:values("forward")
   pred:set_field("deviation", values)
   local dir = path:match("^(.*)/")
-  if dir then assert(core.mkdir(dir)) end
+  if dir then
+    local ok, err = core.mkdir(dir)
+    if not ok then return nil, err end
+  end
   local a = math.max(math.abs(h.forward.max_outside or 0), math.abs(h.forward.max_inside or 0), 1e-6)
   local range = opts.range or {-a, a}
   local files = {}

@@ -151,6 +151,9 @@ local function tiny_grid_in_process()
   assert(vtp:read("a"):find("deviation", 1, true))
   vtp:close()
   helper.checkerr("option 'bone'", ex.deviation_map, ex, {model = 1, bone = 9, path = "x"})
+  -- a folder that cannot be made is a failure, not an error (was a traceback from assert)
+  helper.checkfail("cannot make folder '" .. dir .. "/map/bone4.png/x'",
+                   ex:deviation_map{model = 1, bone = 4, path = dir .. "/map/bone4.png/x/bone4"})
   os.execute("rm -rf '" .. dir .. "'")
 end
 

@@ -121,6 +121,11 @@ else
 fi
 expect "pig, again" 0 "0 computed" -- env BONELAB_INIT="$tiny" "$BONELAB" "$S/pig.lua" "$tmp/res"
 grep -q "failed" "$tmp/out" && fail "pig, again: a failure: $(cat "$tmp/out")"
+# a figures folder that cannot be made is a failure of the deviation map, not a traceback
+rm -r "$tmp/res/paper1-pig/figures" && : >"$tmp/res/paper1-pig/figures"
+expect "pig, no figures folder" 1 "pig.lua: 1 of 9 results failed (see above)" -- \
+  env BONELAB_INIT="$tiny" "$BONELAB" "$S/pig.lua" "$tmp/res"
+has "pig.lua: cannot make folder '$tmp/res/paper1-pig/figures': a file of that name exists"
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures checks failed"
