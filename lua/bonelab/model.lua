@@ -387,7 +387,15 @@ local function check_params(mdl, p)
   end
 end
 
--- The control points for the parameters p (a table by name, or the index of a sample of the training data).
+-- Raises, naming the parameters q, for a prediction that overflowed.
+local function not_finite(mdl, q, level)
+  local given = {}
+  for i, k in ipairs(mdl.params) do given[i] = string.format("%s = %.14g", k, q[k]) end
+  error(string.format("bad argument #1 to 'predict' (prediction is not finite for %s)", table.concat(given, ", ")), level)
+end
+
+-- The control points for the parameters p (a table by name, or the index of a sample of the training data),
+-- and the parameters as a table by name.
 local function control_for(mdl, p)
   if math.type(p) == "integer" then
     if not mdl.rows then error("bad argument #1 to 'predict' (a loaded model has no samples: give the parameters)", 3) end
@@ -401,19 +409,28 @@ local function control_for(mdl, p)
   end
   local q = {}
   for _, k in ipairs(mdl.params) do q[k] = p[k] end
-  return unflatten(mdl.regression:predict(q))
+  local y = mdl.regression:predict(q)
+  for i = 1, #y do
+    if y[i] ~= y[i] or y[i] == math.huge or y[i] == -math.huge then not_finite(mdl, q, 4) end
+  end
+  return unflatten(y), q
 end
 
 -- mdl:predict(p | i) -> mesh, in the frame of the (aligned) template
 function Model.predict(mdl, p)
   argcheck.self(mdl, Model, "predict")
-  return mdl.lattice:deform(control_for(mdl, p))
+  local points, q = control_for(mdl, p)
+  -- finite control points far out (parameters far outside the training range) overflow the deformation
+  local ok, m = pcall(mdl.lattice.deform, mdl.lattice, points)
+  if ok then return m end
+  if tostring(m):find("the deformed template is not finite", 1, true) then not_finite(mdl, q, 3) end
+  error(m, 0)
 end
 
 -- mdl:control(p | i) -> the predicted control points
 function Model.control(mdl, p)
   argcheck.self(mdl, Model, "control")
-  return control_for(mdl, p)
+  return (control_for(mdl, p))
 end
 
 local function summary(list)

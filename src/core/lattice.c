@@ -379,6 +379,14 @@ mesh_t *lattice_deform(const lattice_t *lat, const double *control, char err[BL_
     mesh_free(m);
     return NULL;
   }
+  /* finite control points far out (beyond about 1e154 mm) overflow the facets' normals: NaN vertices */
+  for (size_t i = 0; i < 3 * m->nvertices; i++)
+    if (!isfinite(m->vertices[i])) {
+      snprintf(err, BL_ERRLEN, "the deformed template is not finite (vertex %zu): the control points are too far out",
+               i / 3 + 1);
+      mesh_free(m);
+      return NULL;
+    }
   mesh_touch(m);
   return m;
 }

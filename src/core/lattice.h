@@ -72,7 +72,8 @@ lattice_t *lattice_from_control(const mesh_t *tmpl, const mesh_t *control, doubl
 void lattice_free(lattice_t *lat);
 
 /* A new mesh: the template's faces with its vertices moved by the control vertices `control`
- * (lat->control->nvertices by 3). Fails when the template changed since the lattice was made. */
+ * (lat->control->nvertices by 3). Fails when the template changed since the lattice was made, or when a
+ * deformed vertex is not finite (control points so far out that the deformation overflows). */
 mesh_t *lattice_deform(const lattice_t *lat, const double *control, char err[BL_ERRLEN]);
 
 typedef enum lattice_method { LATTICE_LSQ = 0, LATTICE_DESCENT = 1 } lattice_method_t;

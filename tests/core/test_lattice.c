@@ -68,6 +68,12 @@ static void deformAtRestReturnsTheTemplate(void) {
     for (size_t i = 0; i < 3 * t->nvertices; i++) worst = fmax(worst, fabs(d->vertices[i] - t->vertices[i]));
     CHECK_NEAR(worst, 0, 1e-9);
     mesh_free(d);
+    /* control points so far out that the deformation overflows: an error, not a mesh of NaN */
+    double *far = malloc(3 * lat->control->nvertices * sizeof *far);
+    for (size_t i = 0; i < 3 * lat->control->nvertices; i++) far[i] = 1e200 * lat->control->vertices[i];
+    CHECK(lattice_deform(lat, far, err) == NULL);
+    CHECK_CONTAINS(err, "the deformed template is not finite");
+    free(far);
     /* a changed template is refused */
     mesh_translate(t, 1, 0, 0);
     CHECK(lattice_deform(lat, lat->control->vertices, err) == NULL);

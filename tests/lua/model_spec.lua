@@ -65,6 +65,9 @@ do -- a second model with other parameters and another regression reuses every f
   assert(m3.fit_hits == 10 and #m3.samples == 10)
   report("3 parameters, poly 2, 10 samples", m3:loo())
   assert(tostring(m3):find("poly of degree 2", 1, true))
+  -- a squared term overflows the regression itself (the control points were infinite)
+  checkerr("prediction is not finite for length = 1e+200, head_width = 14, tail_width = 15", m3.control, m3,
+           {length = 1e200, head_width = 14, tail_width = 15})
   local fresh = model.train{data = pure, template = 7, vertices = 17, params = {"length"}, align = false,
                             cache = false, samples = {1, 2, 3}}
   assert(fresh.fit_hits == 0)
@@ -190,6 +193,9 @@ do -- misuse
   checkerr("parameter 'length' must be a finite number, got nan", mdl.predict, mdl,
            {length = 0 / 0, head_width = 14, tail_width = 15})
   checkerr("no sample 99", mdl.predict, mdl, 99)
+  -- parameters far outside the training range: the deformation overflowed, a mesh of NaN and no error
+  checkerr("bad argument #1 to 'predict' (prediction is not finite for length = 1e+300, head_width = 14, tail_width = 15)",
+           mdl.predict, mdl, {length = 1e300, head_width = 14, tail_width = 15})
   checkerr("bad argument #1 to 'save' (file name expected)", mdl.save, mdl)
   helper.checkfail("", mdl:save("/nonexistent-folder/x.model"))
 end

@@ -36,7 +36,8 @@ and suggests m:repair().]]},
     {name = "lat:deform", usage = "lat:deform({{x, y, z}, ...}) -> m",
      text = [[
 A new mesh: the template moved by the given control vertex positions, one per control vertex (the error
-says how many are expected). With the control mesh's own vertices it returns the template (to 1e-9).]]},
+says how many are expected). With the control mesh's own vertices it returns the template (to 1e-9).
+Raises when a deformed vertex is not finite (control points so far out that the deformation overflows).]]},
     {name = "lat:weights", usage = "lat:weights(i) -> {{facet =, k =, weight =, u =, v =, w =}, ...}, fallback",
      text = [[
 The facets that move template vertex i: the paper's k, the normalised weight k / sum k, and the local

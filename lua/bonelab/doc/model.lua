@@ -80,9 +80,11 @@ parameters), data (the aligned dataset), warnings.]]},
 The predicted bone for a table of parameters by name ({length = 82.1, head_width = 13.4, tail_width = 11}),
 or for sample i of the training data from its own parameters, in the template's frame. Raises on a
 parameter the model was not trained on ("unknown parameter 'x': the model was trained on ..."), a missing
-or non-finite one, a sample index with a loaded model.]]},
+or non-finite one, a sample index with a loaded model, and a prediction that is not finite (parameters so
+far outside the training range that the regression or the deformation overflows: "prediction is not finite
+for length = 1e+300").]]},
     {name = "mdl:control", usage = "mdl:control(params | i) -> {{x, y, z}, ...}",
-     text = [[The predicted control mesh's vertices (what mdl:predict deforms the template with).]]},
+     text = [[The predicted control mesh's vertices (what mdl:predict deforms the template with); raises as mdl:predict does.]]},
     {name = "mdl:loo", usage = "mdl:loo([hausdorff options]) -> results | nil, message",
      text = [[
 Leave-one-out over the training samples: results[r] = {sample = i, name, max, p95, mean, fit = {max, p95,
