@@ -495,6 +495,23 @@ static int l_regression_state(lua_State *L) {
   return 1;
 }
 
+/* Reads row l of a state's polynomial (the value on top) into c: d finite numbers, or raises naming the row
+ * and the item (read_outputs speaks of a fit's samples and outputs). */
+static void read_polynomial_row(lua_State *L, size_t l, size_t d, double *c) {
+  if (!lua_istable(L, -1) || lua_rawlen(L, -1) != d)
+    luaL_argerror(L, 1, lua_pushfstring(L, "field 'polynomial': row %d must have %d numbers", (int)l + 1, (int)d));
+  for (size_t a = 0; a < d; a++) {
+    int t = lua_geti(L, -1, (lua_Integer)a + 1);
+    double v = lua_tonumber(L, -1);
+    if (t != LUA_TNUMBER || !isfinite(v))
+      luaL_argerror(L, 1, lua_pushfstring(L, "field 'polynomial': row %d, item %d must be a finite number, got %s",
+                                          (int)l + 1, (int)a + 1, t != LUA_TNUMBER ? luaL_typename(L, -1)
+                                                                  : isnan(v) ? "nan" : v > 0 ? "inf" : "-inf"));
+    c[a] = v;
+    lua_pop(L, 1);
+  }
+}
+
 /* regression.restore(state) -> reg */
 static int l_regression_restore(lua_State *L) {
   luaL_checktype(L, 1, LUA_TTABLE);
@@ -527,9 +544,7 @@ static int l_regression_restore(lua_State *L) {
   double *c = scratch(L, (m + 1) * d);
   for (size_t l = 0; l <= m; l++) {
     lua_geti(L, poly, (lua_Integer)l + 1);
-    if (!lua_istable(L, -1) || read_outputs(L, 1, -1, l, NULL) != d)
-      luaL_argerror(L, 1, lua_pushfstring(L, "field 'polynomial': row %d must have %d numbers", (int)l + 1, (int)d));
-    read_outputs(L, 1, -1, l, c + l * d);
+    read_polynomial_row(L, l, d, c + l * d);
     lua_pop(L, 1);
   }
   if (lua_getfield(L, 1, "names") != LUA_TNIL && check_names(L, lua_gettop(L), 1) != k)

@@ -117,6 +117,18 @@ do -- state and restore
   local v, msg = r2:loo()
   helper.checkfail("no leave-one-out for a restored regression", v, msg)
   assert(tostring(r2):find("restored", 1, true))
+  -- a corrupt coefficient was "sample 1: output 1 must be a finite number", the words of regression.fit
+  local good = st.polynomial[1][1]
+  st.polynomial[1][1] = 0 / 0
+  checkerr("(field 'polynomial': row 1, item 1 must be a finite number, got nan)", regression.restore, st)
+  st.polynomial[1][1] = good
+  st.polynomial[3][2] = -math.huge
+  checkerr("(field 'polynomial': row 3, item 2 must be a finite number, got -inf)", regression.restore, st)
+  st.polynomial[3][2] = "x"
+  checkerr("(field 'polynomial': row 3, item 2 must be a finite number, got string)", regression.restore, st)
+  st.polynomial[3][2] = good
+  st.polynomial[3][4] = nil
+  checkerr("(field 'polynomial': row 3 must have 4 numbers)", regression.restore, st)
   st.version = 2
   checkerr("state version 2 is not 1", regression.restore, st)
 end

@@ -74,7 +74,7 @@ Everything needed to predict, as plain numbers and strings: {version = 1, kind, 
 lambda, names, center, scale, polynomial}, polynomial being the (m + 1) rows of reg:coefficients{standardised
 = true}. regression.restore rebuilds the map from it; model files store it.]]},
     {name = "regression.restore", usage = "regression.restore(state) -> reg",
-     text = [[The regression of reg:state(), without training samples (no leave-one-out). Raises on a state of another version or of the wrong shape.]]},
+     text = [[The regression of reg:state(), without training samples (no leave-one-out). Raises on a state of another version or of the wrong shape, or with a number that is not finite ("field 'polynomial': row 1, item 1 must be a finite number, got nan").]]},
     {name = "reg:close", usage = "reg:close()", text = [[Frees the regression now; using it afterwards raises "attempt to use a closed regression".]]},
     {name = "reg.warnings", usage = "reg.warnings -> {message, ...}",
      text = [[The warnings of the fit, in order (empty when there were none).]]},
