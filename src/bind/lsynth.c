@@ -154,16 +154,21 @@ static int l_rng_uniform(lua_State *L) {
   double u = rng_uniform(r);
   if (lua_gettop(L) >= 2) {
     double a = bl_checkfinite(L, 2), b = bl_checkfinite(L, 3);
+    luaL_argcheck(L, a <= b, 2, "empty interval");
+    /* a wider interval would make every draw infinite */
+    luaL_argcheck(L, isfinite(b - a), 3, "interval too wide (b - a is not finite)");
     u = a + (b - a) * u;
   }
   lua_pushnumber(L, u);
   return 1;
 }
 
-/* r:normal([mean [, sd]]) */
+/* r:normal([mean [, sd]]): both finite, sd >= 0 (a NaN would make every later draw of the caller NaN) */
 static int l_rng_normal(lua_State *L) {
   rng_t *r = check_rng(L);
-  double mean = luaL_optnumber(L, 2, 0), sd = luaL_optnumber(L, 3, 1);
+  double mean = lua_isnoneornil(L, 2) ? 0 : bl_checkfinite(L, 2);
+  double sd = lua_isnoneornil(L, 3) ? 1 : bl_checkfinite(L, 3);
+  luaL_argcheck(L, sd >= 0, 3, "standard deviation must not be negative");
   lua_pushnumber(L, mean + sd * rng_normal(r));
   return 1;
 }

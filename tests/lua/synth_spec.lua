@@ -70,6 +70,19 @@ for _ = 1, 20 do
   assert(r1:integer(math.mininteger, 0) <= 0)
 end
 assert(r1:integer(math.maxinteger, math.maxinteger) == math.maxinteger)
+-- arguments that made every draw NaN, infinite or of a negative spread were accepted (as methods, the
+-- messages count the arguments after r1)
+local finite = "(finite number expected, got "
+helper.checkerr("bad argument #1 to 'normal' " .. finite, function() return r1:normal(0 / 0) end)
+helper.checkerr("bad argument #1 to 'normal' " .. finite .. "inf)", function() return r1:normal(math.huge) end)
+helper.checkerr("bad argument #2 to 'normal' " .. finite, function() return r1:normal(0, 0 / 0) end)
+helper.checkerr("bad argument #2 to 'normal' " .. finite .. "inf)", function() return r1:normal(0, math.huge) end)
+helper.checkerr("bad argument #2 to 'normal' (standard deviation must not be negative)",
+                function() return r1:normal(0, -1) end)
+helper.checkerr("bad argument #1 to 'uniform' (empty interval)", function() return r1:uniform(2, 1) end)
+helper.checkerr("bad argument #2 to 'uniform' (interval too wide (b - a is not finite))",
+                function() return r1:uniform(-1e308, 1e308) end)
+assert(r1:normal(5, 0) == 5 and r1:uniform(3, 3) == 3)
 
 -- populations: every preset over several seeds
 for _, preset in ipairs {"chicken-metatarsus", "pig-femur"} do

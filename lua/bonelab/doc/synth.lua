@@ -82,7 +82,9 @@ missing patches of a scan. Raises when the holes would remove every face.]]},
     {name = "synth.rng", usage = "synth.rng([seed]) -> r",
      text = [=[
 A reproducible random generator (xoshiro256** seeded by splitmix64: the same numbers on every platform).
-r:uniform([a, b]), r:normal([mean [, sd]]), r:integer([a,] b), r:seed() (a fresh seed for a sub-stream).]=]},
+r:uniform([a, b]), r:normal([mean [, sd]]), r:integer([a,] b), r:seed() (a fresh seed for a sub-stream).
+Raises on an argument that is not finite, an empty interval (b < a), an interval too wide for b - a, or a
+negative sd.]=]},
     {name = "synth.population", usage = "synth.population(preset [, {n =, seed =, vertices =, variation =, pose =, noise =, holes =}]) -> ds",
      text = [[
 A dataset of n bones of a preset: "chicken-metatarsus" (13 by default, length 80 +- 5 mm) or "pig-femur"
