@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <lauxlib.h>
 #include <lua.h>
+#include <math.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -210,9 +211,15 @@ static int l_now(lua_State *L) {
   return 1;
 }
 
+/* The longest sleep, in seconds (about 31 years: within a 32-bit time_t). Converting a double beyond
+ * time_t's range is undefined: sleep(1e300) slept not at all. */
+#define SLEEP_MAX 1e9
+
 /* experiment_core.sleep(seconds): returns early on a signal (so that Ctrl-C is seen at once) */
 static int l_sleep(lua_State *L) {
   double s = luaL_checknumber(L, 1);
+  luaL_argcheck(L, !isnan(s), 1, "a number of seconds expected, got nan");
+  if (s > SLEEP_MAX) s = SLEEP_MAX;
   if (s > 0) {
     struct timespec t = {(time_t)s, (long)((s - (double)(time_t)s) * 1e9)};
     nanosleep(&t, NULL);

@@ -87,6 +87,14 @@ local function core_helpers()
   local t = core.now()
   core.sleep(0.01)
   assert(core.now() - t >= 0.009)
+  -- a sleep beyond time_t's range was an undefined cast that slept not at all: a child asked for 1e300
+  -- seconds is now still asleep when timeout ends it (status 124)
+  local f = assert(io.open(dir .. "/sleep.lua", "w"))
+  f:write('require("bonelab.experiment_core").sleep(1e300)\n')
+  f:close()
+  local _, how, code = os.execute(string.format("timeout 0.5 '%s' '%s'", core.executable(), dir .. "/sleep.lua"))
+  assert(how == "exit" and code == 124, "sleep(1e300) returned: " .. tostring(how) .. " " .. tostring(code))
+  helper.checkerr("(a number of seconds expected, got nan)", core.sleep, 0 / 0)
   os.execute("rm -rf '" .. dir .. "'")
 end
 
