@@ -14,7 +14,8 @@ end
 meta.__len = function(ds) return #rawget(ds, "samples") end
 meta.__tostring = function(ds) return string.format("dataset: %d samples", #ds) end
 
-local typename = require("bonelab.argcheck").typename
+local argcheck = require "bonelab.argcheck"
+local typename = argcheck.typename
 
 -- What is wrong with ds as a list of samples (a dataset, or a plain list of {name =, mesh =, ...}), or nil:
 -- the functions that take a dataset raise with it, naming their own argument.
@@ -71,6 +72,7 @@ local function fmt(x) return string.format("%.17g", x) end
 -- ds:save(dir) -> true, or nil and a message. Every file is written atomically, the meshes first and the
 -- two tables last, so a save that fails half-way leaves the tables of the folder's previous contents whole.
 function methods.save(ds, dir)
+  argcheck.self(ds, meta, "save")
   if type(dir) ~= "string" then error("bad argument #1 to 'save' (directory name expected)", 2) end
   local made, why = mkdir(dir .. "/clean")
   if not made then return nil, string.format("cannot save dataset to '%s': %s", dir, why) end
@@ -220,6 +222,7 @@ end
 
 -- ds:params(name) -> list of the values of one parameter, in sample order (nil where unknown)
 function methods.column(ds, name)
+  argcheck.self(ds, meta, "column")
   local out = {}
   for i = 1, #ds do out[i] = (ds[i].params or {})[name] end
   return out

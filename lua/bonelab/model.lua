@@ -47,6 +47,7 @@ local function entry_path(c, key) return c.dir .. "/" .. core.hash(key) .. ".lua
 
 -- cache:get(key) -> value | nil
 function Cache.get(c, key)
+  argcheck.self(c, Cache, "get")
   if type(key) ~= "string" then error("bad argument #1 to 'get' (string key expected)", 2) end
   local v = c.memory[key]
   if v ~= nil then c.stats.hits = c.stats.hits + 1; return v end
@@ -73,6 +74,7 @@ end
 
 -- cache:put(key, value) -> value; value is numbers, strings, booleans and tables of them
 function Cache.put(c, key, value)
+  argcheck.self(c, Cache, "put")
   if type(key) ~= "string" then error("bad argument #1 to 'put' (string key expected)", 2) end
   if value == nil then error("bad argument #2 to 'put' (a value expected)", 2) end
   if c.dir then
@@ -87,6 +89,7 @@ end
 
 -- cache:clear() forgets what is in memory (the folder stays)
 function Cache.clear(c)
+  argcheck.self(c, Cache, "clear")
   c.memory, c.lattices = {}, {}
 end
 
@@ -103,6 +106,7 @@ end
 -- cache:lattice(template, vertices [, beta]) -> lat, key. The control mesh is stored, so that a later run
 -- binds the same one (decimation is then not redone).
 function Cache.lattice(c, template, vertices, beta)
+  argcheck.self(c, Cache, "lattice")
   beta = beta or 2
   local key = lattice_key(template, vertices, beta)
   local lat = c.lattices[key]
@@ -124,6 +128,7 @@ local report_fields = {"max", "p95", "mean", "start_mean", "rounds", "iterations
 
 -- cache:fit(lat, key, target [, fit options]) -> control points, report, hit
 function Cache.fit(c, lat, key, target, opts)
+  argcheck.self(c, Cache, "fit")
   local fkey = string.format("fit|%s|%s|%s", key, core.hash(target), to_text(opts or {}))
   local v = c:get(fkey)
   if v then return v.control, v.report, true end

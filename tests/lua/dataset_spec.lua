@@ -67,4 +67,8 @@ helper.checkerr("bad argument #1 to 'new' (sample 1 is a number, not a table {na
 helper.checkerr("bad argument #1 to 'new' (sample 1: mesh expected, got number)", dataset.new, {{name = "x", mesh = 5}})
 assert(dataset.invalid({{name = "x", mesh = bonelab.mesh.box()}}) == nil)
 assert(dataset.invalid(7) == "dataset expected, got number")
+-- methods called without their object (ds.save(dir) for ds:save(dir)): were "directory name expected" and
+-- "attempt to index a nil value"
+helper.checkerr("bad argument #1 to 'save' (bonelab.dataset expected, got string)", ds.save, dir)
+helper.checkerr("bad argument #1 to 'column' (bonelab.dataset expected, got string)", ds.column, "length")
 print("ok")

@@ -166,6 +166,14 @@ do -- misuse
   checkerr("attempt to use a closed mesh", model.hash, shut)
   -- a method called without its object was "attempt to index a nil value (field 'lattice')"
   checkerr("bad argument #1 to 'predict' (bonelab.model expected, got table)", mdl.predict, {length = 80})
+  -- and a cache's (were "string key expected", "attempt to index a nil value (local 'c')" and errors of hash)
+  checkerr("bad argument #1 to 'get' (bonelab.model.cache expected, got string)", cache.get, "k")
+  checkerr("bad argument #1 to 'put' (bonelab.model.cache expected, got string)", cache.put, "k", 1)
+  checkerr("bad argument #1 to 'clear' (bonelab.model.cache expected, got nil)", cache.clear)
+  checkerr("bad argument #1 to 'lattice' (bonelab.model.cache expected, got bonelab.mesh)", cache.lattice,
+           mdl.template, 9)
+  checkerr("bad argument #1 to 'fit' (bonelab.model.cache expected, got bonelab.lattice)", cache.fit, mdl.lattice,
+           "key", mdl.template)
   -- option types, before any work (were "bad argument #1 to 'for iterator'" and "attempt to index a number value")
   checkerr("bad argument #1 to 'train' (option 'fit': a table expected, got number)", train, {fit = 5})
   checkerr("bad argument #1 to 'train' (option 'units': a table expected, got string)", train, {units = "mm"})
