@@ -176,8 +176,20 @@ local function not_a_folder(dir)
   if code ~= 21 then return "not a folder" end
 end
 
+-- Raises at dataset.load's caller for options that mesh.load refuses: checked before any file is read, where
+-- mesh.load would check them only at the first scan (a folder without scans returned "no scans" for them).
+-- mesh.load checks its options before it opens its file, so a file name that cannot open asks it only that.
+local function check_load_options(opts)
+  local ok, err = pcall(mesh.load, "", opts)
+  if ok then return end
+  local why = tostring(err):match("bad argument #2 to '[^']*' (%(.*%))$")
+  if why then error("bad argument #2 to 'load' " .. why, 3) end
+  error(err, 0)
+end
+
 function dataset.load(dir, opts)
   if type(dir) ~= "string" then error("bad argument #1 to 'load' (directory name expected)", 2) end
+  check_load_options(opts)
   local why = not_a_folder(dir)
   if why then return nil, string.format("cannot load dataset '%s': %s", dir, why) end
   local params, perr = read_params(dir .. "/params.csv")

@@ -61,6 +61,13 @@ bad:write("name,length\n", "x,long\n")
 bad:close()
 helper.checkfail("column 'length' is not a number ('long')", dataset.load(empty))
 helper.checkerr("directory name expected", dataset.load, 42)
+-- options are checked before any file is read: a folder without scans returned "no scans" for them
+helper.checkerr("bad argument #2 to 'load' (unknown option 'bogus' (known: units))", dataset.load, empty, {bogus = 1})
+helper.checkerr("bad argument #2 to 'load' (option 'units': invalid value 'furlong'", dataset.load, empty,
+                {units = "furlong"})
+helper.checkerr("bad argument #2 to 'load' (table expected, got number)", dataset.load, empty, 5)
+helper.checkerr("bad argument #2 to 'load' (unknown option 'bogus'", dataset.load, dir, {bogus = 1})
+assert(#assert(dataset.load(dir, {units = "mm"})) == 3)
 helper.checkerr("sample 1 needs a name and a mesh", dataset.new, {{name = "x"}})
 -- a sample that is not a table, or whose mesh is not a mesh (was an "attempt to index" error, or accepted)
 helper.checkerr("bad argument #1 to 'new' (sample 1 is a number, not a table {name =, mesh =})", dataset.new, {5})

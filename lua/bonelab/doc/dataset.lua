@@ -27,7 +27,7 @@ align.dataset, model.train, experiment.new) raise with this message.]]},
 Reads a folder written by ds:save, or any folder of scans with an optional params.csv, in file-name order.
 Fails, returning nil and a message, on a missing, unreadable or empty folder, a path that is not a folder
 ("cannot load dataset 'dir': not a folder"), a mesh that does not load, or a params.csv cell that is not
-a number.]]},
+a number. Raises, before reading any file, on options that mesh.load refuses.]]},
     {name = "ds:save", usage = "ds:save(dir) -> true | nil, message",
      text = [[Writes the meshes as binary STL (single precision), params.csv and manifest.csv into dir (created).
 Each file is written atomically, the meshes first and the two tables last, so a save that fails half-way
