@@ -551,6 +551,11 @@ local function reader(path, f)
     if not x then r.fail(string.format("'%s' is not a number", tostring(s))) end
     return x
   end
+  function r.integer(s, what, min)
+    local x = math.tointeger(tonumber(s))
+    if not x or x < min then r.fail(string.format("%s must be an integer >= %d, found '%s'", what, min, tostring(s))) end
+    return x
+  end
   function r.numbers(tag, count)
     local w = r.words(tag, count)
     local out = {}
@@ -592,21 +597,26 @@ local function load_model(path, f)
   for i = 1, k do mdl.units[mdl.params[i]] = unescape(uw[i + 2]) end
   mdl.source = unescape(r.words("source", 1)[2])
   local sw = r.words("samples")
+  if r.integer(sw[2], "the sample count", 0) ~= #sw - 2 then
+    r.fail(string.format("%s samples announced, %d named", sw[2], #sw - 2))
+  end
   mdl.sample_names = {}
   for i = 3, #sw do mdl.sample_names[#mdl.sample_names + 1] = unescape(sw[i]) end
   mdl.samples = {}
   for i = 1, #mdl.sample_names do mdl.samples[i] = i end
   mdl.template_name = unescape(r.words("template_name", 1)[2])
-  mdl.vertices = math.tointeger(r.numbers("vertices", 1)[1])
+  mdl.vertices = r.integer(r.words("vertices", 1)[2], "the control vertex count", 4)
   mdl.beta = r.numbers("beta", 1)[1]
   local rw = r.words("regression", 4)
-  local st = {version = 1, kind = rw[2], degree = math.tointeger(r.number(rw[3])), interactions = rw[4] == "1",
+  if rw[4] ~= "0" and rw[4] ~= "1" then r.fail(string.format("interactions must be 0 or 1, found '%s'", rw[4])) end
+  local st = {version = 1, kind = rw[2], degree = r.integer(rw[3], "the degree", 1), interactions = rw[4] == "1",
               lambda = r.number(rw[5]), names = mdl.params}
   st.center = r.numbers("center", k)
   st.scale = r.numbers("scale", k)
-  local ph = r.numbers("polynomial", 2)
+  local ph = r.words("polynomial", 2)
+  local rows, width = r.integer(ph[2], "the polynomial's row count", 1), r.integer(ph[3], "the polynomial's width", 1)
   st.polynomial = {}
-  for i = 1, ph[1] do st.polynomial[i] = r.numbers(nil, math.tointeger(ph[2])) end
+  for i = 1, rows do st.polynomial[i] = r.numbers(nil, width) end
   local ok, reg = pcall(regression.restore, st)
   if not ok then r.fail(tostring(reg)) end
   mdl.regression = reg
@@ -616,6 +626,9 @@ local function load_model(path, f)
   local lok, lat = pcall(lattice.new, mdl.template, {control = control, beta = mdl.beta})
   if not lok then r.fail(tostring(lat)) end
   if 3 * lat:nvertices() ~= reg:info().outputs then r.fail("the regression does not match the control mesh") end
+  if lat:nvertices() ~= mdl.vertices then
+    r.fail(string.format("the control mesh has %d vertices, the file announces %d", lat:nvertices(), mdl.vertices))
+  end
   mdl.lattice = lat
   mdl.fits, mdl.warnings = {}, {}
   return setmetatable(mdl, Model)

@@ -107,6 +107,29 @@ do -- save and load: the same predictions without the training data
   g:close()
   local v, msg = model.load(dir .. "/cut.model")
   assert(v == nil and msg:find("cannot load model", 1, true), msg)
+  -- impossible values in a whole file were accepted (vertices 0, a degree of 1.5, a width of 51.5)
+  local function corrupt(from, to)
+    local text, n = whole:gsub(from, to, 1)
+    assert(n == 1, from)
+    g = assert(io.open(dir .. "/corrupt.model", "w"))
+    g:write(text)
+    g:close()
+    return model.load(dir .. "/corrupt.model")
+  end
+  local bad = "cannot load model '" .. dir .. "/corrupt.model': "
+  helper.checkfail(bad .. "line 8: the control vertex count must be an integer >= 4, found '0'",
+                   corrupt("\nvertices 17\n", "\nvertices 0\n"))
+  helper.checkfail("the control mesh has 17 vertices, the file announces 16",
+                   corrupt("\nvertices 17\n", "\nvertices 16\n"))
+  helper.checkfail(bad .. "line 10: the degree must be an integer >= 1, found '1.5'",
+                   corrupt("\nregression linear 1 ", "\nregression linear 1.5 "))
+  helper.checkfail(bad .. "line 10: interactions must be 0 or 1, found 'yes'",
+                   corrupt("\nregression linear 1 %d ", "\nregression linear 1 yes "))
+  helper.checkfail(bad .. "line 13: the polynomial's width must be an integer >= 1, found '51.5'",
+                   corrupt("\npolynomial 4 51\n", "\npolynomial 4 51.5\n"))
+  helper.checkfail(bad .. "line 13: the polynomial's row count must be an integer >= 1, found '0'",
+                   corrupt("\npolynomial 4 51\n", "\npolynomial 0 51\n"))
+  helper.checkfail(bad .. "line 6: 14 samples announced, 13 named", corrupt("\nsamples 13 ", "\nsamples 14 "))
   os.execute("rm -rf '" .. dir .. "'")
 end
 

@@ -96,7 +96,10 @@ first paper's distance). A loaded model has no training samples: nil and a messa
     {name = "model.load", usage = "model.load(path) -> mdl | nil, message",
      text = [[
 Reads a model file: it predicts without the training scans. Fails, returning nil and "cannot load model
-'path': line L: problem", on a missing file, another format or version, a truncated or malformed file.]]},
+'path': line L: problem", on a missing file, another format or version, a truncated or malformed file, or
+impossible values: a count or degree that is not an integer in range (vertices below 4, degree below 1), a
+sample count that is not the number of names, interactions other than 0 or 1, vertices that are not the
+control mesh's.]]},
     {name = "model.cache", usage = "model.cache([dir]) -> cache | nil, message",
      text = [[
 A cache of lattices and fits by content, in memory and, with dir, in that folder (made if needed): one
