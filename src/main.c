@@ -6,13 +6,13 @@
 #if defined(__GLIBC__) || defined(__linux__)
 #include <malloc.h>
 #endif
-#include <ctype.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "atomic_file.h" /* atomic_file_strerror: the system's reason, in lower case */
 #include "bonelab.h"
 #include "repl/args.h"
 #include "repl/repl.h"
@@ -120,9 +120,9 @@ static void check_stdout(void) {
   if (!failed && !ferror(stdout)) return;
   char msg[160] = "cannot write standard output";
   if (failed) {
+    char why[128];
     size_t n = strlen(msg);
-    snprintf(msg + n, sizeof msg - n, ": %s", strerror(errno));
-    for (char *c = msg; *c; c++) *c = (char)tolower((unsigned char)*c);
+    snprintf(msg + n, sizeof msg - n, ": %s", atomic_file_strerror(errno, why, sizeof why));
   }
   run_message(msg);
   _exit(EXIT_FAILURE);
