@@ -1,34 +1,8 @@
 #!/bin/sh
 # cli_test: the command line of bonelab, as lua(1) has it: cli_test.sh BONELAB.
 # Each check runs the program and compares its output, error output and exit status with what lua does.
-set -u
 BONELAB=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-unset BONELAB_INIT
-
-fail() {
-  echo "FAIL: $1"
-  failures=$((failures + 1))
-}
-
-# expect NAME STATUS STDOUT -- command...: runs the command, stdin from $tmp/in (empty unless set)
-expect() {
-  name=$1 status=$2 want=$3
-  shift 4
-  "$@" <"$tmp/in" >"$tmp/out" 2>"$tmp/err"
-  got=$?
-  [ "$got" -eq "$status" ] || fail "$name: exit status $got, expected $status; stderr: $(cat "$tmp/err")"
-  [ "$(cat "$tmp/out")" = "$want" ] || fail "$name: stdout was '$(cat "$tmp/out")', expected '$want'"
-}
-
-# stderr_has NAME TEXT: the last command's error output contains TEXT (a fixed string)
-stderr_has() {
-  grep -qF -- "$2" "$tmp/err" || fail "$1: stderr lacks '$2': $(cat "$tmp/err")"
-}
-
-: >"$tmp/in"
+. "$(dirname "$0")/check.sh"
 cat >"$tmp/args.lua" <<'LUA'
 print(#arg, arg[0]:match("args.lua$") ~= nil, arg[1], arg[2], select("#", ...), ...)
 LUA
@@ -101,8 +75,4 @@ echo 'w = 8' >"$tmp/init.lua"
 expect "BONELAB_INIT @file" 0 "8" -- env BONELAB_INIT="@$tmp/init.lua" "$BONELAB" -e 'print(w)'
 expect "-E ignores BONELAB_INIT" 0 "nil" -- env BONELAB_INIT='z = 7' "$BONELAB" -E -e 'print(z)'
 
-if [ "$failures" -ne 0 ]; then
-  echo "$failures checks failed"
-  exit 1
-fi
-echo "all checks passed"
+checks_done
