@@ -2,6 +2,7 @@
 #include "repl/run.h"
 
 #include <lauxlib.h>
+#include <lualib.h> /* LUA_VERSUFFIX */
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -102,9 +103,16 @@ int run_library(lua_State *L, const char *spec) {
   return run_report(L, status);
 }
 
+/* The versioned name first, as lua reads LUA_INIT_5_4 before LUA_INIT; the chunk is named for the variable
+ * it came from, so an error in it says which one ("BONELAB_INIT_5_4:1: ..."). */
 int run_init(lua_State *L) {
-  const char *init = getenv("BONELAB_INIT");
+  const char *name = "=" RUN_INIT_VAR LUA_VERSUFFIX;
+  const char *init = getenv(name + 1);
+  if (init == NULL) {
+    name = "=" RUN_INIT_VAR;
+    init = getenv(name + 1);
+  }
   if (init == NULL) return LUA_OK;
   if (init[0] == '@') return run_file(L, init + 1);
-  return run_string(L, init, "=BONELAB_INIT");
+  return run_string(L, init, name);
 }

@@ -9,6 +9,7 @@
 #include <lua.h>
 
 #define RUN_PROGNAME "bonelab"
+#define RUN_INIT_VAR "BONELAB_INIT"
 
 /* Calls the function below the narg arguments on top of the stack, like lua_pcall(L, narg, nres, h) with a
  * handler h that appends a traceback to the message. */
@@ -24,6 +25,7 @@ int run_file(lua_State *L, const char *path); /* NULL: standard input */
 /* -l: spec is "mod" (sets the global mod) or "g=mod" (sets the global g) to require(mod). */
 int run_library(lua_State *L, const char *spec);
 
-/* BONELAB_INIT, as lua does LUA_INIT: "@file" runs file, anything else is a chunk. */
+/* BONELAB_INIT_5_4, else BONELAB_INIT, as lua does LUA_INIT_5_4 and LUA_INIT: "@file" runs file, anything
+ * else is a chunk. */
 int run_init(lua_State *L);
 #endif

@@ -1,8 +1,11 @@
-# The program: its command line (cli_test.sh), the REPL over a pseudo-terminal (repl_test.py, one ctest a
+# The program: its command line (cli_test.sh), the stand-alone interpreter case by case as Lua's own test
+# of lua(1) checks it (interpreter_test.sh), the REPL over a pseudo-terminal (repl_test.py, one ctest a
 # case), help (help_spec.lua), the man page (man_test.sh) and the documentation's coverage of the modules.
 set(PROGRAM_TESTS ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_test(NAME program/cli COMMAND sh ${PROGRAM_TESTS}/cli_test.sh $<TARGET_FILE:bonelab>)
+add_test(NAME program/interpreter COMMAND sh ${PROGRAM_TESTS}/interpreter_test.sh $<TARGET_FILE:bonelab>)
+set_tests_properties(program/interpreter PROPERTIES TIMEOUT 60)
 
 find_program(PYTHON3 python3)
 set(REPL_CASES expression continuation error help complete_global complete_filename complete_field complete_method

@@ -43,7 +43,7 @@ working directory.]],
     {term = "-v", brief = "print the version",
      text = [[Prints the version, as "bonelab 0.1.0 (Lua 5.4)".]]},
     {term = "-E", brief = "ignore environment variables",
-     text = [[Ignores BONELAB_INIT, LUA_PATH and LUA_CPATH.]]},
+     text = [[Ignores BONELAB_INIT, LUA_PATH and LUA_CPATH (and their versions, BONELAB_INIT_5_4, ...).]]},
     {term = "-W", brief = "turn warnings on",
      text = [[Turns Lua's warnings (warn) on.]]},
     {term = "-h, --help", brief = "print this help",
@@ -117,8 +117,9 @@ asked for, and unmapped when their mesh is freed or its index is rebuilt after a
        {term = "~/.bonelab_history", text = [[The REPL's history, kept to its last 1000 entries.]]},
     }},
     {title = "ENVIRONMENT", items = {
-       {term = "BONELAB_INIT", text = [[Lua code run before the options and the script, or, when it starts
-with @, the name of a file to run. -E ignores it.]]},
+       {term = "BONELAB_INIT_5_4, BONELAB_INIT", text = [[Lua code run before the options and the script, or,
+when it starts with @, the name of a file to run. BONELAB_INIT_5_4 (named for the Lua version, as lua(1)
+reads LUA_INIT_5_4) is used when it is set, and BONELAB_INIT otherwise. -E ignores them.]]},
        {term = "BONELAB_HISTORY", text = [[The history file, instead of ~/.bonelab_history. When it is set
 and empty, no history file is read or written.]]},
        {term = "LUA_PATH, LUA_CPATH", text = [[Where require looks for Lua and C modules after the ones built
