@@ -57,7 +57,7 @@ static int run_script(lua_State *L, char **argv, int script) {
   if (strcmp(path, "-") == 0 && strcmp(argv[script - 1], "--") != 0) path = NULL;
   int status = luaL_loadfile(L, path);
   if (status == LUA_OK) {
-    int n = args_push_script_args(L, argv, script);
+    int n = args_push_script_args(L);
     status = run_call(L, n, LUA_MULTRET);
   }
   return run_report(L, status);

@@ -71,11 +71,14 @@ void args_set_global(lua_State *L, char **argv, int argc, int script) {
   lua_setglobal(L, "arg");
 }
 
-int args_push_script_args(lua_State *L, char **argv, int script) {
-  int n = 0;
-  while (argv[script + 1 + n]) n++;
+/* From the global arg as it is now, not from argv: -e and BONELAB_INIT may have changed it, as in lua. */
+int args_push_script_args(lua_State *L) {
+  if (lua_getglobal(L, "arg") != LUA_TTABLE) luaL_error(L, "'arg' is not a table");
+  int t = lua_gettop(L);
+  int n = (int)luaL_len(L, t);
   luaL_checkstack(L, n + 3, "too many arguments to script");
-  for (int i = 0; i < n; i++) lua_pushstring(L, argv[script + 1 + i]);
+  for (int i = 1; i <= n; i++) lua_rawgeti(L, t, i);
+  lua_remove(L, t);
   return n;
 }
 

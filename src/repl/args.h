@@ -26,9 +26,12 @@ typedef struct args {
 void args_read(char **argv, args *a);
 
 /* Sets the global arg: arg[0] is the script, arg[1..] its arguments, negative indices the program and
- * its options. Then pushes the script's arguments, and returns how many (for the script's "..."). */
+ * its options. */
 void args_set_global(lua_State *L, char **argv, int argc, int script);
-int args_push_script_args(lua_State *L, char **argv, int script);
+
+/* Pushes the script's arguments (for its "..."), arg[1] to arg[#arg] of the global arg as it is when the
+ * script starts, and returns how many. Raises "'arg' is not a table" when the global is something else. */
+int args_push_script_args(lua_State *L);
 
 /* Runs -e, -l and -W in their order on the command line. Returns 0 as soon as one fails. */
 int args_run(lua_State *L, char **argv, const args *a);

@@ -27,6 +27,11 @@ expect "-E ignores BONELAB_INIT_5_4" 0 "nil" -- env BONELAB_INIT_5_4='X = 10' "$
 expect "LUA_PATH_5_4 before LUA_PATH" 0 "y" -- env LUA_PATH_5_4=y LUA_PATH=x "$BONELAB" -e 'print(package.path)'
 
 # The global arg, as it is when the script starts
+printf 'print(...)\n' >"$tmp/in"
+expect "script arguments come from arg" 0 "100" -- "$BONELAB" -e 'arg[1] = 100' -
+expect "arguments added to arg" 0 "$(printf 'a\tb')" -- "$BONELAB" -e 'arg[2] = "b"' - a
+expect "arg that is not a table" 1 "" -- "$BONELAB" -e 'arg = 1' -
+stderr_has "arg that is not a table" "bonelab: 'arg' is not a table"
 cat >"$tmp/args.lua" <<'LUA'
 assert(#arg == 3 and arg[1] == 'a' and arg[2] == 'b' and arg[3] == 'c')
 assert(arg[-1] == '--' and arg[-2] == "-e " and arg[-3]:match("bonelab$"))

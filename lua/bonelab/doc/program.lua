@@ -24,7 +24,9 @@ returns them all in one table, so a script can also say local bonelab = require 
 
 The command line is that of lua(1). A script runs with the global arg: arg[0] is the script, arg[1], arg[2],
 ... its arguments, and the negative indices hold the program and the options before the script. The
-arguments are also the script's "...". Options run in the order they are given, then the script, then the
+script's "..." is arg[1] to arg[#arg] as they are when the script starts, so that -e and BONELAB_INIT may
+change them (bonelab -e "arg[1] = 100" script.lua); a global arg that is no longer a table is an error.
+Options run in the order they are given, then the script, then the
 REPL if -i asks for it. Without a script, -e or -v, bonelab starts the REPL when its input is a terminal,
 and otherwise runs the whole of its standard input as one script, with no prompt.
 
