@@ -134,7 +134,8 @@ static line_status read_terminal(const char *prompt, char **out) {
   return typed ? LINE_OK : LINE_EOF;
 }
 
-/* Not a terminal (bonelab -i < file): the prompt is still written, as lua does. */
+/* Not a terminal (bonelab -i < file): the prompt is still written, and the line read after it, as lua
+ * (through readline) does, so that the output reads as the session would on a terminal. */
 static line_status read_stream(const char *prompt, char **out) {
   fputs(prompt, stdout);
   fflush(stdout);
@@ -146,6 +147,7 @@ static line_status read_stream(const char *prompt, char **out) {
     return LINE_EOF;
   }
   if (n > 0 && line[n - 1] == '\n') line[n - 1] = '\0';
+  puts(line);
   *out = line;
   return LINE_OK;
 }

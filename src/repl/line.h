@@ -1,7 +1,8 @@
 /* line: the REPL's input, one line at a time.
  *
  * On a terminal: readline (editing, Tab completion, a bounded history file), with Ctrl-C clearing the line
- * being typed instead of ending the program. Otherwise: the prompt written to stdout and a plain read. */
+ * being typed instead of ending the program. Otherwise: a plain read, with the prompt and the line read
+ * written to stdout. */
 #ifndef BONELAB_REPL_LINE_H
 #define BONELAB_REPL_LINE_H
 

@@ -8,8 +8,7 @@
 #include "repl/line.h"
 #include "repl/run.h"
 
-#define PROMPT "> "
-#define PROMPT_MORE ">> "
+#define DEFAULT_PROMPT(first) ((first) ? "> " : ">> ")
 #define CHUNKNAME "=stdin"
 
 enum { CHUNK_EOF = -1, CHUNK_CANCEL = -2 };
@@ -25,10 +24,31 @@ static int is_incomplete(lua_State *L, int status) {
   return 1;
 }
 
+/* In protected mode: reading a global may run __index (a strict mode), and tostring runs __tostring. */
+static int prompt_of(lua_State *L) {
+  int first = lua_toboolean(L, 1);
+  if (lua_getglobal(L, first ? "_PROMPT" : "_PROMPT2") == LUA_TNIL)
+    lua_pushstring(L, DEFAULT_PROMPT(first));
+  else
+    luaL_tolstring(L, -1, NULL);
+  return 1;
+}
+
+/* Pushes the prompt: the global _PROMPT (_PROMPT2 for a chunk's next line) through tostring, as lua does,
+ * or the default when it is nil. A prompt that cannot be made is reported and the default used, so that a
+ * broken __tostring does not end the session. */
+static const char *push_prompt(lua_State *L, int first) {
+  lua_pushcfunction(L, prompt_of);
+  lua_pushboolean(L, first);
+  if (run_report(L, lua_pcall(L, 1, 1, 0)) != LUA_OK) lua_pushstring(L, DEFAULT_PROMPT(first));
+  return lua_tostring(L, -1);
+}
+
 /* Reads a line and pushes it; CHUNK_EOF or CHUNK_CANCEL when there is none. "=x" is lua 5.1's "return x". */
-static int push_line(lua_State *L, const char *prompt, int first) {
+static int push_line(lua_State *L, int first) {
   char *line = NULL;
-  line_status st = line_read(prompt, &line);
+  line_status st = line_read(push_prompt(L, first), &line);
+  lua_pop(L, 1);
   if (st != LINE_OK) return st == LINE_EOF ? CHUNK_EOF : CHUNK_CANCEL;
   if (first && line[0] == '=') lua_pushfstring(L, "return %s", line + 1);
   else lua_pushstring(L, line);
@@ -63,7 +83,7 @@ static int load_as_statements(lua_State *L) {
       lua_remove(L, -2);
       return status;
     }
-    int more = push_line(L, PROMPT_MORE, 0);
+    int more = push_line(L, 0);
     if (more != LUA_OK) { /* Ctrl-C or Ctrl-D drops the unfinished chunk */
       lua_pop(L, 1);
       return more;
@@ -77,7 +97,7 @@ static int load_as_statements(lua_State *L) {
 /* Pushes the function of the next chunk (or its error message); returns its load status, CHUNK_EOF or
  * CHUNK_CANCEL (with nothing pushed). */
 static int load_chunk(lua_State *L) {
-  int status = push_line(L, PROMPT, 1);
+  int status = push_line(L, 1);
   if (status != LUA_OK) return status;
   if (load_as_expression(L) == LUA_OK) return LUA_OK;
   return load_as_statements(L);

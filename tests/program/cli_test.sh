@@ -40,7 +40,7 @@ printf 'x = 6\nprint(x * 7)\n' >"$tmp/in"
 expect "piped stdin is one chunk" 0 "42" -- "$BONELAB"
 printf 'print("s")\n' >"$tmp/s.lua"
 printf 'y = 2\ny * 21\n' >"$tmp/in"
-expect "-i runs the REPL after the script" 0 "$(printf 'bonelab 0.1.0 (Lua 5.4)\ns\n> > 42\n> ')" -- "$BONELAB" -i "$tmp/s.lua"
+expect "-i runs the REPL after the script" 0 "$(printf 'bonelab 0.1.0 (Lua 5.4)\ns\n> y = 2\n> y * 21\n42\n> ')" -- "$BONELAB" -i "$tmp/s.lua"
 : >"$tmp/in"
 
 printf 'local function f()\n  error("deep trouble")\nend\nf()\n' >"$tmp/err.lua"

@@ -43,6 +43,31 @@ LUA
 : >"$tmp/in"
 expect "arg with an empty -e and --" 0 "ok" -- "$BONELAB" "-e " -- "$tmp/args.lua" a b c
 
+# The REPL off a terminal: prompts (_PROMPT, _PROMPT2, through tostring) and the lines read, as lua does;
+# -i prints the version first
+V=$("$BONELAB" -v)
+printf 'y = 2\ny * 21\nfunction f()\nend\n' >"$tmp/in"
+expect "-i < file prints the prompts and the lines" 0 "$V$(printf '\n> y = 2\n> y * 21\n42\n> function f()\n>> end\n> ')" -- \
+  "$BONELAB" -E -e '' -i
+printf '(6*2-6) -- ===\na =\n10\nprint(a)\na' >"$tmp/in"
+expect "-i with empty prompts" 0 "$V$(printf '\n(6*2-6) -- ===\n6\na =\n10\nprint(a)\n10\na\n10')" -- \
+  "$BONELAB" -e "_PROMPT='' _PROMPT2=''" -i
+printf 'x = {\n}\n' >"$tmp/in"
+expect "_PROMPT and _PROMPT2" 0 "$V$(printf '\nPx = {\nQ}\nP')" -- "$BONELAB" -e "_PROMPT='P' _PROMPT2='Q'" -i
+printf ' --\na = 2\n' >"$tmp/in"
+expect "a _PROMPT that is not a string" 0 "$V$(printf '\n1 --\n2a = 2\n3')" -- "$BONELAB" -e \
+  'local C = 0; _PROMPT = setmetatable({}, {__tostring = function() C = C + 1; return C end})' -i
+printf '1 + 1\n' >"$tmp/in"
+expect "a _PROMPT whose __tostring fails" 0 "$V$(printf '\n> 1 + 1\n2\n> ')" -- "$BONELAB" -e \
+  '_PROMPT = setmetatable({}, {__tostring = function() error("no prompt") end})' -i
+stderr_has "a _PROMPT whose __tostring fails" "bonelab: (command line):1: no prompt"
+printf '10\n' >"$tmp/in"
+expect "error in print" 0 "$V$(printf '\n> 10\n> ')" -- "$BONELAB" -e 'print = nil' -i
+stderr_has "error in print" "error calling 'print'"
+printf "a = [[b\nc\nd\ne]]\n=a\n" >"$tmp/in"
+expect "-i with a long string and =" 0 "$V$(printf '\na = [[b\nc\nd\ne]]\n=a\nb\nc\nd\ne')" -- \
+  "$BONELAB" -e "_PROMPT='' _PROMPT2=''" -i
+
 # Error objects
 cat >"$tmp/errobj.lua" <<'LUA'
 local m = setmetatable({x = 0}, {__tostring = function(x)

@@ -71,8 +71,13 @@ module, a function, an object or a name:
   > help(m.area)
   > help("mesh.load")
 
-When the input is not a terminal (bonelab -i < file), the prompts are still written but nothing is edited
-or kept in the history.]],
+The prompts are the globals _PROMPT and _PROMPT2 when they are set, as in lua(1), through tostring: a
+table with a __tostring metamethod makes a prompt that changes (a counter, the current folder). A prompt
+whose __tostring fails is reported, and the default is used.
+
+When the input is not a terminal (bonelab -i < file), each prompt is still written, followed by the line
+read, so that the output reads as the session would on a terminal; nothing is edited or kept in the
+history.]],
      items = {
        {term = "Tab", text = [[Completes the word at the cursor: globals and keywords (mes), fields of tables
 (mesh.lo), and the methods of an object (m:vo completes m:volume(), also for userdata, whose methods are
