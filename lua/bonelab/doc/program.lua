@@ -94,6 +94,19 @@ prompt and the line being typed.]]},
   },
 
   after = {
+    {title = "THE INTERPRETER", text = [[
+Apart from its modules, bonelab is lua(1): it passes the test of the stand-alone interpreter in Lua 5.4's
+own test suite (testes/main.lua, run as bonelab main.lua), with these differences, all on purpose:]],
+     items = {
+       {term = "-v", text = [[Prints "bonelab 0.1.0 (Lua 5.4)" instead of Lua's copyright line.]]},
+       {term = "-h", text = [[Prints the usage and exits with status 0; lua rejects it as an unrecognized
+option.]]},
+       {term = "Messages", text = [[Start with "bonelab: " whatever path the program was started by, where lua
+names itself by that path (its argv[0]: "/usr/bin/lua: 6"), so that a script or a test can match them.]]},
+       {term = "BONELAB_INIT", text = [[bonelab reads BONELAB_INIT_5_4 and BONELAB_INIT where lua reads
+LUA_INIT_5_4 and LUA_INIT, so that code meant for lua does not run in bonelab, nor the reverse. LUA_PATH and
+LUA_CPATH (and LUA_PATH_5_4, LUA_CPATH_5_4) are read as lua reads them.]]},
+     }},
     {title = "ERRORS", text = [[
 bonelab's functions follow one convention, that of Lua's io library. A failure of the outside world, such
 as a file that is missing, unreadable or malformed, returns nil and a message that names the file and the
