@@ -8,6 +8,8 @@
 
 #include <readline/readline.h>
 
+#include "repl/words.h"
+
 #define MAX_CHAIN 16 /* __index tables followed: a bound on cycles */
 
 static lua_State *state;
@@ -39,17 +41,6 @@ static void clear_candidates(void) {
   for (size_t i = found.next; i < found.n; i++) free(found.items[i]);
   free(found.items);
   memset(&found, 0, sizeof found);
-}
-
-static int is_letter(char c) {
-  return c == '_' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
-}
-
-static int is_identifier(const char *s, size_t len) {
-  if (len == 0 || !is_letter(s[0])) return 0;
-  for (size_t i = 1; i < len; i++)
-    if (!is_letter(s[i]) && !(s[i] >= '0' && s[i] <= '9')) return 0;
-  return 1;
 }
 
 /* Replaces the value on top by its metatable's __index, read raw; returns 0 (and pops it) when there is
@@ -99,7 +90,7 @@ static void add_keys(lua_State *L, const char *head, size_t hlen, const char *pr
     size_t klen;
     const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tolstring(L, -2, &klen) : NULL;
     int is_function = lua_type(L, -1) == LUA_TFUNCTION;
-    if (key && is_identifier(key, klen) && strncmp(key, prefix, plen) == 0 && (is_function || !methods)) {
+    if (key && words_is_name(key, klen) && strncmp(key, prefix, plen) == 0 && (is_function || !methods)) {
       luaL_Buffer b;
       luaL_buffinit(L, &b);
       luaL_addlstring(&b, head, hlen);
@@ -125,10 +116,7 @@ static void add_chain_keys(lua_State *L, const char *head, size_t hlen, const ch
 }
 
 static void add_keywords(const char *prefix) {
-  static const char *const keywords[] = {
-    "and", "break", "do", "else", "elseif", "end", "false", "for", "function", "goto", "if", "in",
-    "local", "nil", "not", "or", "repeat", "return", "then", "true", "until", "while", NULL};
-  for (const char *const *k = keywords; *k; k++)
+  for (const char *const *k = words_reserved; *k; k++)
     if (strncmp(*k, prefix, strlen(prefix)) == 0) add_candidate(*k, strlen(*k));
 }
 
@@ -138,7 +126,7 @@ static void push_path(lua_State *L, const char *text, size_t len) {
   size_t start = 0;
   for (size_t i = 0; i <= len; i++) {
     if (i < len && text[i] != '.') continue;
-    if (!is_identifier(text + start, i - start)) {
+    if (!words_is_name(text + start, i - start)) {
       lua_pop(L, 1);
       lua_pushnil(L);
       return;
