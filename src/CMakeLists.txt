@@ -91,6 +91,7 @@ add_executable(bonelab
   repl/histfile.c
   repl/completion.c
   repl/words.c
+  repl/show.c
 )
 target_include_directories(bonelab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${READLINE_INCLUDE_DIR})
 target_compile_definitions(bonelab PRIVATE BONELAB_VERSION="${PROJECT_VERSION}")

@@ -7,6 +7,7 @@
 
 #include "repl/line.h"
 #include "repl/run.h"
+#include "repl/show.h"
 
 #define DEFAULT_PROMPT(first) ((first) ? "> " : ">> ")
 #define CHUNKNAME "=stdin"
@@ -103,12 +104,23 @@ static int load_chunk(lua_State *L) {
   return load_as_statements(L);
 }
 
-/* Prints the values a chunk returned with the global print, as lua does. */
+/* The values to print: a table in its short form (show.h), where print would write its address. */
+static int print_shown(lua_State *L) {
+  int n = lua_gettop(L);
+  for (int i = 1; i <= n; i++)
+    if (show_table(L, i)) lua_replace(L, i);
+  lua_getglobal(L, "print");
+  lua_insert(L, 1);
+  lua_call(L, n, 0);
+  return 0;
+}
+
+/* Prints the values a chunk returned with the global print, as lua does, but for tables. */
 static void print_results(lua_State *L, int base) {
   int n = lua_gettop(L) - base;
   if (n == 0) return;
   luaL_checkstack(L, LUA_MINSTACK, "too many results to print");
-  lua_getglobal(L, "print");
+  lua_pushcfunction(L, print_shown);
   lua_insert(L, base + 1);
   if (lua_pcall(L, n, 0, 0) != LUA_OK)
     run_message(lua_pushfstring(L, "error calling 'print' (%s)", lua_tostring(L, -1)));

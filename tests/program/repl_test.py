@@ -39,6 +39,17 @@ def result(s, line, value):
     s.expect(PROMPT)
 
 
+def make_mesh(s):
+    """Sets the global m to a box mesh; False (the case skips) when mesh.box is not bound yet."""
+    s.send("mesh and mesh.box and 'yes' or 'no'\n")
+    if s.expect(r"(yes|no)\r?\n").group(1) == b"no":
+        print("skipped: mesh.box is not bound yet")
+        return False
+    s.expect(PROMPT)
+    enter(s, "m = mesh.box(1, 2, 3)")
+    return True
+
+
 def quit_session(s):
     s.send("\x04")
     status = s.wait()
@@ -84,6 +95,35 @@ def case_help(s, home):
     s.expect(PROMPT)
 
 
+def case_table(s, home):
+    """A table echoed in its short form, not as an address; print() unchanged."""
+    result(s, "{b = 1, a = {1, 2}, [2] = 'two', 'one'}", r'\{"one", "two", a = \{1, 2\}, b = 1\}')
+    result(s, "{x = {y = {z = {1}}}}", r"\{x = \{y = \{z = \{\.\.\.\}\}\}\}")
+    enter(s, "r = {} for i = 1, 100 do r[i] = i end")
+    result(s, "r", r"\{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, \.\.\. \(100 items\)\}")
+    result(s, "print({})", r"table: 0x[0-9a-f]+")
+    result(s, "1, {}", r"1\t\{\}")
+    # too wide for a line: one entry a line, keys sorted, objects as <tostring>
+    s.send("{zeta = 1, alpha = io.stdout, mid = string.rep('m', 70)}\n")
+    s.expect(r"\n\{\r?\n  alpha = <file \(0x[0-9a-f]+\)>,\r?\n  mid = \"m{60,}\.\.\.\",\r?\n  zeta = 1,\r?\n\}\r?\n")
+    s.expect(PROMPT)
+    # a table whose values fail to show: the error, and the session goes on
+    s.send("{setmetatable({}, {__tostring = function() error('no text') end})}\n")
+    s.expect(r"bonelab: error calling 'print' \(.*no text\)")
+    s.expect(PROMPT)
+    result(s, "'still here'", "still here")
+
+
+def case_table_mesh(s, home):
+    if not make_mesh(s):
+        return 77
+    s.send("m:check()\n")
+    s.expect(r"\n\{\r?\n  boundary_edges = 0,\r?\n  boundary_loops = 0,\r?\n  closed = true,\r?\n")
+    s.expect(r"\r?\n  vertices = 8,\r?\n\}\r?\n")
+    s.expect(PROMPT)
+    result(s, "{m}", r"\{<mesh: 8 vertices, 12 faces, 1\.0 x 2\.0 x 3\.0 mm>\}")
+
+
 def case_complete_global(s, home):
     enter(s, "a_long_global_name = 7")
     result(s, "a_long_glo\t", "7")
@@ -111,12 +151,8 @@ def case_complete_method(s, home):
 
 
 def case_complete_mesh_method(s, home):
-    s.send("mesh and mesh.box and 'yes' or 'no'\n")
-    if s.expect(r"(yes|no)\r?\n").group(1) == b"no":
-        print("skipped: mesh.box is not bound yet")
+    if not make_mesh(s):
         return 77
-    s.expect(PROMPT)
-    enter(s, "m = mesh.box(1, 2, 3)")
     result(s, "m:vo\t)", r"6(\.0)?")
 
 

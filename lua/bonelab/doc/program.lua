@@ -71,6 +71,27 @@ module, a function, an object or a name:
   > help(m.area)
   > help("mesh.load")
 
+A table is printed in a short form rather than as its address: the array part first, then the other keys
+sorted, on one line when it fits in 80 columns and one entry a line (at most 25) otherwise. Nested tables
+are written on one line, cut with "... (N items)" where they do not fit, and tables more than three levels
+deep as {...}; strings are quoted, and other values, such as meshes, functions and tables with their own
+__tostring, are written as <tostring>. print() still writes tables as addresses, as in Lua.
+
+  > m:check()
+  {
+    boundary_edges = 0,
+    boundary_loops = 0,
+    closed = true,
+    ...
+  }
+  > ds[1]
+  {
+    clean = <mesh: 20002 vertices, 40000 faces, 15.7 x 13.0 x 89.4 mm>,
+    ...
+    params = {body_angle = 2.7269055505002, ... (11 items)},
+    pose = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}},
+  }
+
 The prompts are the globals _PROMPT and _PROMPT2 when they are set, as in lua(1), through tostring: a
 table with a __tostring metamethod makes a prompt that changes (a counter, the current folder). A prompt
 whose __tostring fails is reported, and the default is used.
