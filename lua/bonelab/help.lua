@@ -236,6 +236,38 @@ function help.text(...)
   return t.entry and entry_text(t.entry) or document_text(t.doc)
 end
 
+-- Completion ---------------------------------------------------------------------------------------------
+
+-- What the document of x's type says its objects have, for the REPL's Tab completion: methods, the names
+-- of its entries "m:area"; functions, the module's own entries ("mesh.box": constructors and other
+-- functions that do not take the object first); fields, the names "r.max" of its entries for an object
+-- name that also has methods ("r:percentile"), with the others their usage and text give ("r.max, r.mean,
+-- ..."). Each is a set {name = true}. nil when the type has no document.
+function help.members(x)
+  local topic = topic_by_type(help.documents(), x)
+  if not topic then return nil end
+  local doc, objects = topic.doc, {}
+  local members = {methods = {}, functions = {}, fields = {}}
+  for _, e in ipairs(doc.entries or {}) do
+    local object, method = e.name:match("^([%w_]+):([%w_]+)$")
+    if object then
+      objects[object] = true
+      members.methods[method] = true
+    end
+  end
+  for _, e in ipairs(doc.entries or {}) do
+    local prefix, name = e.name:match("^([%w_]+)%.([%w_]+)$")
+    if prefix == doc.name then
+      members.functions[name] = true
+    elseif prefix and objects[prefix] then
+      for _, s in ipairs {e.name, e.usage or "", e.text or ""} do
+        for field in s:gmatch("%f[%w_.]" .. prefix .. "%.([%a_][%w_]*)") do members.fields[field] = true end
+      end
+    end
+  end
+  return members
+end
+
 function help.usage(progname)
   local doc = require "bonelab.doc.program"
   local out = {format("usage: %s %s", progname, doc.synopsis:match("^%S+%s+(.*)$")), "Available options are:"}

@@ -44,8 +44,8 @@ static void clear_candidates(void) {
 }
 
 /* Replaces the value on top by its metatable's __index, read raw; returns 0 (and pops it) when there is
- * none or it is a function, whose results could only be known by calling it. */
-static int next_in_chain(lua_State *L) {
+ * none or it is a function, whose results could only be known by calling it (then *opaque is set). */
+static int next_in_chain(lua_State *L, int *opaque) {
   if (!lua_getmetatable(L, -1)) {
     lua_pop(L, 1);
     return 0;
@@ -55,6 +55,7 @@ static int next_in_chain(lua_State *L) {
   lua_replace(L, -3);
   lua_pop(L, 1);
   if (lua_type(L, -1) == LUA_TTABLE || lua_type(L, -1) == LUA_TUSERDATA) return 1;
+  if (opaque && lua_type(L, -1) == LUA_TFUNCTION) *opaque = 1;
   lua_pop(L, 1);
   return 0;
 }
@@ -72,7 +73,7 @@ static void get_field(lua_State *L, const char *key, size_t len) {
       }
       lua_pop(L, 1);
     }
-    if (!next_in_chain(L)) {
+    if (!next_in_chain(L, NULL)) {
       lua_pushnil(L);
       return;
     }
@@ -81,38 +82,117 @@ static void get_field(lua_State *L, const char *key, size_t len) {
   lua_pushnil(L);
 }
 
-/* Adds "<head><key><suffix>" for each string key of the table on top that starts with prefix; a function
- * gets "(" so the call can be typed at once. Methods (after ':') must be functions. */
-static void add_keys(lua_State *L, const char *head, size_t hlen, const char *prefix, int methods) {
+/* What the documents say of the type of the value being completed (help.members): the stack indices of
+ * its sets of methods, module functions and fields, 0 for a set it does not have. */
+typedef struct members {
+  int methods, functions, fields;
+} members;
+
+static int in_set(lua_State *L, int set, const char *key, size_t len) {
+  if (set == 0) return 0;
+  lua_pushlstring(L, key, len);
+  int in = lua_rawget(L, set) != LUA_TNIL;
+  lua_pop(L, 1);
+  return in;
+}
+
+/* A module function (mesh.box, mesh.load) found in a userdata's __index is no method of it. */
+static int is_module_function(lua_State *L, const members *m, const char *key, size_t len) {
+  return in_set(L, m->functions, key, len) && !in_set(L, m->methods, key, len);
+}
+
+/* Adds "<head><key>", with "(" for a function so the call can be typed at once. */
+static void add_name(lua_State *L, const char *head, size_t hlen, const char *key, size_t klen, int call) {
+  luaL_Buffer b;
+  luaL_buffinit(L, &b);
+  luaL_addlstring(&b, head, hlen);
+  luaL_addlstring(&b, key, klen);
+  if (call) luaL_addchar(&b, '(');
+  luaL_pushresult(&b);
+  size_t n;
+  const char *s = lua_tolstring(L, -1, &n);
+  add_candidate(s, n);
+  lua_pop(L, 1);
+}
+
+/* Adds a candidate for each string key of the table on top that starts with prefix. Methods (after ':')
+ * must be functions, and not the module functions that the documents name. */
+static void add_keys(lua_State *L, const char *head, size_t hlen, const char *prefix, int methods,
+                     const members *m) {
   size_t plen = strlen(prefix);
   lua_pushnil(L);
   while (lua_next(L, -2)) {
     size_t klen;
     const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tolstring(L, -2, &klen) : NULL;
     int is_function = lua_type(L, -1) == LUA_TFUNCTION;
-    if (key && words_is_name(key, klen) && strncmp(key, prefix, plen) == 0 && (is_function || !methods)) {
-      luaL_Buffer b;
-      luaL_buffinit(L, &b);
-      luaL_addlstring(&b, head, hlen);
-      luaL_addlstring(&b, key, klen);
-      if (is_function) luaL_addchar(&b, '(');
-      luaL_pushresult(&b);
-      size_t n;
-      const char *s = lua_tolstring(L, -1, &n);
-      add_candidate(s, n);
-      lua_pop(L, 1);
-    }
+    if (key && words_is_name(key, klen) && strncmp(key, prefix, plen) == 0 && (is_function || !methods) &&
+        !(methods && is_module_function(L, m, key, klen)))
+      add_name(L, head, hlen, key, klen, is_function);
     lua_pop(L, 1);
   }
 }
 
-/* The keys of the value on top and of its __index chain; pops the value. */
-static void add_chain_keys(lua_State *L, const char *head, size_t hlen, const char *prefix, int methods) {
+/* The keys of the value on top and of its __index chain; pops the value. Returns 1 when the chain ends
+ * in an __index function, whose keys only the documents can tell. */
+static int add_chain_keys(lua_State *L, const char *head, size_t hlen, const char *prefix, int methods,
+                          const members *m) {
+  int opaque = 0;
   for (int depth = 0; depth < MAX_CHAIN; depth++) {
-    if (lua_type(L, -1) == LUA_TTABLE) add_keys(L, head, hlen, prefix, methods);
-    if (!next_in_chain(L)) return;
+    if (lua_type(L, -1) == LUA_TTABLE) add_keys(L, head, hlen, prefix, methods, m);
+    if (!next_in_chain(L, &opaque)) return opaque;
   }
   lua_pop(L, 1);
+  return 0;
+}
+
+/* Adds the names of a documented set that start with prefix (methods with "(" after them). */
+static void add_documented(lua_State *L, int set, const char *head, size_t hlen, const char *prefix, int call) {
+  if (set == 0) return;
+  size_t plen = strlen(prefix);
+  lua_pushnil(L);
+  while (lua_next(L, set)) {
+    size_t klen;
+    const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tolstring(L, -2, &klen) : NULL;
+    if (key && strncmp(key, prefix, plen) == 0) add_name(L, head, hlen, key, klen, call);
+    lua_pop(L, 1);
+  }
+}
+
+/* require("bonelab.help").members(x), in protected mode: the documents are Lua. */
+static int call_members(lua_State *L) {
+  lua_getglobal(L, "require");
+  lua_pushliteral(L, "bonelab.help");
+  lua_call(L, 1, 1);
+  lua_getfield(L, -1, "members");
+  lua_pushvalue(L, 1);
+  lua_call(L, 1, 1);
+  return 1;
+}
+
+/* Pushes what the documents say of the type of the value at idx, for a value of a named type (a userdata
+ * or a table whose metatable has __name); pushes nil and sets no set otherwise, or when help cannot say. */
+static void push_members(lua_State *L, int idx, members *m) {
+  memset(m, 0, sizeof *m);
+  idx = lua_absindex(L, idx);
+  if (luaL_getmetafield(L, idx, "__name") == LUA_TNIL) {
+    lua_pushnil(L);
+    return;
+  }
+  lua_pop(L, 1);
+  lua_pushcfunction(L, call_members);
+  lua_pushvalue(L, idx);
+  if (lua_pcall(L, 1, 1, 0) != LUA_OK || !lua_istable(L, -1)) {
+    lua_pop(L, 1);
+    lua_pushnil(L);
+    return;
+  }
+  int t = lua_gettop(L);
+  int *sets[] = {&m->methods, &m->functions, &m->fields};
+  const char *names[] = {"methods", "functions", "fields"};
+  for (int i = 0; i < 3; i++) {
+    if (lua_getfield(L, t, names[i]) == LUA_TTABLE) *sets[i] = lua_gettop(L);
+    else lua_pop(L, 1);
+  }
 }
 
 static void add_keywords(const char *prefix) {
@@ -142,15 +222,22 @@ static int collect(lua_State *L) {
   const char *sep = strrchr(text, '.');
   const char *colon = strrchr(text, ':');
   if (colon && (!sep || colon > sep)) sep = colon;
+  members none = {0, 0, 0}, m;
   if (sep == NULL) {
     add_keywords(text);
     lua_pushglobaltable(L);
-    add_chain_keys(L, "", 0, text, 0);
+    add_chain_keys(L, "", 0, text, 0, &none);
     return 0;
   }
   if (colon && colon != sep) return 0; /* "a:b.c" is no expression */
-  push_path(L, text, (size_t)(sep - text));
-  add_chain_keys(L, text, (size_t)(sep - text) + 1, sep + 1, *sep == ':');
+  size_t hlen = (size_t)(sep - text) + 1;
+  int method = *sep == ':';
+  push_path(L, text, hlen - 1);
+  int value = lua_gettop(L);
+  push_members(L, value, &m);
+  lua_pushvalue(L, value);
+  if (add_chain_keys(L, text, hlen, sep + 1, method, &m))
+    add_documented(L, method ? m.methods : m.fields, text, hlen, sep + 1, method);
   return 0;
 }
 

@@ -25,6 +25,8 @@ The last paragraph.]],
   entries = {
     {name = "fake.make", usage = "fake.make() -> f", text = [[Makes one.]]},
     {name = "f:size", usage = "f:size() -> n", text = [[How big it is.]]},
+    {name = "f.width", usage = "f.width, f.height -> number", text = [[Also f.depth; not g.other.]]},
+    {name = "g.alone", usage = "g.alone", text = [[A field of an object with no methods: not f's.]]},
   },
 }
 table.insert(require "bonelab.doc", "fake")
@@ -77,6 +79,24 @@ assert(file:read("a") == help.text(fake.make) .. help.text())
 file:close()
 os.remove(path)
 
+-- what the document says an object has, for Tab completion: methods, module functions, fields
+local function names(set)
+  local list = {}
+  for k, v in pairs(set) do
+    assert(v == true)
+    list[#list + 1] = k
+  end
+  table.sort(list)
+  return table.concat(list, " ")
+end
+local members = help.members(f)
+assert(names(members.methods) == "size", names(members.methods))
+assert(names(members.functions) == "make", names(members.functions))
+assert(names(members.fields) == "depth height width", names(members.fields))
+assert(help.members({}) == nil and help.members(nil) == nil and help.members(42) == nil)
+assert(help.members(io.stdout) == nil, "a named type without a document")
+assert(help.members(fake) == nil, "a module table is no object of its module")
+
 -- the usage of bonelab -h
 local usage = help.usage("bonelab")
 assert(usage:match("^usage: bonelab %[options%] %[script %[args%]%]\n"), usage)
@@ -99,6 +119,8 @@ if mesh and mesh.box and package.searchpath then
     assert(help.text(mesh.load):match("^mesh.load%("), help.text(mesh.load))
     assert(help.text("mesh.load") == help.text(mesh.load))
     assert(help.text("mesh.area") == help.text(m.area))
+    local mm = help.members(m)
+    assert(mm.methods.area and mm.functions.box and mm.functions.load and not mm.methods.box, "mesh members")
   end
 end
 print("help: all checks passed")

@@ -156,6 +156,34 @@ def case_complete_mesh_method(s, home):
     result(s, "m:vo\t)", r"6(\.0)?")
 
 
+def case_complete_only_methods(s, home):
+    """m:<Tab><Tab> lists the methods of a mesh, not the module's constructors (mesh.box, mesh.load)."""
+    if not make_mesh(s):
+        return 77
+    s.send("m:\t\t")
+    start = s.seen
+    s.expect(r"m:volume\(")
+    s.expect(r"\n> m:$")
+    listing = s.output[start:s.seen].decode(errors="replace")
+    for constructor in ("m:box(", "m:load(", "m:icosphere(", "m:cylinder(", "m:from("):
+        if constructor in listing:
+            raise pty_session.Failure("m:<Tab> offers %s:\n%s" % (constructor, s.screen()))
+    s.send("\x03")
+    s.expect(PROMPT)
+    result(s, "m:vo\t)", r"6(\.0)?")
+
+
+def case_complete_result(s, home):
+    """A hausdorff result's fields and methods, which its __index function hides, come from its document."""
+    if not make_mesh(s):
+        return 77
+    enter(s, "r = hausdorff(m, m)")
+    result(s, "r.wei\t", r"16(\.0)?")
+    result(s, "r.p9\t", r"0(\.0)?")
+    result(s, "r:perc\t95)", r"0(\.0)?")
+    result(s, "r.forward.n", "8")
+
+
 def case_interrupt(s, home):
     s.send("while true do end\n")
     s.expect(r"while true do end\r?\n")

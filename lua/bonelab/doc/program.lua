@@ -102,7 +102,11 @@ history.]],
      items = {
        {term = "Tab", text = [[Completes the word at the cursor: globals and keywords (mes), fields of tables
 (mesh.lo), and the methods of an object (m:vo completes m:volume(), also for userdata, whose methods are
-in the __index table of their metatable). Inside a string it completes file names.]]},
+in the __index table of their metatable). For an object of one of bonelab's types, its module's
+documentation says more: after m: only methods are offered, not the module's constructors and other
+functions (mesh.box, mesh.load), and the fields and methods of an object that computes them on demand,
+such as a hausdorff result, come from its entries (r.ma completes r.max, r:perc r:percentile(). Inside a
+string it completes file names.]]},
        {term = "Ctrl-C", text = [[While a chunk runs, stops it with the error "interrupted!" and returns to the
 prompt; at the prompt, clears the line or the unfinished chunk. A second Ctrl-C while a chunk is stuck in C
 code ends the program.]]},
@@ -188,6 +192,11 @@ help("program")).]]},
     {name = "help.documents", usage = "help.documents() -> {doc, ...}",
      text = [[The documents of lua/bonelab/doc/ that exist, in the order of the man page. scripts/gen-man
 makes the man page of them.]]},
+    {name = "help.members", usage = "help.members(x) -> {methods =, functions =, fields =} or nil",
+     text = [[What the documentation of x's type says its objects have, for the REPL's Tab completion: the
+names of its methods (entries m:area), of its module's own functions (entries mesh.box, which are no
+methods), and of its fields (entries r.max, and the r.name their usage and text mention), each as a set
+{name = true}. nil when x's type has no document.]]},
     {name = "help.paragraphs", usage = "help.paragraphs(text) -> {{verbatim = boolean, lines}, ...}",
      text = [[Splits the text of a document into its paragraphs: blank lines separate them, and a paragraph
 indented further than the text is verbatim (code). The common indentation is removed.]]},
