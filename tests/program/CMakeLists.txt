@@ -9,7 +9,8 @@ set_tests_properties(program/interpreter PROPERTIES TIMEOUT 60)
 
 find_program(PYTHON3 python3)
 set(REPL_CASES expression continuation error table table_mesh help complete_global complete_filename
-    complete_field complete_method complete_mesh_method complete_only_methods complete_result interrupt cancel_line suspend history eof)
+    complete_field complete_method complete_mesh_method complete_only_methods complete_result interrupt cancel_line suspend history
+    history_multiline history_file eof)
 foreach(case IN LISTS REPL_CASES)
   if(PYTHON3)
     add_test(NAME program/repl_${case}

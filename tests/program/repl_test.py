@@ -50,6 +50,14 @@ def make_mesh(s):
     return True
 
 
+def check_history(home, entries):
+    """The history file holds its header and these entries, as written (escaped)."""
+    with open(os.path.join(home, ".bonelab_history")) as f:
+        lines = f.read().splitlines()
+    if lines != ["#bonelab history 2"] + entries:
+        raise pty_session.Failure("history file holds %r" % lines[:5] + (" ..." if len(lines) > 5 else ""))
+
+
 def quit_session(s):
     s.send("\x04")
     status = s.wait()
@@ -212,16 +220,48 @@ def case_history(s, home):
     enter(s, "h = 1")
     enter(s, "h = 2")
     quit_session(s)
-    with open(os.path.join(home, ".bonelab_history")) as f:
-        lines = f.read().splitlines()
-    if lines != ["h = 1", "h = 2"]:
-        raise pty_session.Failure("history file holds %r" % lines)
+    check_history(home, ["h = 1", "h = 2"])
     # a second session sees the first one's history: Up recalls "h = 2"
     s = start(home)
     enter(s, "h = nil")
     enter(s, "\x1b[A\x1b[A")  # Up twice: "h = 2"
     result(s, "h", "2")
     quit_session(s)
+    return "ended"
+
+
+def case_history_multiline(s, home):
+    """A chunk of several lines is one entry, in the session and in the file."""
+    enter(s, "function f()", MORE)
+    enter(s, "  return 'a\\\\b'", MORE)  # a backslash, which the file escapes
+    enter(s, "end")
+    quit_session(s)
+    check_history(home, ["function f()\\n  return 'a\\\\\\\\b'\\nend"])
+    s = start(home)
+    enter(s, "\x1b[A")  # Up once: the whole function, run as one chunk
+    result(s, "f()", r"a\\b")
+    quit_session(s)
+    return "ended"
+
+
+def case_history_file(s, home):
+    """A file of an older bonelab (one entry a line, no header) is read, cut to 1000 entries when written,
+    replaced whole (no temporary file left beside it) and readable by its owner only."""
+    quit_session(s)
+    old = ["old = %d" % i for i in range(1200)]
+    with open(os.path.join(home, ".bonelab_history"), "w") as f:
+        f.write("\n".join(old) + "\n")
+    s = start(home)
+    enter(s, "\x1b[A")  # the last entry of the old file: old = 1199
+    result(s, "old", "1199")
+    quit_session(s)
+    check_history(home, old[201:] + ["old"])
+    left = sorted(os.listdir(home))
+    if left != [".bonelab_history"]:
+        raise pty_session.Failure("the home folder holds %r" % left)
+    mode = os.stat(os.path.join(home, ".bonelab_history")).st_mode & 0o777
+    if mode != 0o600:
+        raise pty_session.Failure("history file mode %o, expected 600" % mode)
     return "ended"
 
 

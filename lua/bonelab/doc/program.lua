@@ -114,7 +114,8 @@ code ends the program.]]},
        {term = "Ctrl-Z", text = [[Stops bonelab as a shell job, with the terminal as it was; fg brings back the
 prompt and the line being typed.]]},
        {term = "Up, Down, Ctrl-R", text = [[Walk and search the history, which is kept in the history file
-(see FILES).]]},
+(see FILES). A chunk of several lines, such as a function, is one entry: it comes back whole, and Enter
+runs it again.]]},
      }},
   },
 
@@ -159,7 +160,11 @@ the heap goes back to the system once it exceeds 256 MB, so the resident size st
 a session. Closest-point hierarchies of 2 MB or more are mapped directly, with transparent huge pages
 asked for, and unmapped when their mesh is freed or its index is rebuilt after a change.]]},
     {title = "FILES", items = {
-       {term = "~/.bonelab_history", text = [[The REPL's history, kept to its last 1000 entries.]]},
+       {term = "~/.bonelab_history", text = [[The REPL's history, kept to its last 1000 entries: after the
+line "#bonelab history 2", one entry a line, the newlines of a chunk of several lines written as \n and
+backslashes as \\. A file without that first line, from an older bonelab, is read one entry a line. Each
+chunk is saved when it is entered, by writing the whole file anew and renaming it over the old one, so that
+the file is never left half written; it is readable by its owner only.]]},
     }},
     {title = "ENVIRONMENT", items = {
        {term = "BONELAB_INIT_5_4, BONELAB_INIT", text = [[Lua code run before the options and the script, or,
