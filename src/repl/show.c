@@ -9,6 +9,10 @@
 
 #include "repl/words.h"
 
+/* A string or a tostring is cut to fit only in this many columns or more; in fewer, "<func...>" would say
+ * nothing, and the table around it is cut instead. */
+#define CUT_WIDTH 16
+
 /* The entries of a table in the order shown: t[1], t[2], ... up to the first nil, then the other keys. */
 typedef struct entries {
   int table, keys; /* stack indices: the table, and the list of its other keys, sorted */
@@ -116,26 +120,37 @@ static size_t escape(unsigned char c, char out[8]) {
   return 1;
 }
 
-/* Pushes the string at idx quoted; one longer than width is cut, with "..." before the closing quote (not
- * inside a UTF-8 character). Returns whether it was cut. */
-static int push_quoted(lua_State *L, int idx, size_t width) {
-  size_t len, full = 2;
-  const char *s = lua_tolstring(L, idx, &len);
+static int is_continuation(char c) {
+  return ((unsigned char)c & 0xC0) == 0x80;
+}
+
+/* The length of the escaped bytes s[i..j), and j: the end of the UTF-8 character at i. */
+static size_t escaped_char(const char *s, size_t len, size_t i, size_t *j) {
   char esc[8];
-  for (size_t i = 0; i < len; i++) full += escape((unsigned char)s[i], esc);
+  size_t n = escape((unsigned char)s[i], esc);
+  for (*j = i + 1; *j < len && is_continuation(s[*j]); (*j)++) n += escape((unsigned char)s[*j], esc);
+  return n;
+}
+
+/* Pushes the string at idx quoted; one longer than width (at least CUT_WIDTH) is cut, with "..." before
+ * the closing quote, between UTF-8 characters. Returns whether it was cut. */
+static int push_quoted(lua_State *L, int idx, size_t width) {
+  size_t len, full = 2, j;
+  const char *s = lua_tolstring(L, idx, &len);
+  for (size_t i = 0; i < len; i = j) full += escaped_char(s, len, i, &j);
+  int cut = full > width && width >= CUT_WIDTH;
   luaL_Buffer b;
   luaL_buffinit(L, &b);
   luaL_addchar(&b, '"');
   size_t used = 2;
-  int cut = 0;
-  for (size_t i = 0; i < len; i++) {
-    size_t n = escape((unsigned char)s[i], esc);
-    if (full > width && ((unsigned char)s[i] & 0xC0) != 0x80 && used + n + 3 > width) {
+  for (size_t i = 0; i < len; i = j) {
+    size_t n = escaped_char(s, len, i, &j);
+    if (cut && used + n + 3 > width) {
       luaL_addstring(&b, "...");
-      cut = 1;
       break;
     }
-    luaL_addlstring(&b, esc, n);
+    char esc[8];
+    for (size_t k = i; k < j; k++) luaL_addlstring(&b, esc, escape((unsigned char)s[k], esc));
     used += n;
   }
   luaL_addchar(&b, '"');
@@ -143,16 +158,16 @@ static int push_quoted(lua_State *L, int idx, size_t width) {
   return cut;
 }
 
-/* Pushes "<tostring(v)>" of the value at idx: its first line, cut to width. Returns whether it was cut to
- * the width. */
+/* Pushes "<tostring(v)>" of the value at idx: its first line, cut to width when that is at least
+ * CUT_WIDTH. Returns whether it was cut to the width. */
 static int push_bracketed(lua_State *L, int idx, size_t width) {
   size_t len;
   const char *s = luaL_tolstring(L, idx, &len);
   size_t n = strcspn(s, "\n");
   int more = n < len, cut = 0;
-  if (n + 2 > width) {
-    n = width > 5 ? width - 5 : 0;
-    while (n > 0 && ((unsigned char)s[n] & 0xC0) == 0x80) n--;
+  if (n + 2 > width && width >= CUT_WIDTH) {
+    n = width - 5;
+    while (n > 0 && is_continuation(s[n])) n--;
     more = cut = 1;
   }
   luaL_Buffer b;
