@@ -153,6 +153,7 @@ int mesh_weld(mesh_t *m) {
       if (m->faces[i] < m->nvertices) m->faces[i] = remap[m->faces[i]];
     weld_hand_over(&w, m);
     mesh_clear_fields(m);
+    mesh_clear_labels(m);
     mesh_touch(m);
   }
   free(remap);

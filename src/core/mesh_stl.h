@@ -26,7 +26,7 @@ extern "C" {
 mesh_t *stl_read_binary(FILE *f, uint32_t nfaces, char err[BL_ERRLEN]);
 
 /* Merges bit-identical vertices of m in place: faces are renumbered, the vertex array shrinks, first
- * occurrences keep their order. Fields are dropped if the count changes. Returns 0, or -1 (out of memory,
+ * occurrences keep their order. Fields and label sets are dropped if the count changes. Returns 0, or -1 (out of memory,
  * m unchanged). */
 int mesh_weld(mesh_t *m);
 
