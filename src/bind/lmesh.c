@@ -537,6 +537,103 @@ static int l_mesh_fields(lua_State *L) {
   return 1;
 }
 
+/* ---- per-vertex label sets ---- */
+
+/* Item i (1-based) of the table at arg as a label: an integer number in int32_t's range. */
+static int32_t checklabel(lua_State *L, int arg, lua_Integer i) {
+  lua_rawgeti(L, arg, i);
+  int isint = 0;
+  lua_Integer x = lua_type(L, -1) == LUA_TNUMBER ? lua_tointegerx(L, -1, &isint) : 0;
+  if (!isint) {
+    double d = lua_tonumber(L, -1);
+    const char *what = lua_type(L, -1) != LUA_TNUMBER ? luaL_typename(L, -1)
+                       : isnan(d)                     ? "nan"
+                                                      : lua_pushfstring(L, "%f", d);
+    luaL_argerror(L, arg, lua_pushfstring(L, "label %I is not an integer (%s)", i, what));
+  }
+  if (x < INT32_MIN || x > INT32_MAX)
+    luaL_argerror(L, arg, lua_pushfstring(L, "label %I (%I) is outside -2147483648..2147483647", i, x));
+  lua_pop(L, 1);
+  return (int32_t)x;
+}
+
+/* The names table {[label] = "name"} at arg into a scratch array on the stack; returns their count. The
+ * names point into the table, which stays on the stack. */
+static size_t checklabelnames(lua_State *L, int arg, mesh_label_name_t **names) {
+  *names = NULL;
+  if (lua_isnoneornil(L, arg)) return 0;
+  luaL_checktype(L, arg, LUA_TTABLE);
+  size_t n = 0;
+  for (lua_pushnil(L); lua_next(L, arg); lua_pop(L, 1)) n++;
+  *names = (mesh_label_name_t *)lua_newuserdatauv(L, (n ? n : 1) * sizeof **names, 0);
+  size_t i = 0;
+  for (lua_pushnil(L); lua_next(L, arg); lua_pop(L, 1), i++) {
+    int isint = 0;
+    lua_Integer label = lua_type(L, -2) == LUA_TNUMBER ? lua_tointegerx(L, -2, &isint) : 0;
+    if (!isint || label < INT32_MIN || label > INT32_MAX)
+      luaL_argerror(L, arg, lua_pushfstring(L, "names: key '%s' is not an integer label", luaL_tolstring(L, -2, NULL)));
+    size_t len;
+    const char *name = lua_type(L, -1) == LUA_TSTRING ? lua_tolstring(L, -1, &len) : NULL;
+    if (!name)
+      luaL_argerror(L, arg, lua_pushfstring(L, "names: the name of label %I must be a string, got %s", label,
+                                            luaL_typename(L, -1)));
+    if (len == 0 || strlen(name) != len)
+      luaL_argerror(L, arg, lua_pushfstring(L, "names: the name of label %I must not be empty nor hold a NUL",
+                                            label));
+    (*names)[i].value = (int32_t)label;
+    (*names)[i].name = (char *)name;
+  }
+  return n;
+}
+
+static int l_mesh_set_labels(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  size_t len;
+  const char *name = luaL_checklstring(L, 2, &len);
+  luaL_argcheck(L, *name && strlen(name) == len, 2, "label set name must be a non-empty string without NUL");
+  size_t n = checklength(L, 3, "values");
+  lua_settop(L, 4); /* the scratch arrays go above the arguments */
+  if (n != m->nvertices)
+    luaL_argerror(L, 3, lua_pushfstring(L, "%I labels expected (one per vertex), got %I",
+                                        (lua_Integer)m->nvertices, (lua_Integer)n));
+  int32_t *v = (int32_t *)lua_newuserdatauv(L, (n ? n : 1) * sizeof *v, 0);
+  for (size_t i = 0; i < n; i++) v[i] = checklabel(L, 3, (lua_Integer)i + 1);
+  mesh_label_name_t *names;
+  size_t nnames = checklabelnames(L, 4, &names);
+  char err[BL_ERRLEN];
+  if (mesh_set_labels(m, name, v, names, nnames, err) != 0) return luaL_error(L, "%s", err);
+  lua_settop(L, 1);
+  return 1;
+}
+
+/* m:labels(name) -> values, names | nil, message */
+static int l_mesh_labels(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  const mesh_labels_t *l = mesh_get_labels(m, luaL_checkstring(L, 2));
+  if (!l) return bl_fail(L, lua_pushfstring(L, "the mesh has no label set '%s'", lua_tostring(L, 2)));
+  lua_createtable(L, (int)m->nvertices, 0);
+  for (size_t i = 0; i < m->nvertices; i++) {
+    lua_pushinteger(L, l->values[i]);
+    lua_rawseti(L, -2, (lua_Integer)i + 1);
+  }
+  lua_createtable(L, 0, (int)l->nnames);
+  for (size_t i = 0; i < l->nnames; i++) {
+    lua_pushstring(L, l->names[i].name);
+    lua_rawseti(L, -2, l->names[i].value);
+  }
+  return 2;
+}
+
+static int l_mesh_label_sets(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  lua_createtable(L, (int)m->nlabels, 0);
+  for (size_t i = 0; i < m->nlabels; i++) {
+    lua_pushstring(L, m->labels[i].name);
+    lua_rawseti(L, -2, (lua_Integer)i + 1);
+  }
+  return 1;
+}
+
 static const luaL_Reg functions[] = {
   {"load", l_mesh_load},           {"from", l_mesh_from},
   {"icosphere", l_mesh_icosphere}, {"box", l_mesh_box},
@@ -554,6 +651,8 @@ static const luaL_Reg functions[] = {
   {"transform", l_mesh_transform}, {"check", l_mesh_check},
   {"repair", l_mesh_repair},       {"set_field", l_mesh_set_field},
   {"field", l_mesh_field},         {"fields", l_mesh_fields},
+  {"set_labels", l_mesh_set_labels}, {"labels", l_mesh_labels},
+  {"label_sets", l_mesh_label_sets},
   {NULL, NULL},
 };
 

@@ -81,6 +81,44 @@ checkerr("the mesh has no field 'labels'", s.save, s, dir .. "/s.ply", {field = 
 checkerr("option 'range': min must be below max", s.save, s, dir .. "/s.ply", {field = "deviation", range = {1, 0}})
 os.execute("rm -rf '" .. dir .. "'")
 
+-- label sets: integers per vertex with names of their values, kept by copy, dropped by a repair
+local lb = mesh.box(1)
+local regions = {1, 1, 1, 1, 2, 2, 2, 7}
+assert(lb:set_labels("regions", regions, {[1] = "head", [2] = "neck"}) == lb)
+regions[1] = 5 -- the mesh has its own copy
+local values, names = lb:labels("regions")
+assert(values[1] == 1 and values[8] == 7 and #values == 8 and math.type(values[1]) == "integer")
+assert(names[1] == "head" and names[2] == "neck" and names[7] == nil)
+assert(lb:set_labels("side", {0, 0, 0, 0, 1, 1, 1, 1}):label_sets()[2] == "side")
+assert(next(select(2, lb:labels("side"))) == nil, "a set without names has an empty names table")
+assert(#lb:fields() == 0, "label sets are not fields")
+local lc = lb:copy()
+assert(lc:labels("regions")[8] == 7 and select(2, lc:labels("regions"))[2] == "neck" and #lc:label_sets() == 2)
+lb:set_labels("regions", {3, 3, 3, 3, 3, 3, 3, 3}) -- replaces, names and all
+assert(lb:labels("regions")[1] == 3 and next(select(2, lb:labels("regions"))) == nil and #lb:label_sets() == 2)
+assert(lc:labels("regions")[1] == 1, "the copy is independent")
+lb:translate(1, 0, 0)
+assert(lb:labels("side")[5] == 1, "moving vertices keeps the labels")
+lc:repair({orient = false})
+assert(#lc:label_sets() == 0, "a repair may renumber vertices: it drops the label sets")
+t.checkfail("the mesh has no label set 'regions'", lc:labels("regions"))
+checkerr("8 labels expected (one per vertex), got 2", lb.set_labels, lb, "r", {1, 2})
+checkerr("bad argument #3 to 'bonelab.mesh.set_labels' (table expected, got number)", lb.set_labels, lb, "r", 1)
+checkerr("label 8 is not an integer (1.5)", lb.set_labels, lb, "r", {1, 1, 1, 1, 1, 1, 1, 1.5})
+checkerr("label 2 is not an integer (nan)", lb.set_labels, lb, "r", {1, 0 / 0, 1, 1, 1, 1, 1, 1})
+checkerr("label 1 is not an integer (string)", lb.set_labels, lb, "r", {"1", 1, 1, 1, 1, 1, 1, 1})
+checkerr("label 3 (4294967296) is outside -2147483648..2147483647", lb.set_labels, lb, "r",
+         {1, 1, 2 ^ 32 // 1, 1, 1, 1, 1, 1})
+checkerr("label set name must be a non-empty string", lb.set_labels, lb, "", {1, 1, 1, 1, 1, 1, 1, 1})
+checkerr("label set name 'my regions' is not one word", lb.set_labels, lb, "my regions", {1, 1, 1, 1, 1, 1, 1, 1})
+checkerr("names: key 'head' is not an integer label", lb.set_labels, lb, "r", {1, 1, 1, 1, 1, 1, 1, 1}, {head = 1})
+checkerr("names: the name of label 1 must be a string, got number", lb.set_labels, lb, "r",
+         {1, 1, 1, 1, 1, 1, 1, 1}, {[1] = 3})
+checkerr("names: the name of label 2 must not be empty", lb.set_labels, lb, "r", {1, 1, 1, 1, 1, 1, 1, 1}, {[2] = ""})
+checkerr("label set 'r': the name 'a' is given to labels 1 and 2", lb.set_labels, lb, "r",
+         {1, 1, 1, 1, 1, 1, 1, 1}, {[1] = "a", [2] = "a"})
+assert(#lb:label_sets() == 2, "a failed set_labels adds nothing")
+
 -- misuse raises, naming the argument
 checkerr("bonelab.mesh expected, got nil", mesh.area, nil)
 checkerr("vertex 9 out of range 1..8", b.vertex, b, 9)

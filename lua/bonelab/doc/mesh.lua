@@ -40,7 +40,7 @@ that is a device (/dev/null), a FIFO or a folder is refused ("not a regular file
      text = [[An axis-aligned box centred at the origin, 8 vertices and 12 faces.]]},
     {name = "mesh.cylinder", usage = "mesh.cylinder([radius = 1 [, height = 1 [, segments = 32]]]) -> m",
      text = [[A closed cylinder along z from 0 to height, with a centre vertex on each cap.]]},
-    {name = "m:copy", usage = "m:copy() -> m2", text = [[An independent copy, with the fields.]]},
+    {name = "m:copy", usage = "m:copy() -> m2", text = [[An independent copy, with the fields and label sets.]]},
     {name = "m:close", usage = "m:close()",
      text = [[Frees the mesh now rather than at garbage collection. Calling it again does nothing.]]},
     {name = "m:nvertices", usage = "m:nvertices() -> n (also #m)", text = [[The number of vertices.]]},
@@ -88,11 +88,24 @@ Fixes what is safe to fix, each step on by default: weld vertices with identical
 tolerance mm, default 0: exact), remove degenerate and duplicate faces and unreferenced vertices, and
 orient the faces consistently per component, outward for closed components. Returns the counts
 (welded_vertices, removed_degenerate, removed_duplicate_faces, removed_unreferenced, flipped_faces)
-and a one-line summary. Fields are dropped, since vertices may be renumbered.]]},
+and a one-line summary. Fields and label sets are dropped, since vertices may be renumbered.]]},
     {name = "m:set_field", usage = "m:set_field(name, values) -> m",
      text = [[Stores a per-vertex scalar field (one number per vertex), replacing one of the same name.
 m:save writes fields to PLY and VTP, so MeshLab and ParaView show them.]]},
     {name = "m:field", usage = "m:field(name) -> values | nil, message", text = [[A copy of a per-vertex field.]]},
     {name = "m:fields", usage = "m:fields() -> {name, ...}", text = [[The names of the mesh's fields.]]},
+    {name = "m:set_labels", usage = "m:set_labels(name, values [, names]) -> m",
+     text = [[
+Stores a per-vertex label set: one integer per vertex (in -2147483648..2147483647; a segmentation into
+regions, a transferred labelling), under a one-word name, replacing a set of the same name. names gives
+names to label values, {[1] = "head", [2] = "neck"}; a name may not be given to two values. m:copy()
+keeps the label sets; m:repair() drops them (vertices may be renumbered), as it drops fields. m:save
+writes them to PLY (an int vertex property named after the set; its names in a header comment) and to
+VTP (an Int32 point-data array), and mesh.load reads them back from PLY. hausdorff's regions option
+takes a label set's name.]]},
+    {name = "m:labels", usage = "m:labels(name) -> values, names | nil, message",
+     text = [[A copy of a label set's values (one integer per vertex) and of its names ({[label] = name},
+empty when the values have no names).]]},
+    {name = "m:label_sets", usage = "m:label_sets() -> {name, ...}", text = [[The names of the mesh's label sets.]]},
   },
 }
