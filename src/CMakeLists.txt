@@ -20,6 +20,7 @@ add_library(bonelab_core STATIC
   core/mesh_io.c
   core/mesh_stl.c
   core/mesh_precheck.c
+  core/mesh_ply_labels.c
   core/mesh_vtp.c
   core/colormap.c
   core/mesh_geometry.c

@@ -174,15 +174,21 @@ static int l_mesh_copy(lua_State *L) {
 static int l_mesh_save(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
   const char *path = luaL_checkstring(L, 2);
-  static const char *const known[] = {"binary", "field", "range", "colormap", NULL};
+  static const char *const known[] = {"binary", "field", "range", "colormap", "labels", "colors", NULL};
   static const char *const colormaps[] = {"diverging", "sequential", NULL};
   bl_checkoptions(L, 3, known);
   mesh_save_options_t o = {0};
   o.binary = bl_optboolean(L, 3, "binary", 1); /* binary STL and PLY, appended raw VTP; OBJ and OFF are text */
   o.field = bl_optstring(L, 3, "field", NULL);
   o.colormap = colormaps[bl_optchoice(L, 3, "colormap", "diverging", colormaps)];
+  o.labels = bl_optstring(L, 3, "labels", NULL);
+  o.colors = bl_optboolean(L, 3, "colors", 0);
   if (o.field && !mesh_get_field(m, o.field))
     luaL_argerror(L, 3, lua_pushfstring(L, "option 'field': the mesh has no field '%s'", o.field));
+  if (o.labels && !mesh_get_labels(m, o.labels))
+    luaL_argerror(L, 3, lua_pushfstring(L, "option 'labels': the mesh has no label set '%s'", o.labels));
+  luaL_argcheck(L, !(o.field && o.labels), 3, "options 'field' and 'labels' exclude each other");
+  luaL_argcheck(L, !o.colors || o.labels, 3, "option 'colors' needs option 'labels'");
   if (!lua_isnoneornil(L, 3) && lua_getfield(L, 3, "range") != LUA_TNIL) {
     double r[3] = {0, 0, 0};
     luaL_argcheck(L, lua_istable(L, -1) && luaL_len(L, -1) == 2, 3, "option 'range': {min, max} expected");

@@ -93,3 +93,14 @@ void colormap_apply(colormap_kind_t kind, const double *values, size_t n, double
     lab_to_rgb(p, out);
   }
 }
+
+void colormap_labels(const int32_t *labels, size_t n, unsigned char *rgb) {
+  static const unsigned char unlabelled[3] = {200, 200, 200};
+  static const unsigned char okabe_ito[7][3] = {{230, 159, 0}, {86, 180, 233}, {0, 158, 115}, {240, 228, 66},
+                                                {0, 114, 178}, {213, 94, 0},   {204, 121, 167}};
+  for (size_t i = 0; i < n; i++) {
+    int64_t k = ((int64_t)labels[i] - 1) % 7; /* in int64_t: INT32_MIN - 1 would overflow */
+    const unsigned char *c = labels[i] == 0 ? unlabelled : okabe_ito[k < 0 ? k + 7 : k];
+    memcpy(rgb + 3 * i, c, 3);
+  }
+}

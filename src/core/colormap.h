@@ -4,11 +4,16 @@
  *   COLORMAP_DIVERGING  blue (59, 76, 192) - light grey (221, 221, 221) - red (180, 4, 38), the end colours of
  *                       Moreland's "cool to warm" map: for signed deviations, grey at the middle of the range.
  *   COLORMAP_SEQUENTIAL light yellow (255, 255, 204) to dark red (128, 0, 38): for unsigned distances.
- * Values outside the range are clamped to its ends; NaN becomes mid grey (128, 128, 128). */
+ * Values outside the range are clamped to its ends; NaN becomes mid grey (128, 128, 128).
+ * Labels (integers naming regions, not quantities) get colours that tell neighbours apart instead: label 0,
+ * often "unlabelled", light grey (200, 200, 200); label L otherwise the colour (L - 1) mod 7 of Okabe and
+ * Ito's palette for colour-blind readers without its black: orange, sky blue, bluish green, yellow, blue,
+ * vermillion, reddish purple. */
 #ifndef BONELAB_COLORMAP_H
 #define BONELAB_COLORMAP_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -27,6 +32,9 @@ void colormap_default_range(colormap_kind_t kind, const double *values, size_t n
  * everything to the middle colour. */
 void colormap_apply(colormap_kind_t kind, const double *values, size_t n, double lo, double hi,
                     unsigned char *rgb);
+
+/* rgb: n by 3 bytes, written: the colours of n labels (above). */
+void colormap_labels(const int32_t *labels, size_t n, unsigned char *rgb);
 
 #ifdef __cplusplus
 }

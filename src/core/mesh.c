@@ -192,7 +192,7 @@ static char *dup_string(const char *s) {
 }
 
 /* A set's name becomes a PLY property name and a word of a PLY comment: one word, printable. */
-static int is_word(const char *s) {
+int mesh_label_set_name_ok(const char *s) {
   if (!*s) return 0;
   for (; *s; s++)
     if (isspace((unsigned char)*s) || iscntrl((unsigned char)*s)) return 0;
@@ -251,7 +251,7 @@ nomem:
 
 int mesh_set_labels(mesh_t *m, const char *name, const int32_t *values, const mesh_label_name_t *names,
                     size_t nnames, char err[BL_ERRLEN]) {
-  if (!is_word(name)) {
+  if (!mesh_label_set_name_ok(name)) {
     if (err) snprintf(err, BL_ERRLEN, "label set name '%s' is not one word (no spaces nor control characters)",
                       name);
     return -1;

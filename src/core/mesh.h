@@ -83,6 +83,8 @@ void mesh_clear_fields(mesh_t *m);
 int mesh_set_labels(mesh_t *m, const char *name, const int32_t *values, const mesh_label_name_t *names,
                     size_t nnames, char err[BL_ERRLEN]);
 const mesh_labels_t *mesh_get_labels(const mesh_t *m, const char *name);
+/* Whether name can name a label set: one word, not empty, without whitespace nor control characters. */
+int mesh_label_set_name_ok(const char *name);
 /* The name of value in l, or NULL. */
 const char *mesh_label_name(const mesh_labels_t *l, int32_t value);
 /* The value called name in l: 0 and *value, or -1 when no value has that name. */

@@ -22,6 +22,7 @@
 #include "atomic_file.h"
 #include "colormap.h"
 #include "meshio.h"
+#include "mesh_ply_labels.h"
 #include "mesh_precheck.h"
 #include "mesh_stl.h"
 #include "mesh_vtp.h"
@@ -155,6 +156,7 @@ mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL
   size_t nhead = read_head(f, head, PROBE_BYTES + 1);
 
   mesh_t *m = NULL;
+  ply_extras_t extras = {0};
   int status = 0, weld = 0;
   if (strcmp(format, "stl") == 0) {
     int binary = 0;
@@ -171,7 +173,7 @@ mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL
     }
     weld = 1;
   } else if (strcmp(format, "ply") == 0) {
-    status = precheck_ply(f, head, nhead, size, problem);
+    status = precheck_ply(f, head, nhead, size, &extras, problem);
   } else if (strcmp(format, "off") == 0) {
     status = precheck_off(f, head, size, problem);
   } else if (strcmp(format, "obj") == 0) {
@@ -192,6 +194,8 @@ mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL
       }
     }
   }
+  if (status == 0 && extras.nints) status = ply_labels_apply(m, &extras, problem);
+  ply_extras_free(&extras);
   /* Binary STL is welded while read. OpenMesh's ASCII STL reader merges equal corners itself (checked by
    * asciiStlCornersAreWelded); the weld runs anyway, so that both kinds follow one rule (bit-identical
    * coordinates, -0 = +0) whatever OpenMesh's epsilon does. Welding twice changes nothing. */
@@ -232,28 +236,102 @@ static int write_vtp(const mesh_t *m, int fd, int binary, const char *active, ch
   return status;
 }
 
-static int write_openmesh(const mesh_t *m, const char *tmp, int fd, int binary, const mesh_field_t *field,
-                          const mesh_save_options_t *opts, colormap_kind_t kind, char *problem) {
+/* What shows on a mesh saved: a field (its colours), a label set (its colours on request), neither. */
+typedef struct shown {
+  const mesh_field_t *field;
+  const mesh_labels_t *labels;
+  int colors;
+} shown_t;
+
+/* PLY's label sets (every one of m's, as int properties) into w; NULL names and values for none. */
+static int ply_label_options(const mesh_t *m, meshio_write_options_t *w, char *problem) {
+  const char **names = malloc((m->nlabels ? m->nlabels : 1) * sizeof *names);
+  const int32_t **values = malloc((m->nlabels ? m->nlabels : 1) * sizeof *values);
+  char *comments = ply_labels_comments(m, problem);
+  if (!names || !values || !comments) {
+    free(names), free(values), free(comments);
+    if (comments) snprintf(problem, BL_ERRLEN, "not enough memory");
+    return -1;
+  }
+  for (size_t i = 0; i < m->nlabels; i++) names[i] = m->labels[i].name, values[i] = m->labels[i].values;
+  w->nlabels = m->nlabels;
+  w->label_names = names;
+  w->labels = values;
+  w->comments = comments;
+  return 0;
+}
+
+static int write_openmesh(const mesh_t *m, const char *tmp, int fd, int binary, const char *format,
+                          const shown_t *show, const mesh_save_options_t *opts, colormap_kind_t kind,
+                          char *problem) {
   close(fd); /* OpenMesh opens the file by name */
   meshio_data_t d = {m->nvertices, m->nfaces, m->vertices, m->faces};
-  meshio_write_options_t w = {binary, NULL, NULL, NULL};
+  meshio_write_options_t w = {binary, NULL, NULL, NULL, 0, NULL, NULL, NULL};
   unsigned char *rgb = NULL;
-  if (field) {
+  if (show->field || show->colors) {
     rgb = malloc((m->nvertices ? m->nvertices : 1) * 3);
     if (!rgb) {
       snprintf(problem, BL_ERRLEN, "not enough memory");
       return -1;
     }
+    w.colors = rgb;
+  }
+  if (show->field) {
+    const mesh_field_t *field = show->field;
     double lo = opts->range_min, hi = opts->range_max;
     if (lo == hi) colormap_default_range(kind, field->values, m->nvertices, &lo, &hi);
     colormap_apply(kind, field->values, m->nvertices, lo, hi, rgb);
     w.field_name = field->name;
     w.field = field->values;
-    w.colors = rgb;
   }
-  int status = meshio_write(tmp, &d, &w, problem, BL_ERRLEN);
+  if (show->colors) colormap_labels(show->labels->values, m->nvertices, rgb);
+  int status = strcmp(format, "ply") == 0 && m->nlabels ? ply_label_options(m, &w, problem) : 0;
+  if (status == 0) status = meshio_write(tmp, &d, &w, problem, BL_ERRLEN) != 0 ? -1 : 0;
   free(rgb);
-  return status != 0 ? -1 : 0;
+  free((void *)w.label_names);
+  free((void *)w.labels);
+  free((void *)w.comments);
+  return status;
+}
+
+/* The checks of what opts asks to show. Returns 0, or -1 with the problem. */
+static int check_shown(const mesh_t *m, const char *format, const mesh_save_options_t *opts, shown_t *show,
+                       char *problem) {
+  int ply_or_vtp = strcmp(format, "ply") == 0 || strcmp(format, "vtp") == 0;
+  memset(show, 0, sizeof *show);
+  if (opts && opts->field) {
+    if (!(show->field = mesh_get_field(m, opts->field))) {
+      snprintf(problem, BL_ERRLEN, "no field '%s' on this mesh", opts->field);
+      return -1;
+    }
+    if (!ply_or_vtp) {
+      snprintf(problem, BL_ERRLEN, "a field can only be saved to PLY or VTP, not %s", format);
+      return -1;
+    }
+  }
+  if (opts && opts->labels) {
+    if (!(show->labels = mesh_get_labels(m, opts->labels))) {
+      snprintf(problem, BL_ERRLEN, "no label set '%s' on this mesh", opts->labels);
+      return -1;
+    }
+    if (!ply_or_vtp) {
+      snprintf(problem, BL_ERRLEN, "labels can only be saved to PLY or VTP, not %s", format);
+      return -1;
+    }
+    if (show->field) {
+      snprintf(problem, BL_ERRLEN, "a field and labels cannot both be shown");
+      return -1;
+    }
+  }
+  if (opts && opts->colors) {
+    if (!show->labels) {
+      snprintf(problem, BL_ERRLEN, "colours need a label set to show (option labels)");
+      return -1;
+    }
+    show->colors = strcmp(format, "ply") == 0;
+  }
+  if (strcmp(format, "ply") == 0) return ply_labels_check(m, show->field ? show->field->name : NULL, problem);
+  return 0;
 }
 
 int mesh_save(const mesh_t *m, const char *path, const mesh_save_options_t *opts, char err[BL_ERRLEN]) {
@@ -266,18 +344,11 @@ int mesh_save(const mesh_t *m, const char *path, const mesh_save_options_t *opts
     return -1;
   }
   int binary = opts ? opts->binary : 1;
-  const mesh_field_t *field = NULL;
+  shown_t show;
   colormap_kind_t kind = COLORMAP_DIVERGING;
-  if (opts && opts->field) {
-    field = mesh_get_field(m, opts->field);
-    if (!field) {
-      fail(err, "save", path, "no field '%s' on this mesh", opts->field);
-      return -1;
-    }
-    if (strcmp(format, "ply") != 0 && strcmp(format, "vtp") != 0) {
-      fail(err, "save", path, "a field can only be saved to PLY or VTP, not %s", format);
-      return -1;
-    }
+  if (check_shown(m, format, opts, &show, problem) != 0) {
+    fail(err, "save", path, "%s", problem);
+    return -1;
   }
   if (opts && colormap_parse(opts->colormap, &kind) != 0) {
     fail(err, "save", path, "unknown colour map '%s' (known: diverging, sequential)", opts->colormap);
@@ -290,9 +361,12 @@ int mesh_save(const mesh_t *m, const char *path, const mesh_save_options_t *opts
     fail(err, "save", path, "%s", problem);
     return -1;
   }
-  int status = strcmp(format, "vtp") == 0
-                   ? write_vtp(m, fd, binary, field ? field->name : NULL, problem)
-                   : write_openmesh(m, tmp, fd, binary, field, opts, kind, problem);
+  /* VTP's active scalars: what is shown, else the first label set (the natural colouring) */
+  const char *active = show.field ? show.field->name : show.labels ? show.labels->name
+                       : m->nlabels               ? m->labels[0].name
+                                                  : NULL;
+  int status = strcmp(format, "vtp") == 0 ? write_vtp(m, fd, binary, active, problem)
+                                           : write_openmesh(m, tmp, fd, binary, format, &show, opts, kind, problem);
   if (status == 0) status = atomic_file_commit(tmp, path, problem, BL_ERRLEN);
   else unlink(tmp);
   if (status != 0) fail(err, "save", path, "%s", problem);

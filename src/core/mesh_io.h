@@ -7,10 +7,12 @@
  *         weld runs anyway). Binary STL is read in C (mesh_stl.h says why). Saved binary unless binary = 0.
  *   .ply  ASCII and binary (OpenMesh); polygons become triangle fans. Saved binary unless binary = 0; with
  *         opts->field, that field is written as a float vertex property of its name and as RGB vertex colours
- *         through the colour map (colormap.h), which MeshLab shows.
+ *         through the colour map (colormap.h), which MeshLab shows. Label sets are written as int vertex
+ *         properties and read back, with the names of their values (mesh_ply_labels.h).
  *   .obj  (OpenMesh) polygons become fans; negative (relative) indices work; materials are ignored.
  *   .off  (OpenMesh) ASCII OFF, COFF, NOFF, STOFF, without comments; binary OFF, 4OFF and nOFF are refused.
- *   .vtp  save only: VTK XML PolyData with every field as a named point-data array (mesh_vtp.h).
+ *   .vtp  save only: VTK XML PolyData with every field and label set as a named point-data array
+ *         (mesh_vtp.h); the active scalars are opts->field, or opts->labels, or else the first label set.
  * Precision: OpenMesh's readers hand over float coordinates whatever the file holds, so every format but
  * VTP comes back to float precision (about 1e-7 relative; 5e-5 mm on a femur); PLY is also written as float.
  * Before OpenMesh parses a file, mesh_precheck checks that it holds what it declares (mesh_precheck.h):
@@ -40,8 +42,12 @@
  *   no faces
  *   not enough memory
  * Save failures are "cannot save mesh 'path': <problem>": unknown extension '.xyz' (known: stl, ply, obj,
- * off, vtp), no field 'x' on this mesh, a field can only be saved to PLY or VTP, not stl, unknown colour map
- * 'x' (known: diverging, sequential), or a system error (no such file or directory, file too large, ...). */
+ * off, vtp), no field 'x' on this mesh, no label set 'x' on this mesh, a field (labels) can only be saved to
+ * PLY or VTP, not stl, a field and labels cannot both be shown, colours need a label set (option labels),
+ * label set 'red' cannot be a PLY vertex property (...), unknown colour map 'x' (known: diverging,
+ * sequential), or a system error (no such file or directory, file too large, ...).
+ * Load failures of PLY label sets: PLY comment 'bonelab labels ...' is not understood, label set 'r': label
+ * 1 has two names ('a' and 'b') (and the other checks of mesh_set_labels). */
 #ifndef BONELAB_MESH_IO_H
 #define BONELAB_MESH_IO_H
 
@@ -62,6 +68,10 @@ typedef struct mesh_save_options {
   double range_min, range_max; /* colour map range for `field`; equal values mean the map's default range
                                 * (colormap_default_range: symmetric about 0 for the diverging map) */
   const char *colormap;  /* "diverging" (NULL means this) or "sequential" */
+  const char *labels;    /* name of a label set to show (every label set is written to PLY and VTP anyway):
+                          * VTP's active scalars, and with `colors` PLY's vertex colours; or NULL. Excludes
+                          * `field` */
+  int colors;            /* with labels: PLY vertex colours of the labels (colormap_labels) */
 } mesh_save_options_t;
 
 /* Loads path into a new mesh. opts may be NULL. On failure returns NULL and writes

@@ -134,6 +134,8 @@ enum { PLY_MAX_ELEMENTS = 16, PLY_MAX_PROPERTIES = 64 };
 typedef struct ply_property {
   const ply_type_t *type;
   const ply_type_t *count; /* NULL for a scalar, the count's type for a list */
+  const char *name;        /* in the header text, not NUL-terminated */
+  size_t name_len;
 } ply_property_t;
 
 typedef struct ply_element {
@@ -172,9 +174,29 @@ static int ply_bad_line(char *problem, size_t number, const char *line, const ch
   return -1;
 }
 
+static int ply_nomem(char *problem) {
+  snprintf(problem, BL_ERRLEN, "not enough memory");
+  return -1;
+}
+
+/* Keeps the text of a comment line (after "comment" and its blanks, without the line's end) in x. */
+static int ply_keep_comment(ply_extras_t *x, const char *text, const char *next) {
+  while (text < next && (*text == ' ' || *text == '\t')) text++;
+  const char *end = next;
+  while (end > text && isspace((unsigned char)end[-1])) end--;
+  char **grown = realloc(x->comments, (x->ncomments + 1) * sizeof *grown);
+  if (!grown) return -1;
+  x->comments = grown;
+  if (!(x->comments[x->ncomments] = malloc((size_t)(end - text) + 1))) return -1;
+  memcpy(x->comments[x->ncomments], text, (size_t)(end - text));
+  x->comments[x->ncomments++][end - text] = '\0';
+  return 0;
+}
+
 /* The header, line by line: OpenMesh reads it word by word with >> and loops for ever once its stream has
- * failed (a version or a count that is not a number) or never sees end_header. */
-static int ply_parse_header(const char *head, size_t nhead, size_t size, ply_header_t *h, char *problem) {
+ * failed (a version or a count that is not a number) or never sees end_header. Comments go to x (if any). */
+static int ply_parse_header(const char *head, size_t nhead, size_t size, ply_header_t *h, ply_extras_t *x,
+                            char *problem) {
   memset(h, 0, sizeof *h);
   h->format = -1;
   if (!(nhead >= 4 && strncmp(head, "ply", 3) == 0 && (head[3] == '\n' || head[3] == '\r'))) {
@@ -222,6 +244,7 @@ static int ply_parse_header(const char *head, size_t nhead, size_t size, ply_hea
       return 0;
     } else if (word_is(w[0], len[0], "comment")) {
       comment = 1;
+      if (x && ply_keep_comment(x, w[0] + len[0], next) != 0) return ply_nomem(problem);
     } else if (word_is(w[0], len[0], "obj_info")) {
       /* OpenMesh reads its words as keywords: harmless unless one of them is one */
       for (size_t i = 1; i < n && i < 6; i++)
@@ -259,12 +282,14 @@ static int ply_parse_header(const char *head, size_t nhead, size_t size, ply_hea
       }
     } else if (word_is(w[0], len[0], "property")) {
       ply_element_t *e = h->nelements ? &h->elements[h->nelements - 1] : NULL;
-      ply_property_t prop = {NULL, NULL};
+      ply_property_t prop = {NULL, NULL, NULL, 0};
       if (n >= 2 && word_is(w[1], len[1], "list")) {
         ok = n == 5 && (prop.count = ply_type(w[2], len[2])) && (prop.type = ply_type(w[3], len[3])) &&
              !prop.count->floating;
+        if (ok) prop.name = w[4], prop.name_len = len[4];
       } else {
         ok = n == 3 && (prop.type = ply_type(w[1], len[1]));
+        if (ok) prop.name = w[2], prop.name_len = len[2];
       }
       ok = ok && e;
       if (ok && e->nprops == PLY_MAX_PROPERTIES) {
@@ -307,7 +332,53 @@ static int ply_word_ok(const char *w, const ply_type_t *t, double *value) {
   return 1;
 }
 
-static int ply_check_ascii(FILE *f, const ply_header_t *h, char *problem) {
+/* What the body checks collect: the values of the vertex element's scalar integer properties. */
+typedef struct ply_collector {
+  ply_extras_t *x;              /* NULL: nothing is collected */
+  int element;                  /* the vertex element's index, or -1 */
+  int any;                      /* some slot is not -1 */
+  int slot[PLY_MAX_PROPERTIES]; /* property k of the vertex element goes to x->ints[slot[k]], or nowhere (-1) */
+} ply_collector_t;
+
+static int ply_collector_init(const ply_header_t *h, ply_extras_t *x, ply_collector_t *c, char *problem) {
+  c->x = x;
+  c->element = -1;
+  c->any = 0;
+  for (int e = 0; x && e < h->nelements && c->element < 0; e++)
+    if (strcmp(h->elements[e].name, "vertex") == 0) c->element = e;
+  if (c->element < 0) return 0;
+  const ply_element_t *el = &h->elements[c->element];
+  x->nvertices = (size_t)el->count;
+  for (int k = 0; k < el->nprops; k++) {
+    const ply_property_t *p = &el->props[k];
+    c->slot[k] = -1;
+    if (p->count || p->type->floating) continue;
+    ply_int_property_t *grown = realloc(x->ints, (x->nints + 1) * sizeof *grown);
+    if (!grown) return ply_nomem(problem);
+    x->ints = grown;
+    ply_int_property_t *q = &x->ints[x->nints];
+    q->name = malloc(p->name_len + 1);
+    q->values = malloc((el->count ? (size_t)el->count : 1) * sizeof *q->values);
+    q->fits = 1;
+    x->nints++; /* counted now, so that ply_extras_free frees what was made */
+    if (!q->name || !q->values) return ply_nomem(problem);
+    memcpy(q->name, p->name, p->name_len);
+    q->name[p->name_len] = '\0';
+    c->slot[k] = (int)x->nints - 1;
+    c->any = 1;
+  }
+  return 0;
+}
+
+/* Value v of property k of item i of element e, kept when it is one of the collected. */
+static void ply_collect(const ply_collector_t *c, int e, int k, unsigned long long i, double v) {
+  if (e != c->element || c->slot[k] < 0) return;
+  ply_int_property_t *q = &c->x->ints[c->slot[k]];
+  if (v > INT32_MAX) q->fits = 0;
+  else q->values[i] = (int32_t)v;
+}
+
+static int ply_check_ascii(FILE *f, const ply_header_t *h, const ply_collector_t *collect, char *problem) {
   char *line = NULL, item[80], items[64];
   size_t cap = 0, number = 0;
   int status = -1;
@@ -351,6 +422,7 @@ static int ply_check_ascii(FILE *f, const ply_header_t *h, char *problem) {
             goto done;
           }
           *p = saved;
+          if (!pr->count) ply_collect(collect, e, k, i, v);
           if (c < 0) {
             if (v < 0) {
               snprintf(problem, BL_ERRLEN, "PLY %s has a list of %g values", item, v);
@@ -376,14 +448,31 @@ done:
   return status;
 }
 
-static double ply_binary_count(const unsigned char *b, const ply_type_t *t, int big_endian) {
+/* An integer of a binary body (a list count, a value) */
+static double ply_binary_int(const unsigned char *b, const ply_type_t *t, int big_endian) {
   unsigned long long u = 0;
   for (int i = 0; i < t->size; i++) u |= (unsigned long long)b[big_endian ? t->size - 1 - i : i] << (8 * i);
   if (t->min < 0 && t->size < 8 && (u >> (8 * t->size - 1)) & 1) return (double)u - ldexp(1, 8 * t->size);
   return (double)u;
 }
 
-static int ply_check_binary(FILE *f, const ply_header_t *h, size_t size, char *problem) {
+/* Reads the n items of fixed size of element e, to collect their integers. */
+static int ply_collect_fixed(FILE *f, const ply_header_t *h, int e, size_t fixed, const ply_collector_t *c) {
+  const ply_element_t *el = &h->elements[e];
+  unsigned char item[PLY_MAX_PROPERTIES * 8];
+  for (unsigned long long i = 0; i < el->count; i++) {
+    if (fread(item, 1, fixed, f) != fixed) return -1;
+    size_t at = 0;
+    for (int k = 0; k < el->nprops; k++) {
+      if (c->slot[k] >= 0) ply_collect(c, e, k, i, ply_binary_int(item + at, el->props[k].type, h->format == 2));
+      at += (size_t)el->props[k].type->size;
+    }
+  }
+  return 0;
+}
+
+static int ply_check_binary(FILE *f, const ply_header_t *h, size_t size, const ply_collector_t *collect,
+                            char *problem) {
   char item[80], items[64];
   size_t pos = h->body;
   if (fseek(f, (long)pos, SEEK_SET) != 0) {
@@ -398,12 +487,14 @@ static int ply_check_binary(FILE *f, const ply_header_t *h, size_t size, char *p
       if (el->props[k].count) has_list = 1;
       else fixed += (size_t)el->props[k].type->size;
     }
+    int collecting = e == collect->element && collect->any;
     if (!has_list) { /* every item the same size: one comparison */
       if ((unsigned long long)fixed * el->count > size - pos) {
         ply_items(el, items, sizeof items);
         snprintf(problem, BL_ERRLEN, "PLY file ends before its %llu %s", el->count, items);
         return -1;
       }
+      if (collecting && ply_collect_fixed(f, h, e, fixed, collect) != 0) goto short_file;
       pos += fixed * el->count;
       if (fseek(f, (long)pos, SEEK_SET) != 0) return -1;
       continue;
@@ -416,7 +507,7 @@ static int ply_check_binary(FILE *f, const ply_header_t *h, size_t size, char *p
           unsigned char b[8];
           if (fread(b, 1, (size_t)pr->count->size, f) != (size_t)pr->count->size) goto short_file;
           pos += (size_t)pr->count->size;
-          count = ply_binary_count(b, pr->count, h->format == 2);
+          count = ply_binary_int(b, pr->count, h->format == 2);
           if (count < 0 || count * pr->type->size > (double)(size - pos)) {
             ply_item(el, i + 1, item, sizeof item);
             snprintf(problem, BL_ERRLEN, "PLY %s has a list of %.0f values, more than the file holds", item,
@@ -426,6 +517,11 @@ static int ply_check_binary(FILE *f, const ply_header_t *h, size_t size, char *p
         }
         size_t skip = (size_t)count * (size_t)pr->type->size;
         if (skip > size - pos) goto short_file;
+        if (collecting && !pr->count && collect->slot[k] >= 0) {
+          unsigned char b[8];
+          if (fread(b, 1, skip, f) != skip) goto short_file;
+          ply_collect(collect, e, k, i, ply_binary_int(b, pr->type, h->format == 2));
+        }
         pos += skip;
         if (skip && fseek(f, (long)pos, SEEK_SET) != 0) goto short_file;
       }
@@ -439,17 +535,31 @@ static int ply_check_binary(FILE *f, const ply_header_t *h, size_t size, char *p
   return 0;
 }
 
-int precheck_ply(FILE *f, const char *head, size_t nhead, size_t size, char *problem) {
+int precheck_ply(FILE *f, const char *head, size_t nhead, size_t size, ply_extras_t *x, char *problem) {
+  if (x) memset(x, 0, sizeof *x);
   ply_header_t *h = malloc(sizeof *h);
-  if (!h) {
-    snprintf(problem, BL_ERRLEN, "not enough memory");
-    return -1;
-  }
-  int status = ply_parse_header(head, nhead, size, h, problem);
+  if (!h) return ply_nomem(problem);
+  ply_collector_t collect;
+  int status = ply_parse_header(head, nhead, size, h, x, problem);
+  if (status == 0) status = ply_collector_init(h, x, &collect, problem);
   if (status == 0)
-    status = h->format == 0 ? ply_check_ascii(f, h, problem) : ply_check_binary(f, h, size, problem);
+    status = h->format == 0 ? ply_check_ascii(f, h, &collect, problem)
+                            : ply_check_binary(f, h, size, &collect, problem);
   free(h);
+  if (status != 0) ply_extras_free(x);
   return status;
+}
+
+void ply_extras_free(ply_extras_t *x) {
+  if (!x) return;
+  for (size_t i = 0; i < x->nints; i++) {
+    free(x->ints[i].name);
+    free(x->ints[i].values);
+  }
+  for (size_t i = 0; i < x->ncomments; i++) free(x->comments[i]);
+  free(x->ints);
+  free(x->comments);
+  memset(x, 0, sizeof *x);
 }
 
 /* ---- OFF ---- */

@@ -8,7 +8,8 @@
  *   STL  binary or ASCII by size (binary when exactly 84 + 50 n bytes), truncation by size
  *   PLY  the whole header (keywords, types, counts), then the body: ASCII line by line (each element one line,
  *        as many numbers as its properties say, each parseable by C++ streams in its type's range), binary
- *        byte by byte (list counts against the bytes left), from the offset where OpenMesh will start
+ *        byte by byte (list counts against the bytes left), from the offset where OpenMesh will start;
+ *        on the way it keeps the integer vertex properties and the comments (label sets, mesh_ply_labels.h)
  *   OFF  the header, then ASCII bodies line by line (3 numbers a vertex, k and k integers a face); binary
  *        OFF is refused
  *   OBJ  every "v" line has 3 numbers, every face corner a vertex number, an "mtllib" names a regular file
@@ -29,7 +30,25 @@ extern "C" {
 
 /* *binary = 1 and *ntri = the triangle count for a binary file, *binary = 0 for ASCII */
 int precheck_stl(const char *head, size_t nhead, size_t size, int *binary, uint32_t *ntri, char *problem);
-int precheck_ply(FILE *f, const char *head, size_t nhead, size_t size, char *problem);
+/* What precheck_ply finds on the way that OpenMesh does not read: the scalar integer properties (char,
+ * uchar, short, ushort, int, uint) of the vertex element with their values, and the header's comments. */
+typedef struct ply_int_property {
+  char *name;       /* owned */
+  int32_t *values;  /* nvertices, owned; meaningless when !fits */
+  int fits;         /* 0 when a uint value is above INT32_MAX */
+} ply_int_property_t;
+
+typedef struct ply_extras {
+  size_t nvertices;          /* the vertex element's count */
+  size_t nints;
+  ply_int_property_t *ints;  /* in the header's order */
+  size_t ncomments;
+  char **comments;           /* each comment line's text after "comment ", without its line end */
+} ply_extras_t;
+
+/* x (or NULL: nothing collected) is filled on success and left empty on failure. */
+int precheck_ply(FILE *f, const char *head, size_t nhead, size_t size, ply_extras_t *x, char *problem);
+void ply_extras_free(ply_extras_t *x); /* and leaves x empty; NULL does nothing */
 int precheck_off(FILE *f, const char *head, size_t size, char *problem);
 /* path: the OBJ's own path, for its material libraries */
 int precheck_obj(FILE *f, const char *path, char *problem);

@@ -25,13 +25,14 @@ static int little_endian(void) {
   return b == 1;
 }
 
-/* Sizes in bytes of the appended blocks, in the order they are declared: points, connectivity, offsets, fields */
+/* Sizes in bytes of the appended blocks: points, connectivity, offsets, a field, a label set */
 static uint64_t block_size(const mesh_t *m, int block) {
   switch (block) {
     case 0: return (uint64_t)m->nvertices * 3 * sizeof(double);
     case 1: return (uint64_t)m->nfaces * 3 * sizeof(int64_t);
     case 2: return (uint64_t)m->nfaces * sizeof(int64_t);
-    default: return (uint64_t)m->nvertices * sizeof(double);
+    case 3: return (uint64_t)m->nvertices * sizeof(double);
+    default: return (uint64_t)m->nvertices * sizeof(int32_t);
   }
 }
 
@@ -100,6 +101,14 @@ int mesh_vtp_write(const mesh_t *m, FILE *out, int binary, const char *active) {
       fputs("        </DataArray>\n", out);
     }
   }
+  for (size_t l = 0; l < m->nlabels; l++) {
+    open_array(out, "Int32", m->labels[l].name, 1, binary, &offset, block_size(m, 4));
+    if (!binary) {
+      for (size_t i = 0; i < m->nvertices; i++)
+        fprintf(out, "%ld%c", (long)m->labels[l].values[i], (i + 1) % 12 == 0 || i + 1 == m->nvertices ? '\n' : ' ');
+      fputs("        </DataArray>\n", out);
+    }
+  }
   fputs("      </PointData>\n      <Points>\n", out);
   open_array(out, "Float64", "Points", 3, binary, &offset, block_size(m, 0));
   if (!binary) {
@@ -122,9 +131,11 @@ int mesh_vtp_write(const mesh_t *m, FILE *out, int binary, const char *active) {
   fputs("      </Polys>\n    </Piece>\n  </PolyData>\n", out);
 
   if (binary) {
-    /* The appended blocks, in the order of their offsets above: fields, points, connectivity, offsets. */
+    /* The appended blocks, in the order of their offsets above: fields, label sets, points, connectivity,
+     * offsets. */
     fputs("  <AppendedData encoding=\"raw\">\n   _", out);
     for (size_t f = 0; f < m->nfields; f++) put_block(out, m->fields[f].values, block_size(m, 3));
+    for (size_t l = 0; l < m->nlabels; l++) put_block(out, m->labels[l].values, block_size(m, 4));
     put_block(out, m->vertices, block_size(m, 0));
     put_int64_block(out, m, 0);
     put_int64_block(out, m, 1);

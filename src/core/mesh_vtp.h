@@ -1,8 +1,9 @@
 /* mesh_vtp: writes a mesh as VTK XML PolyData (.vtp), the format ParaView opens with its fields.
  *
- * Points are Float64, triangles are Polys (Int64 connectivity and offsets), and every per-vertex field of the
- * mesh is a Float64 point-data array under its own name; `active` (or NULL) names the field ParaView colours
- * by first (PointData's Scalars attribute). binary = 1 writes the arrays as appended raw data (UInt64 byte
+ * Points are Float64, triangles are Polys (Int64 connectivity and offsets), every per-vertex field of the
+ * mesh is a Float64 point-data array under its own name and every label set an Int32 one (the names of
+ * label values are not written); `active` (or NULL) names the field or label set ParaView colours by first
+ * (PointData's Scalars attribute). binary = 1 writes the arrays as appended raw data (UInt64 byte
  * counts, the host's byte order, declared in the header); binary = 0 writes them as ASCII text. */
 #ifndef BONELAB_MESH_VTP_H
 #define BONELAB_MESH_VTP_H

@@ -236,12 +236,19 @@ private:
 class FlatExporter : public OpenMesh::IO::BaseExporter {
 public:
   FlatExporter(const meshio_data_t &m, const meshio_write_options_t *o) : mesh(m), opts(o) {
+    // The PLY writer finds custom properties in a kernel: give it one holding the field and the label
+    // sets, in that order (the order of the header).
+    kernel_.resize(m.nvertices);
     if (o && o->field_name && o->field) {
-      // The PLY writer finds custom properties in a kernel: give it one holding just the field.
       kernel_.add_property(field_, o->field_name);
       kernel_.property(field_).set_persistent(true);
-      kernel_.resize(m.nvertices);
       for (size_t i = 0; i < m.nvertices; i++) kernel_.property(field_)[i] = float(o->field[i]);
+    }
+    for (size_t k = 0; o && k < o->nlabels; k++) {
+      OpenMesh::VPropHandleT<int> h;
+      kernel_.add_property(h, o->label_names[k]);
+      kernel_.property(h).set_persistent(true);
+      for (size_t i = 0; i < m.nvertices; i++) kernel_.property(h)[i] = int(o->labels[k][i]);
     }
   }
 
@@ -342,6 +349,37 @@ private:
   OpenMesh::VPropHandleT<float> field_;
 };
 
+// Passes everything through to the file, and puts the header comments in after the second line (PLY's
+// "format" line): OpenMesh's PLY writer has no way to write comments.
+class CommentInserter : public std::streambuf {
+public:
+  CommentInserter(std::streambuf *dest, const char *comments) : dest_(dest), comments_(comments) {}
+
+protected:
+  int_type overflow(int_type c) override {
+    if (c == traits_type::eof()) return traits_type::not_eof(c);
+    char ch = char(c);
+    return xsputn(&ch, 1) == 1 ? c : traits_type::eof();
+  }
+  std::streamsize xsputn(const char *s, std::streamsize n) override {
+    std::streamsize done = 0;
+    while (lines_ < 2 && done < n) { // the header's first two lines, byte by byte
+      if (dest_->sputc(s[done]) == traits_type::eof()) return done;
+      if (s[done++] == '\n' && ++lines_ == 2) {
+        std::streamsize len = std::streamsize(std::strlen(comments_));
+        if (dest_->sputn(comments_, len) != len) return done - 1;
+      }
+    }
+    return done + (done < n ? dest_->sputn(s + done, n - done) : 0);
+  }
+  int sync() override { return dest_->pubsync(); }
+
+private:
+  std::streambuf *dest_;
+  const char *comments_;
+  int lines_ = 0;
+};
+
 bool known_format(const std::string &ext) {
   return ext == "stl" || ext == "ply" || ext == "obj" || ext == "off";
 }
@@ -428,7 +466,8 @@ extern "C" int meshio_write(const char *path, const meshio_data_t *mesh, const m
     OpenMesh::IO::Options opt;
     if (opts && opts->binary && (ext == "stl" || ext == "ply")) opt += OpenMesh::IO::Options::Binary;
     if (ext == "ply" && opts && opts->colors) opt += OpenMesh::IO::Options::VertexColor;
-    if (ext == "ply" && opts && opts->field_name && opts->field) opt += OpenMesh::IO::Options::Custom;
+    if (ext == "ply" && opts && ((opts->field_name && opts->field) || opts->nlabels))
+      opt += OpenMesh::IO::Options::Custom;
     bool ok;
     std::string log;
     {
@@ -442,11 +481,15 @@ extern "C" int meshio_write(const char *path, const meshio_data_t *mesh, const m
         set_err(err, errlen, system_error(errno));
         return -1;
       }
-      ok = OpenMesh::IO::IOManager().write(os, ext, exporter, opt, 17);
+      bool comments = ext == "ply" && opts && opts->comments && *opts->comments;
+      CommentInserter inserter(os.rdbuf(), comments ? opts->comments : "");
+      std::ostream out(&inserter);
+      ok = OpenMesh::IO::IOManager().write(comments ? out : os, ext, exporter, opt, 17);
       omerr().flush();
       log.swap(c.text);
+      out.flush();
       os.close();
-      if (ok && os.fail()) {
+      if (ok && (os.fail() || out.fail())) {
         set_err(err, errlen, errno ? system_error(errno) : "write error");
         return -1;
       }

@@ -28,6 +28,10 @@ typedef struct meshio_write_options {
   const char *field_name;     /* PLY: a per-vertex scalar property of this name, or NULL */
   const double *field;        /* nvertices values for field_name */
   const unsigned char *colors;/* PLY: nvertices by 3 RGB vertex colours, or NULL */
+  size_t nlabels;             /* PLY: int vertex properties, after the field */
+  const char *const *label_names; /* nlabels property names */
+  const int32_t *const *labels;   /* nlabels arrays of nvertices values */
+  const char *comments;       /* PLY: header lines ("comment ...\n") put after the format line, or NULL */
 } meshio_write_options_t;
 
 /* Writes the mesh to `path` (format by extension). Returns 0, or -1 with a message. */

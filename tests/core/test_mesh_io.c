@@ -16,26 +16,7 @@
 #include "mesh.h"
 #include "mesh_io.h"
 #include "test.h"
-
-static char dir[256];
-
-static const char *at(const char *name) {
-  static char paths[8][512];
-  static int next;
-  char *p = paths[next++ % 8];
-  snprintf(p, 512, "%s/%s", dir, name);
-  return p;
-}
-
-static const char *write_file(const char *name, const void *data, size_t n) {
-  const char *path = at(name);
-  FILE *f = fopen(path, "wb");
-  fwrite(data, 1, n, f);
-  fclose(f);
-  return path;
-}
-
-static const char *write_text(const char *name, const char *text) { return write_file(name, text, strlen(text)); }
+#include "scratch.h"
 
 /* An octahedron around (1, 2, 3), with coordinates that need all of a double's digits. */
 static mesh_t *octahedron(void) {
@@ -89,7 +70,7 @@ static size_t binary_stl(unsigned char *buf, const char *header, const float *co
 static void round_trip(const char *name, int binary, double tol) {
   mesh_t *m = octahedron();
   char err[BL_ERRLEN] = "";
-  mesh_save_options_t o = {binary, NULL, 0, 0, NULL};
+  mesh_save_options_t o = {binary, NULL, 0, 0, NULL, NULL, 0};
   int status = mesh_save(m, at(name), &o, err);
   CHECK(status == 0);
   if (status != 0) fprintf(stderr, "  %s\n", err);
@@ -352,18 +333,6 @@ static int count_temporaries(void) {
   return n;
 }
 
-static char *slurp(const char *path, size_t *n) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long size = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)size + 1);
-  *n = fread(s, 1, (size_t)size, f);
-  s[*n] = '\0';
-  fclose(f);
-  return s;
-}
 
 static void failedSaveLeavesExistingFileAlone(void) {
   const char *path = write_text("keep.off", "precious");
@@ -401,7 +370,7 @@ static void saveErrors(void) {
   CHECK_CONTAINS(err, "': unknown extension '.xyz' (known: stl, ply, obj, off, vtp)");
   CHECK(mesh_save(m, "/nonexistent-dir/m.stl", NULL, err) == -1);
   CHECK(strcmp(err, "cannot save mesh '/nonexistent-dir/m.stl': no such file or directory") == 0);
-  mesh_save_options_t o = {1, "deviation", 0, 0, NULL};
+  mesh_save_options_t o = {1, "deviation", 0, 0, NULL, NULL, 0};
   CHECK(mesh_save(m, at("m.ply"), &o, err) == -1);
   CHECK_CONTAINS(err, "': no field 'deviation' on this mesh");
   double d[6] = {0};
@@ -419,7 +388,7 @@ static void plyFieldIsPropertyAndColour(void) {
   mesh_t *m = octahedron();
   double d[6] = {-2, -1, 0, 0.5, 1, 2};
   mesh_set_field(m, "deviation", d, NULL);
-  mesh_save_options_t o = {0, "deviation", 0, 0, NULL};
+  mesh_save_options_t o = {0, "deviation", 0, 0, NULL, NULL, 0};
   char err[BL_ERRLEN];
   CHECK(mesh_save(m, at("field.ply"), &o, err) == 0);
   size_t n;
@@ -451,7 +420,7 @@ static void vtpHasNamedPointData(void) {
   double d[6] = {-2, -1, 0, 0.5, 1, 2}, labels[6] = {1, 1, 2, 2, 3, 3};
   mesh_set_field(m, "deviation", d, NULL);
   mesh_set_field(m, "label & region", labels, NULL);
-  mesh_save_options_t o = {0, "deviation", 0, 0, NULL};
+  mesh_save_options_t o = {0, "deviation", 0, 0, NULL, NULL, 0};
   char err[BL_ERRLEN];
   CHECK(mesh_save(m, at("m.vtp"), &o, err) == 0);
   size_t n;
@@ -486,6 +455,45 @@ static void vtpHasNamedPointData(void) {
   mesh_free(m);
 }
 
+static void vtpHasLabelSetsAsInt32(void) {
+  mesh_t *m = octahedron();
+  double d[6] = {-2, -1, 0, 0.5, 1, 2};
+  int32_t regions[6] = {1, 1, 2, 2, -3, 40000};
+  mesh_set_field(m, "deviation", d, NULL);
+  char err[BL_ERRLEN];
+  CHECK(mesh_set_labels(m, "regions", regions, NULL, 0, err) == 0);
+  CHECK(mesh_set_labels(m, "side", (const int32_t[]){0, 1, 0, 1, 0, 1}, NULL, 0, err) == 0);
+  mesh_save_options_t o = {0, NULL, 0, 0, NULL, NULL, 0};
+  CHECK(mesh_save(m, at("labels.vtp"), &o, err) == 0);
+  size_t n;
+  char *text = slurp(at("labels.vtp"), &n);
+  /* without a field or labels shown, the first label set is the active scalars */
+  CHECK_CONTAINS(text, "<PointData Scalars=\"regions\">\n        <DataArray type=\"Float64\" Name=\"deviation\"");
+  CHECK_CONTAINS(text, "<DataArray type=\"Int32\" Name=\"regions\" format=\"ascii\">\n1 1 2 2 -3 40000\n");
+  CHECK_CONTAINS(text, "<DataArray type=\"Int32\" Name=\"side\" format=\"ascii\">\n0 1 0 1 0 1\n");
+  free(text);
+  o.labels = "side";
+  o.binary = 1;
+  CHECK(mesh_save(m, at("labels-binary.vtp"), &o, err) == 0);
+  text = slurp(at("labels-binary.vtp"), &n);
+  CHECK_CONTAINS(text, "<PointData Scalars=\"side\">");
+  /* blocks: the field (8 + 48 bytes), the label sets (8 + 24 each), then the points */
+  CHECK_CONTAINS(text, "Name=\"regions\" format=\"appended\" offset=\"56\"");
+  CHECK_CONTAINS(text, "Name=\"side\" format=\"appended\" offset=\"88\"");
+  CHECK_CONTAINS(text, "Name=\"Points\" NumberOfComponents=\"3\" format=\"appended\" offset=\"120\"");
+  char *data = strstr(text, "<AppendedData encoding=\"raw\">\n   _");
+  CHECK(data != NULL);
+  if (data) {
+    uint64_t count;
+    int32_t last;
+    memcpy(&count, data + 34 + 56, 8);
+    memcpy(&last, data + 34 + 56 + 8 + 20, 4);
+    CHECK(count == 24 && last == 40000);
+  }
+  free(text);
+  mesh_free(m);
+}
+
 static void colormapEnds(void) {
   double v[4] = {-1, 0, 1, NAN};
   unsigned char rgb[12];
@@ -503,6 +511,19 @@ static void colormapEnds(void) {
   colormap_apply(COLORMAP_SEQUENTIAL, w, 3, lo, hi, rgb);
   CHECK(rgb[0] == 255 && rgb[1] == 255 && rgb[2] == 204);
   CHECK(rgb[3] == 128 && rgb[4] == 0 && rgb[5] == 38);
+}
+
+static void colormapLabelsTellNeighboursApart(void) {
+  const int32_t labels[6] = {0, 1, 7, 8, 0 - 1, INT32_MIN};
+  unsigned char rgb[18];
+  colormap_labels(labels, 6, rgb);
+  CHECK(rgb[0] == 200 && rgb[1] == 200 && rgb[2] == 200); /* 0: unlabelled grey */
+  CHECK(rgb[3] == 230 && rgb[4] == 159 && rgb[5] == 0);   /* 1: orange */
+  CHECK(rgb[6] == 204 && rgb[7] == 121 && rgb[8] == 167); /* 7: reddish purple */
+  CHECK(memcmp(rgb + 9, rgb + 3, 3) == 0);                /* 8: orange again */
+  CHECK(rgb[12] == 213 && rgb[13] == 94 && rgb[14] == 0); /* -1: (-2 mod 7) = 5, vermillion */
+  /* INT32_MIN - 1 = -2147483649 (no overflow), mod 7 = 4: blue */
+  CHECK(rgb[15] == 0 && rgb[16] == 114 && rgb[17] == 178);
 }
 
 /* ---- what the fuzzer found ---- */
@@ -529,11 +550,7 @@ static void fuzzRegressions(void) {
 }
 
 int main(void) {
-  snprintf(dir, sizeof dir, "%s/bonelab-mesh-io-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-  if (!mkdtemp(dir)) {
-    perror("mkdtemp");
-    return 1;
-  }
+  if (scratch_open("bonelab-mesh-io") != 0) return 1;
   RUN(roundTripBinaryStl);
   RUN(roundTripAsciiStl);
   RUN(roundTripBinaryPly);
@@ -566,11 +583,11 @@ int main(void) {
   RUN(saveErrors);
   RUN(plyFieldIsPropertyAndColour);
   RUN(vtpHasNamedPointData);
+  RUN(vtpHasLabelSetsAsInt32);
   RUN(colormapEnds);
+  RUN(colormapLabelsTellNeighboursApart);
   RUN(failedSaveLeavesExistingFileAlone);
   RUN(fuzzRegressions);
-  char cmd[300];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-  if (!test_failures && system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+  scratch_close();
   return TEST_SUMMARY();
 }

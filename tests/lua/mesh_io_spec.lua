@@ -61,6 +61,53 @@ assert(vtp:find('<PointData Scalars="deviation">', 1, true))
 assert(vtp:find('Name="deviation"', 1, true))
 assert(vtp:find('NumberOfPoints="' .. #sphere .. '"', 1, true))
 
+-- label sets: PLY gets int properties, the names in a header comment and, on request, colours; mesh.load
+-- reads them back; VTP gets Int32 point-data arrays, the one shown being the active scalars
+local lm = mesh.icosphere(10, 1)
+local regions, side = {}, {}
+for i = 1, #lm do regions[i], side[i] = i % 3, i % 2 end
+lm:set_labels("regions", regions, {[0] = "shaft", [1] = "head", [2] = "left neck"})
+lm:set_labels("side", side)
+for _, case in ipairs {{"labels.ply", {labels = "regions", colors = true}}, {"labels-text.ply", {binary = false}}} do
+  assert(lm:save(at(case[1]), case[2]))
+  local text = read(at(case[1]))
+  assert(text:find("comment bonelab labels regions 0 shaft 1 head 2 left%20neck\n", 1, true), case[1])
+  assert(text:find("property int regions\nproperty int side\n", 1, true), case[1])
+  assert((text:find("property uchar red", 1, true) ~= nil) == (case[2].colors == true), case[1])
+  local back = assert(mesh.load(at(case[1])))
+  local sets = back:label_sets()
+  assert(#sets == 2 and sets[1] == "regions" and sets[2] == "side", case[1])
+  local v, names = back:labels("regions")
+  for i = 1, #lm do assert(v[i] == regions[i] and back:labels("side")[i] == side[i]) end
+  assert(names[0] == "shaft" and names[1] == "head" and names[2] == "left neck", case[1])
+  assert(next(select(2, back:labels("side"))) == nil)
+end
+assert(lm:save(at("labels.vtp"), {labels = "side", binary = false}))
+vtp = read(at("labels.vtp"))
+assert(vtp:find('<PointData Scalars="side">', 1, true))
+assert(vtp:find('<DataArray type="Int32" Name="regions" format="ascii">\n1 2 0 1 2 0', 1, true))
+assert(vtp:find('<DataArray type="Int32" Name="side" format="ascii">\n1 0 1 0', 1, true))
+assert(lm:save(at("first.vtp")))
+assert(read(at("first.vtp")):find('<PointData Scalars="regions">', 1, true), "the first set is shown by default")
+checkerr("option 'labels': the mesh has no label set 'nothing'", lm.save, lm, at("x.ply"), {labels = "nothing"})
+checkerr("option 'colors' needs option 'labels'", lm.save, lm, at("x.ply"), {colors = true})
+checkerr("option 'labels': string expected, got number", lm.save, lm, at("x.ply"), {labels = 1})
+checkfail("': labels can only be saved to PLY or VTP, not obj", lm:save(at("x.obj"), {labels = "side"}))
+lm:set_field("deviation", regions)
+checkerr("options 'field' and 'labels' exclude each other", lm.save, lm, at("x.ply"),
+         {field = "deviation", labels = "side"})
+local red = mesh.box(1):set_labels("red", {1, 1, 1, 1, 1, 1, 1, 1})
+checkfail("': label set 'red' cannot be a PLY vertex property", red:save(at("red.ply")))
+-- another program's integer vertex property is a label set too
+local foreign = assert(mesh.load(write("foreign.ply", "ply\nformat ascii 1.0\nelement vertex 3\n" ..
+  "property float x\nproperty float y\nproperty float z\nproperty uchar segment\nelement face 1\n" ..
+  "property list uchar int vertex_indices\nend_header\n0 0 0 4\n1 0 0 4\n0 1 0 9\n3 0 1 2\n")))
+assert(foreign:label_sets()[1] == "segment" and foreign:labels("segment")[3] == 9)
+checkfail("': PLY comment 'bonelab labels segment 4' is not understood",
+          mesh.load(write("comment.ply", "ply\nformat ascii 1.0\ncomment bonelab labels segment 4\n" ..
+  "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nproperty uchar segment\n" ..
+  "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 4\n1 0 0 4\n0 1 0 9\n3 0 1 2\n")))
+
 -- the outside world: nil, message
 checkfail("cannot load mesh '" .. at("none.stl") .. "': no such file", mesh.load(at("none.stl")))
 checkfail("cannot load mesh '" .. dir .. "': is a directory", mesh.load(dir))

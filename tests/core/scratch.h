@@ -1,0 +1,60 @@
+/* scratch.h: a scratch folder for the C tests that write files: scratch_open makes it (under $TMPDIR),
+ * at(name) is a path in it, write_file and write_text make fixtures, slurp reads a file back, and
+ * scratch_close removes the folder unless a check failed (to look at what was written). Include after
+ * test.h. */
+#ifndef BONELAB_TEST_SCRATCH_H
+#define BONELAB_TEST_SCRATCH_H
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static char dir[256];
+
+/* 0, or -1 (with the reason printed) when the folder cannot be made; mkdtemp needs _DEFAULT_SOURCE. */
+static inline int scratch_open(const char *prefix) {
+  snprintf(dir, sizeof dir, "%s/%s-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp", prefix);
+  if (mkdtemp(dir)) return 0;
+  perror("mkdtemp");
+  return -1;
+}
+
+static inline void scratch_close(void) {
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  if (!test_failures && system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
+}
+
+/* Paths in the scratch folder; eight can be in use at once. */
+static inline const char *at(const char *name) {
+  static char paths[8][512];
+  static int next;
+  char *p = paths[next++ % 8];
+  snprintf(p, 512, "%s/%s", dir, name);
+  return p;
+}
+
+static inline const char *write_file(const char *name, const void *data, size_t n) {
+  const char *path = at(name);
+  FILE *f = fopen(path, "wb");
+  fwrite(data, 1, n, f);
+  fclose(f);
+  return path;
+}
+
+static inline const char *write_text(const char *name, const char *text) { return write_file(name, text, strlen(text)); }
+
+/* The whole file, NUL-terminated, and its size in *n; NULL when it does not open. The caller frees it. */
+static inline char *slurp(const char *path, size_t *n) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long size = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *s = malloc((size_t)size + 1);
+  *n = fread(s, 1, (size_t)size, f);
+  s[*n] = '\0';
+  fclose(f);
+  return s;
+}
+
+#endif
