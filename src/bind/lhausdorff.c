@@ -1,7 +1,8 @@
 /* lhausdorff: the bonelab.hausdorff module: hausdorff(a, b [, opts]) and its result objects.
  *
  * A result is a userdata "bonelab.hausdorff.result" viewing one part of a core hd_result_t: the symmetric
- * union, one side (r.forward, r.backward), or a region (r.regions[label]) and its sides. The root view owns
+ * union, one side (r.forward, r.backward), or a region (r.regions[label], or r.regions[name] when the
+ * regions come from a label set that names the label) and its sides. The root view owns
  * the core result; every other view keeps the root alive through its user value. Fields are read by
  * __index from the core summaries, so a view costs nothing until it is used; percentiles sort on first
  * use. */
@@ -23,6 +24,8 @@ typedef struct view {
   int has_total;
   double total;         /* the weighted total of the `weights` option */
   int vertex_sampling;
+  int64_t label;        /* a region's label */
+  const char *name;     /* a region's name (in the root's result), or NULL */
 } view_t;
 
 static view_t *checkview(lua_State *L, int arg) {
@@ -118,10 +121,15 @@ static void read_options(lua_State *L, int arg, mesh_t *a, mesh_t *b, hd_options
   o->samples = (size_t)samples;
   o->density = density;
   o->seed = (uint64_t)seed;
-  if (lua_getfield(L, arg, "regions") != LUA_TNIL) {
+  if (lua_getfield(L, arg, "regions") == LUA_TSTRING) {
+    o->label_set = lua_tostring(L, -1); /* the string stays on the stack until compute returns */
+    if (!mesh_get_labels(a, o->label_set) || !mesh_get_labels(b, o->label_set))
+      luaL_argerror(L, arg, lua_pushfstring(L, "option 'regions': mesh %s has no label set '%s'",
+                                            mesh_get_labels(a, o->label_set) ? "b" : "a", o->label_set));
+  } else if (!lua_isnil(L, -1)) {
     if (!lua_istable(L, -1))
-      luaL_argerror(L, arg, lua_pushfstring(L, "option 'regions': {labels_a, labels_b} expected, got %s",
-                                            luaL_typename(L, -1)));
+      luaL_argerror(L, arg, lua_pushfstring(L, "option 'regions': {labels_a, labels_b} or a label set name "
+                                               "expected, got %s", luaL_typename(L, -1)));
     int t = lua_gettop(L);
     o->labels_a = read_labels(L, arg, t, 1, a, "labels_a");
     o->labels_b = read_labels(L, arg, t, 2, b, "labels_b");
@@ -129,8 +137,27 @@ static void read_options(lua_State *L, int arg, mesh_t *a, mesh_t *b, hd_options
   /* the regions table stays on the stack, below the label buffers: they live until compute returns */
 }
 
+/* The label of a weight's key: an integer, or with label sets (la of mesh a, lb of mesh b; NULL without)
+ * the name of a label. */
+static int64_t weight_label(lua_State *L, int arg, int key, const mesh_labels_t *la, const mesh_labels_t *lb) {
+  int isint = 0;
+  lua_Integer label = lua_tointegerx(L, key, &isint);
+  if (isint && lua_type(L, key) == LUA_TNUMBER) return (int64_t)label;
+  int32_t value;
+  if (la && lua_type(L, key) == LUA_TSTRING) {
+    const char *name = lua_tostring(L, key);
+    if (mesh_label_value(la, name, &value) == 0 || mesh_label_value(lb, name, &value) == 0) return value;
+    luaL_argerror(L, arg, lua_pushfstring(L, "option 'weights': no label of label set '%s' is named '%s'",
+                                          la->name, name));
+  }
+  luaL_argerror(L, arg, lua_pushfstring(L, "option 'weights': keys must be integer labels%s, got %s",
+                                        la ? " or label names" : "", luaL_typename(L, key)));
+  return 0;
+}
+
 /* Reads opts.weights into parallel arrays (Lua-owned buffers on the stack) and returns their count. */
-static size_t read_weights(lua_State *L, int arg, int has_regions, int64_t **labels, double **weights) {
+static size_t read_weights(lua_State *L, int arg, int has_regions, const mesh_labels_t *la,
+                           const mesh_labels_t *lb, int64_t **labels, double **weights) {
   if (lua_isnoneornil(L, arg) || lua_getfield(L, arg, "weights") == LUA_TNIL) {
     if (!lua_isnoneornil(L, arg)) lua_pop(L, 1);
     return 0;
@@ -146,19 +173,19 @@ static size_t read_weights(lua_State *L, int arg, int has_regions, int64_t **lab
   *weights = lua_newuserdatauv(L, (n ? n : 1) * sizeof **weights, 0);
   size_t i = 0;
   for (lua_pushnil(L); lua_next(L, t); lua_pop(L, 1), i++) {
-    int isint = 0, isnum = 0;
-    lua_Integer label = lua_tointegerx(L, -2, &isint);
+    int isnum = 0;
+    int64_t label = weight_label(L, arg, lua_gettop(L) - 1, la, lb);
     double w = lua_tonumberx(L, -1, &isnum);
-    if (!isint || lua_type(L, -2) != LUA_TNUMBER)
-      luaL_argerror(L, arg, lua_pushfstring(L, "option 'weights': keys must be integer labels, got %s",
-                                            luaL_typename(L, -2)));
     if (!isnum || lua_type(L, -1) != LUA_TNUMBER || !isfinite(w))
       luaL_argerror(L, arg, lua_pushfstring(L, "option 'weights': weight of label %I must be a finite number",
                                             label));
     if (w < 0) /* H_total is a weighted sum of distances: a negative weight would reward a deviation */
       luaL_argerror(L, arg, lua_pushfstring(L, "option 'weights': weight of label %I must not be negative (got %f)",
                                             label, w));
-    (*labels)[i] = (int64_t)label;
+    for (size_t j = 0; j < i; j++) /* a label and its name, both given */
+      if ((*labels)[j] == label)
+        luaL_argerror(L, arg, lua_pushfstring(L, "option 'weights': label %I has two weights", (lua_Integer)label));
+    (*labels)[i] = label;
     (*weights)[i] = w;
   }
   return n;
@@ -171,7 +198,9 @@ static int l_compute(lua_State *L) {
   read_options(L, 3, a, b, &o);
   int64_t *wl = NULL;
   double *ww = NULL;
-  size_t nw = read_weights(L, 3, o.labels_a != NULL, &wl, &ww);
+  const mesh_labels_t *la = o.label_set ? mesh_get_labels(a, o.label_set) : NULL;
+  const mesh_labels_t *lb = o.label_set ? mesh_get_labels(b, o.label_set) : NULL;
+  size_t nw = read_weights(L, 3, o.labels_a || o.label_set, la, lb, &wl, &ww);
   view_t *v = lua_newuserdatauv(L, sizeof *v, 1);
   memset(v, 0, sizeof *v); /* incomplete until computed: __gc frees nothing */
   luaL_setmetatable(L, BL_HAUSDORFF);
@@ -236,8 +265,11 @@ static void push_regions(lua_State *L, int arg, const view_t *v) {
     proto.node = r->regions[k];
     proto.is_region = 1;
     proto.has_total = 0;
+    proto.label = r->region_labels[k];
+    proto.name = r->region_names ? r->region_names[k] : NULL;
     newview(L, root, &proto);
-    lua_rawseti(L, root - 1, (lua_Integer)r->region_labels[k]);
+    if (proto.name) lua_setfield(L, root - 1, proto.name);
+    else lua_rawseti(L, root - 1, (lua_Integer)proto.label);
   }
   lua_pop(L, 1);
 }
@@ -298,6 +330,15 @@ static int l_index(lua_State *L) {
   }
   if (strcmp(key, "seconds") == 0 && v->owned) {
     lua_pushnumber(L, r->seconds);
+    return 1;
+  }
+  if (v->is_region && strcmp(key, "label") == 0) {
+    lua_pushinteger(L, (lua_Integer)v->label);
+    return 1;
+  }
+  if (v->is_region && strcmp(key, "name") == 0) {
+    if (v->name) lua_pushstring(L, v->name);
+    else lua_pushnil(L);
     return 1;
   }
   if (strcmp(key, "side") == 0) {

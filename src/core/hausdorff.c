@@ -174,6 +174,8 @@ void hd_result_free(hd_result_t *r) {
   stats_sorted_free(r->sorted);
   for (size_t i = 0; i < r->nregions; i++) hd_result_free(r->regions ? r->regions[i] : NULL);
   free(r->regions);
+  for (size_t i = 0; r->region_names && i < r->nregions; i++) free(r->region_names[i]);
+  free(r->region_names);
   free(r->region_labels);
   free(r);
 }
@@ -311,7 +313,7 @@ static int compute_regions(hd_result_t *r, const samples_t *sa, const samples_t 
 
 /* ---- the computation ---- */
 
-hd_result_t *hd_compute(mesh_t *a, mesh_t *b, const hd_options_t *o, char err[BL_ERRLEN]) {
+static hd_result_t *compute(mesh_t *a, mesh_t *b, const hd_options_t *o, char err[BL_ERRLEN]) {
   double t0 = now();
   int surface_target = o->mode == HD_MODE_SURFACE;
   int sample_faces = o->sampling == HD_SAMPLE_SURFACE || o->weighted;
@@ -363,6 +365,64 @@ fail:
   samples_free(&sb);
   hd_result_free(r);
   return NULL;
+}
+
+/* ---- regions from label sets ---- */
+
+/* The values of label set `set` of m, as the int64_t labels of the options; NULL with a message. */
+static int64_t *set_labels(const mesh_t *m, const char *name, const char *set, const mesh_labels_t **l,
+                           char err[BL_ERRLEN]) {
+  if (!(*l = mesh_get_labels(m, set))) {
+    snprintf(err, BL_ERRLEN, "mesh %s has no label set '%s'", name, set);
+    return NULL;
+  }
+  int64_t *out = malloc((m->nvertices ? m->nvertices : 1) * sizeof *out);
+  if (!out) {
+    nomem(err);
+    return NULL;
+  }
+  for (size_t i = 0; i < m->nvertices; i++) out[i] = (*l)->values[i];
+  return out;
+}
+
+/* r's region names from the names of the two label sets, which must agree where both name a label. */
+static int name_regions(hd_result_t *r, const mesh_labels_t *la, const mesh_labels_t *lb, char err[BL_ERRLEN]) {
+  if (!(r->region_names = calloc(r->nregions ? r->nregions : 1, sizeof *r->region_names))) return nomem(err);
+  for (size_t k = 0; k < r->nregions; k++) {
+    int32_t L = (int32_t)r->region_labels[k]; /* the labels came from int32_t values */
+    const char *na = mesh_label_name(la, L), *nb = mesh_label_name(lb, L), *name = na ? na : nb;
+    if (na && nb && strcmp(na, nb) != 0) {
+      snprintf(err, BL_ERRLEN, "label %ld is '%s' in mesh a but '%s' in mesh b", (long)L, na, nb);
+      return -1;
+    }
+    if (name && !(r->region_names[k] = malloc(strlen(name) + 1))) return nomem(err);
+    if (name) strcpy(r->region_names[k], name);
+  }
+  return 0;
+}
+
+hd_result_t *hd_compute(mesh_t *a, mesh_t *b, const hd_options_t *o, char err[BL_ERRLEN]) {
+  if (!o->label_set) return compute(a, b, o, err);
+  if (o->labels_a || o->labels_b) {
+    snprintf(err, BL_ERRLEN, "regions come from label arrays or from a label set, not both");
+    return NULL;
+  }
+  const mesh_labels_t *la = NULL, *lb = NULL;
+  hd_options_t with = *o;
+  int64_t *labels_a = set_labels(a, "a", o->label_set, &la, err);
+  int64_t *labels_b = labels_a ? set_labels(b, "b", o->label_set, &lb, err) : NULL;
+  hd_result_t *r = NULL;
+  if (labels_b) {
+    with.labels_a = labels_a, with.labels_b = labels_b, with.label_set = NULL;
+    r = compute(a, b, &with, err);
+  }
+  if (r && name_regions(r, la, lb, err) != 0) {
+    hd_result_free(r);
+    r = NULL;
+  }
+  free(labels_a);
+  free(labels_b);
+  return r;
 }
 
 /* ---- queries of a result ---- */

@@ -18,7 +18,9 @@
  * forward side measures the samples of a labelled L against the part of b labelled L (the faces with at
  * least one vertex labelled L; in vertex mode the vertices labelled L), and the backward side alike, as the
  * second paper's H_i "between the points of the i-th region of the two models". A surface sample takes the
- * label of the nearest corner of its face (largest barycentric coordinate). */
+ * label of the nearest corner of its face (largest barycentric coordinate). Instead of the two arrays,
+ * `label_set` names a label set that both meshes have (mesh.h): its values are the labels, and its names
+ * of values name the regions (r->region_names). */
 #ifndef BONELAB_HAUSDORFF_H
 #define BONELAB_HAUSDORFF_H
 
@@ -47,6 +49,7 @@ typedef struct hd_options {
   hd_mode_t mode;          /* default HD_MODE_SURFACE */
   const int64_t *labels_a; /* nvertices of a, or NULL; given with labels_b */
   const int64_t *labels_b;
+  const char *label_set;   /* or the name of a label set of a and of b (not with labels_a, labels_b) */
 } hd_options_t;
 
 typedef struct hd_side {
@@ -68,6 +71,7 @@ typedef struct hd_result {
   stats_sorted_t *sorted;      /* of the union, made by the first percentile */
   size_t nregions;
   int64_t *region_labels;      /* ascending */
+  char **region_names;         /* nregions names from the label set (NULL where it names none), or NULL */
   struct hd_result **regions;  /* nregions results without regions of their own */
   double seconds;              /* wall time of hd_compute, index builds included */
 } hd_result_t;
@@ -77,7 +81,8 @@ void hd_options_init(hd_options_t *o);
 /* Computes the deviation of a from b. The meshes are not changed, except that they receive their
  * closest-point index (closest.h), reused by later calls. NULL on failure with a message that names the
  * mesh ("a" or "b"): no vertices, no faces, a non-finite coordinate, no area to sample or weight by, a
- * region present in one mesh but not the other, out of memory. */
+ * region present in one mesh but not the other, no label set of that name, a label named differently in
+ * the two label sets, out of memory. */
 hd_result_t *hd_compute(mesh_t *a, mesh_t *b, const hd_options_t *o, char err[BL_ERRLEN]);
 void hd_result_free(hd_result_t *r);
 

@@ -274,6 +274,52 @@ static void regions_and_weighted_total(void) {
   mesh_free(b);
 }
 
+static void regions_from_a_label_set_are_named(void) {
+  mesh_t *a = mesh_box(2, 2, 2), *b = mesh_box(4, 2, 2);
+  int32_t la[8], lb[8];
+  int64_t wa[8], wb[8];
+  for (int i = 0; i < 8; i++) {
+    la[i] = a->vertices[3 * i] > 0 ? 1 : 2, lb[i] = b->vertices[3 * i] > 0 ? 1 : 2;
+    wa[i] = la[i], wb[i] = lb[i];
+  }
+  mesh_label_name_t right[] = {{1, "right"}}, left[] = {{2, "left"}}, other[] = {{1, "east"}};
+  char err[BL_ERRLEN] = "";
+  CHECK(mesh_set_labels(a, "side", la, right, 1, err) == 0);
+  CHECK(mesh_set_labels(b, "side", lb, left, 1, err) == 0);
+  hd_options_t o;
+  hd_options_init(&o);
+  o.label_set = "side";
+  hd_result_t *r = compute(a, b, &o);
+  o.label_set = NULL, o.labels_a = wa, o.labels_b = wb;
+  hd_result_t *arrays = compute(a, b, &o);
+  CHECK(r && arrays && r->nregions == 2 && r->region_names);
+  if (r && arrays && r->nregions == 2 && r->region_names) {
+    /* the names of both sets, each where it names a label; the same results as from the arrays */
+    CHECK(strcmp(r->region_names[0], "right") == 0 && strcmp(r->region_names[1], "left") == 0);
+    CHECK(r->region_labels[1] == 2 && arrays->region_names == NULL);
+    CHECK(r->regions[0]->summary.max == arrays->regions[0]->summary.max);
+    CHECK(r->regions[1]->backward.summary.max == arrays->regions[1]->backward.summary.max);
+  }
+  hd_result_free(r);
+  hd_result_free(arrays);
+  o.label_set = "side"; /* with the arrays too */
+  CHECK(hd_compute(a, b, &o, err) == NULL);
+  CHECK_CONTAINS(err, "regions come from label arrays or from a label set, not both");
+  o.labels_a = o.labels_b = NULL, o.label_set = "sides";
+  CHECK(hd_compute(a, b, &o, err) == NULL);
+  CHECK_CONTAINS(err, "mesh a has no label set 'sides'");
+  mesh_t *bare = mesh_box(4, 2, 2);
+  o.label_set = "side";
+  CHECK(hd_compute(a, bare, &o, err) == NULL);
+  CHECK_CONTAINS(err, "mesh b has no label set 'side'");
+  CHECK(mesh_set_labels(b, "side", lb, other, 1, err) == 0);
+  CHECK(hd_compute(a, b, &o, err) == NULL);
+  CHECK_CONTAINS(err, "label 1 is 'right' in mesh a but 'east' in mesh b");
+  mesh_free(a);
+  mesh_free(b);
+  mesh_free(bare);
+}
+
 static void bad_input_gives_clear_errors(void) {
   char err[BL_ERRLEN];
   hd_options_t o;
@@ -351,6 +397,7 @@ int main(void) {
   RUN(symmetric_statistics_are_over_the_union);
   RUN(surface_samples_are_reproducible);
   RUN(regions_and_weighted_total);
+  RUN(regions_from_a_label_set_are_named);
   RUN(bad_input_gives_clear_errors);
   RUN(real_femurs);
   return TEST_SUMMARY();

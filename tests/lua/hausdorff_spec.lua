@@ -103,6 +103,34 @@ assert(rr.regions[1].argmax.vertex == nil, "region argmax has no indices")
 assert(rr.regions[1].regions == nil)
 assert(r.total == nil and r.regions == nil)
 
+-- regions from a label set of both meshes: the same results; a label the set names is keyed by its name
+local la, lbb = a:copy(), bb:copy()
+la:set_labels("side", labels_by_sign(a), {[1] = "right"})
+lbb:set_labels("side", labels_by_sign(bb), {[2] = "left"})
+local rs = hausdorff(la, lbb, {regions = "side", weights = {right = 0.25, [2] = 0.5}})
+assert(rs.regions.right and rs.regions.left and rs.regions[1] == nil and rs.regions[2] == nil)
+assert(rs.regions.right.label == 1 and rs.regions.right.name == "right" and rs.regions.left.label == 2)
+near(rs.regions.right.max, rr.regions[1].max)
+near(rs.regions.left.forward.max, rr.regions[2].forward.max)
+near(rs.total, rr.total)
+assert(rr.regions[1].name == nil and rr.regions[1].label == 1, "array labels have no names")
+local unnamed = a:copy():set_labels("side", labels_by_sign(a))
+local ru = hausdorff(unnamed, bb:copy():set_labels("side", labels_by_sign(bb)), {regions = "side"})
+assert(ru.regions[1] and ru.regions[2] and ru.regions[1].name == nil)
+near(ru.regions[2].max, rr.regions[2].max)
+checkerr("option 'regions': mesh a has no label set 'sides'", hausdorff, la, lbb, {regions = "sides"})
+checkerr("option 'regions': mesh b has no label set 'side'", hausdorff, la, bb, {regions = "side"})
+checkerr("option 'regions': {labels_a, labels_b} or a label set name expected, got number", hausdorff, la, lbb,
+         {regions = 1})
+checkerr("option 'weights': no label of label set 'side' is named 'middle'", hausdorff, la, lbb,
+         {regions = "side", weights = {middle = 1}})
+checkerr("option 'weights': label 1 has two weights", hausdorff, la, lbb,
+         {regions = "side", weights = {right = 1, [1] = 2}})
+checkerr("option 'weights': keys must be integer labels, got string", hausdorff, a, bb,
+         {regions = {labels_by_sign(a), labels_by_sign(bb)}, weights = {right = 1}})
+lbb:set_labels("side", labels_by_sign(bb), {[1] = "east"})
+checkerr("label 1 is 'right' in mesh a but 'east' in mesh b", hausdorff, la, lbb, {regions = "side"})
+
 -- misuse raises, naming the option
 checkerr("bonelab.mesh expected", hausdorff, a, nil)
 checkerr("unknown option 'sampels'", hausdorff, a, b, {sampels = 3})

@@ -53,8 +53,10 @@ Computes the deviation of mesh a from mesh b. Options:
   mode = "surface"      or "vertex": distance to the nearest vertex only, the definition of the first paper
                         (Tables 1-3), for faithful reproductions
   regions = {la, lb}    per-vertex integer labels of a and b (tables of #a and #b integers)
+  regions = "name"      or the name of a label set that both meshes have (m:set_labels): its values are
+                        the labels, and its names of values name the regions
   weights = {[l] = w}   with regions: r.total = sum of w_l times the symmetric max of region l, the second
-                        paper's H_total = sum w_i H_i
+                        paper's H_total = sum w_i H_i; with a label set, a key may be a label's name
 Region l's forward side measures the samples of a labelled l against the part of b labelled l (the faces
 with at least one vertex labelled l; in vertex mode the vertices labelled l), and the backward side
 alike, as the second paper's H_i "between the points of the i-th region of the two models". A surface
@@ -62,8 +64,10 @@ sample takes the label of the nearest corner of its face.
 
 Raises on misuse, naming the option: an unknown option, a wrong type, samples or density without
 sampling = "surface", weighted with surface sampling, signed in vertex mode, label tables of the wrong
-length or with non-integers, a region present in one mesh and missing from the other, weights without
-regions, for a label that is not a region, or negative. Raises on an empty mesh ("mesh a has no
+length or with non-integers, a label set that a mesh does not have, a label named differently in the
+two meshes' sets, a region present in one mesh and missing from the other, weights without regions, for
+a label that is not a region (or a name that no label has), given twice (a label and its name), or
+negative. Raises on an empty mesh ("mesh a has no
 vertices"), a target without faces ("mesh b has no faces") and non-finite coordinates.]]},
     {name = "hausdorff.compute", usage = "hausdorff.compute(a, b [, opts]) -> r",
      text = [[The same function as hausdorff(a, b [, opts]): the module table is callable.]]},
@@ -82,10 +86,11 @@ Where the maximum is, on both surfaces: a and b are the two ends of the longest 
 side says which side it belongs to, vertex (vertex sampling) or sample is its 1-based sample index on
 the sampled mesh, face the 1-based face of the other mesh that holds its closest point (the vertex in
 vertex mode). Region results give only the points.]]},
-    {name = "r.regions", usage = "r.regions[label] -> result; r.total",
+    {name = "r.regions", usage = "r.regions[label | name] -> result; r.total",
      text = [[
-With the regions option: one result per label (with its forward and backward sides) and, with weights,
-the weighted total r.total.]]},
+With the regions option: one result per label (with its forward and backward sides), keyed by the
+label, or by its name when the regions come from a label set that names it (r.regions.head), and with
+the fields label and name (nil without one); with weights, the weighted total r.total.]]},
     {name = "r:percentile", usage = "r:percentile(q) -> d",
      text = [[The q-th percentile (0 <= q <= 100) of the distances, as defined above. r.p95 is r:percentile(95).]]},
     {name = "r:values", usage = "r:values(\"forward\"|\"backward\") -> {d1, d2, ...}",
