@@ -43,6 +43,7 @@ add_library(bonelab_core STATIC
   core/align_icp.c
   core/measure.c
   core/sha256.c
+  core/mesh_hash.c
   core/render.c
   core/atomic_file.c
 )

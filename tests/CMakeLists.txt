@@ -67,6 +67,7 @@ bonelab_lua_spec(mesh_io_spec)
 
 # experiment: content keys, the rasterizer, tables, the grid end to end and its resumption after a kill
 bonelab_c_test(test_sha256)
+bonelab_c_test(test_mesh_hash)
 bonelab_c_test(test_render)
 bonelab_lua_spec(report_table_spec)
 bonelab_lua_spec(experiment_spec)

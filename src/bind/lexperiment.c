@@ -23,6 +23,7 @@
 #include "sha256.h"
 #include "lexperiment.h"
 #include "lmesh.h"
+#include "mesh_hash.h"
 
 /* experiment_core.sha256(s, ...) -> hex: the hash of the strings concatenated, each preceded by its length
  * (so that ("ab", "c") and ("a", "bc") differ) */
@@ -42,14 +43,10 @@ static int l_sha256(lua_State *L) {
   return 1;
 }
 
-/* experiment_core.hash_mesh(m) -> hex */
+/* experiment_core.hash_mesh(m) -> hex: the mesh's content key (mesh_hash.h), as model_core.hash(m) */
 static int l_hash_mesh(lua_State *L) {
-  mesh_t *m = lmesh_check(L, 1);
-  sha256_t h;
-  sha256_init(&h);
-  sha256_mesh(&h, m);
   char hex[65];
-  sha256_hex(&h, hex);
+  mesh_hash(lmesh_check(L, 1), hex);
   lua_pushstring(L, hex);
   return 1;
 }
