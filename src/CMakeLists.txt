@@ -22,6 +22,7 @@ add_library(bonelab_core STATIC
   core/mesh_precheck.c
   core/mesh_ply_labels.c
   core/mesh_vtp.c
+  core/mesh_blm.c
   core/colormap.c
   core/mesh_geometry.c
   core/mesh_transform.c

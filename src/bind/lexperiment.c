@@ -24,6 +24,7 @@
 #include "lexperiment.h"
 #include "lmesh.h"
 #include "mesh_hash.h"
+#include "mesh_io.h"
 
 /* experiment_core.sha256(s, ...) -> hex: the hash of the strings concatenated, each preceded by its length
  * (so that ("ab", "c") and ("a", "bc") differ) */
@@ -106,48 +107,24 @@ static int l_write_atomic(lua_State *L) {
   return 1;
 }
 
-/* The cache's mesh file: exact doubles, native byte order (a cache, not an exchange format). */
-static const char mesh_magic[8] = {'B', 'L', 'M', 'E', 'S', 'H', '1', '\n'};
-
-/* experiment_core.save_mesh(path, m) -> true | nil, message */
+/* experiment_core.save_mesh(path, m) -> true | nil, message: a .blm file (mesh_blm.h), atomically */
 static int l_save_mesh(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
   mesh_t *m = lmesh_check(L, 2);
-  uint64_t counts[2] = {m->nvertices, m->nfaces};
-  const void *bufs[4] = {mesh_magic, counts, m->vertices, m->faces};
-  size_t lens[4] = {sizeof mesh_magic, sizeof counts, m->nvertices * 3 * sizeof(double),
-                    m->nfaces * 3 * sizeof(uint32_t)};
-  char problem[256];
-  if (write_atomic(path, 4, bufs, lens, problem, sizeof problem) != 0) return fail_write(L, path, problem);
+  mesh_save_options_t o = {.binary = 1, .blm = 1};
+  char err[BL_ERRLEN];
+  if (mesh_save(m, path, &o, err) != 0) return bl_fail(L, err);
   lua_pushboolean(L, 1);
   return 1;
 }
 
-/* experiment_core.load_mesh(path) -> m | nil, message */
+/* experiment_core.load_mesh(path) -> m | nil, message: a .blm file, whatever its name */
 static int l_load_mesh(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
-  FILE *f = fopen(path, "rb");
-  if (!f) return fail_errno(L, "open", path);
-  char magic[8];
-  uint64_t counts[2];
-  if (fread(magic, 1, 8, f) != 8 || memcmp(magic, mesh_magic, 8) != 0 || fread(counts, sizeof counts, 1, f) != 1 ||
-      counts[0] > (1u << 28) || counts[1] > (1u << 29)) {
-    fclose(f);
-    return bl_fail(L, lua_pushfstring(L, "cannot load '%s': not a bonelab cache mesh", path));
-  }
-  mesh_t *m = mesh_new((size_t)counts[0], (size_t)counts[1]);
-  if (!m) {
-    fclose(f);
-    return luaL_error(L, "not enough memory");
-  }
-  int ok = fread(m->vertices, sizeof(double), 3 * m->nvertices, f) == 3 * m->nvertices &&
-           fread(m->faces, sizeof(uint32_t), 3 * m->nfaces, f) == 3 * m->nfaces;
-  fclose(f);
-  for (size_t i = 0; ok && i < 3 * m->nfaces; i++) ok = m->faces[i] < m->nvertices;
-  if (!ok) {
-    mesh_free(m);
-    return bl_fail(L, lua_pushfstring(L, "cannot load '%s': truncated or corrupt cache mesh", path));
-  }
+  mesh_load_options_t o = {.scale = 1, .blm = 1};
+  char err[BL_ERRLEN];
+  mesh_t *m = mesh_load(path, &o, err);
+  if (!m) return bl_fail(L, err);
   lmesh_push(L, m);
   return 1;
 }

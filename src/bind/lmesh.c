@@ -80,7 +80,7 @@ static int l_mesh_load(lua_State *L) {
   static const char *const units[] = {"mm", "cm", "m", NULL};
   static const double scale[] = {1, 10, 1000};
   bl_checkoptions(L, 2, known);
-  mesh_load_options_t o = {scale[bl_optchoice(L, 2, "units", "mm", units)]};
+  mesh_load_options_t o = {.scale = scale[bl_optchoice(L, 2, "units", "mm", units)]};
   char err[BL_ERRLEN];
   mesh_t *m = mesh_load(path, &o, err);
   if (!m) return bl_fail(L, err);
@@ -177,7 +177,7 @@ static int l_mesh_save(lua_State *L) {
   static const char *const known[] = {"binary", "field", "range", "colormap", "labels", "colors", NULL};
   static const char *const colormaps[] = {"diverging", "sequential", NULL};
   bl_checkoptions(L, 3, known);
-  mesh_save_options_t o = {0};
+  mesh_save_options_t o = {.binary = 0};
   o.binary = bl_optboolean(L, 3, "binary", 1); /* binary STL and PLY, appended raw VTP; OBJ and OFF are text */
   o.field = bl_optstring(L, 3, "field", NULL);
   o.colormap = colormaps[bl_optchoice(L, 3, "colormap", "diverging", colormaps)];

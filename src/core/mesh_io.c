@@ -21,6 +21,7 @@
 
 #include "atomic_file.h"
 #include "colormap.h"
+#include "mesh_blm.h"
 #include "meshio.h"
 #include "mesh_ply_labels.h"
 #include "mesh_precheck.h"
@@ -58,7 +59,7 @@ static int same_word(const char *a, const char *b) {
 }
 
 const char *mesh_format_of(const char *path) {
-  static const char *const formats[] = {"stl", "ply", "obj", "off", "vtp"};
+  static const char *const formats[] = {"stl", "ply", "obj", "off", "vtp", "blm"};
   const char *ext = extension(path);
   if (!ext) return NULL;
   for (size_t i = 0; i < sizeof formats / sizeof formats[0]; i++)
@@ -130,7 +131,7 @@ mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL
     fail(err, "load", path, "not a regular file");
     return NULL;
   }
-  const char *format = mesh_format_of(path);
+  const char *format = opts && opts->blm ? "blm" : mesh_format_of(path);
   if (!format || strcmp(format, "vtp") == 0) {
     const char *ext = extension(path);
     if (ext) fail(err, "load", path, "unknown extension '.%s' " KNOWN, ext);
@@ -178,6 +179,13 @@ mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL
     status = precheck_off(f, head, size, problem);
   } else if (strcmp(format, "obj") == 0) {
     status = precheck_obj(f, path, problem);
+  } else if (strcmp(format, "blm") == 0) {
+    if (fseek(f, 0, SEEK_SET) != 0) {
+      snprintf(problem, BL_ERRLEN, "%s", system_error(errno, sys));
+      status = -1;
+    } else if (!(m = mesh_blm_read(f, size, problem))) {
+      status = -1;
+    }
   }
   free(head);
   fclose(f);
@@ -220,7 +228,9 @@ mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL
 /* ---------------------------------------------------------------------------------------------------------
  * Saving */
 
-static int write_vtp(const mesh_t *m, int fd, int binary, const char *active, char *problem) {
+/* The formats written by bonelab's own writers, to a stream over fd: VTP and BLM. */
+static int write_stream(const mesh_t *m, int fd, const char *format, int binary, const char *active,
+                        char *problem) {
   char sys[128];
   FILE *out = fdopen(fd, "wb");
   if (!out) {
@@ -228,7 +238,7 @@ static int write_vtp(const mesh_t *m, int fd, int binary, const char *active, ch
     close(fd);
     return -1;
   }
-  int status = mesh_vtp_write(m, out, binary, active);
+  int status = strcmp(format, "vtp") == 0 ? mesh_vtp_write(m, out, binary, active) : mesh_blm_write(m, out);
   if (fflush(out) != 0) status = -1;
   int e = errno;
   if (fclose(out) != 0) status = -1, e = errno;
@@ -336,7 +346,7 @@ static int check_shown(const mesh_t *m, const char *format, const mesh_save_opti
 
 int mesh_save(const mesh_t *m, const char *path, const mesh_save_options_t *opts, char err[BL_ERRLEN]) {
   char problem[BL_ERRLEN];
-  const char *format = mesh_format_of(path);
+  const char *format = opts && opts->blm ? "blm" : mesh_format_of(path);
   if (!format) {
     const char *ext = extension(path);
     if (ext) fail(err, "save", path, "unknown extension '.%s' (known: stl, ply, obj, off, vtp)", ext);
@@ -365,8 +375,9 @@ int mesh_save(const mesh_t *m, const char *path, const mesh_save_options_t *opts
   const char *active = show.field ? show.field->name : show.labels ? show.labels->name
                        : m->nlabels               ? m->labels[0].name
                                                   : NULL;
-  int status = strcmp(format, "vtp") == 0 ? write_vtp(m, fd, binary, active, problem)
-                                           : write_openmesh(m, tmp, fd, binary, format, &show, opts, kind, problem);
+  int own = strcmp(format, "vtp") == 0 || strcmp(format, "blm") == 0;
+  int status = own ? write_stream(m, fd, format, binary, active, problem)
+                   : write_openmesh(m, tmp, fd, binary, format, &show, opts, kind, problem);
   if (status == 0) status = atomic_file_commit(tmp, path, problem, BL_ERRLEN);
   else unlink(tmp);
   if (status != 0) fail(err, "save", path, "%s", problem);

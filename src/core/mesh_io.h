@@ -11,10 +11,13 @@
  *         properties and read back, with the names of their values (mesh_ply_labels.h).
  *   .obj  (OpenMesh) polygons become fans; negative (relative) indices work; materials are ignored.
  *   .off  (OpenMesh) ASCII OFF, COFF, NOFF, STOFF, without comments; binary OFF, 4OFF and nOFF are refused.
+ *   .blm  bonelab's own binary mesh, exact doubles (mesh_blm.h): the meshes of a results folder; read and
+ *         written without fields nor label sets. The lists of known extensions in the messages below name
+ *         the exchange formats only.
  *   .vtp  save only: VTK XML PolyData with every field and label set as a named point-data array
  *         (mesh_vtp.h); the active scalars are opts->field, or opts->labels, or else the first label set.
  * Precision: OpenMesh's readers hand over float coordinates whatever the file holds, so every format but
- * VTP comes back to float precision (about 1e-7 relative; 5e-5 mm on a femur); PLY is also written as float.
+ * VTP and BLM comes back to float precision (about 1e-7 relative; 5e-5 mm on a femur); PLY is also written as float.
  * Before OpenMesh parses a file, mesh_precheck checks that it holds what it declares (mesh_precheck.h):
  * OpenMesh's readers loop, abort or allocate without bound on malformed input, and fuzzing found all three.
  *
@@ -41,6 +44,7 @@
  *   vertex 7 has a non-finite coordinate (nan)                (checked after scaling: overflow shows too)
  *   no faces
  *   not enough memory
+ *   not a bonelab cache mesh (it does not start with 'BLMESH1') (and the other problems of mesh_blm.h)
  * Save failures are "cannot save mesh 'path': <problem>": unknown extension '.xyz' (known: stl, ply, obj,
  * off, vtp), no field 'x' on this mesh, no label set 'x' on this mesh, a field (labels) can only be saved to
  * PLY or VTP, not stl, a field and labels cannot both be shown, colours need a label set (option labels),
@@ -59,6 +63,7 @@ extern "C" {
 
 typedef struct mesh_load_options {
   double scale;   /* multiply coordinates by this (1 for mm, 10 for cm, 1000 for m); 0 means 1 */
+  int blm;        /* 1: read the file as .blm whatever its extension (experiment_core.load_mesh) */
 } mesh_load_options_t;
 
 typedef struct mesh_save_options {
@@ -72,6 +77,7 @@ typedef struct mesh_save_options {
                           * VTP's active scalars, and with `colors` PLY's vertex colours; or NULL. Excludes
                           * `field` */
   int colors;            /* with labels: PLY vertex colours of the labels (colormap_labels) */
+  int blm;               /* 1: write .blm whatever the extension (experiment_core.save_mesh) */
 } mesh_save_options_t;
 
 /* Loads path into a new mesh. opts may be NULL. On failure returns NULL and writes
@@ -82,7 +88,7 @@ mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL
  * and never touches an existing one; a path that is a device, a FIFO or a folder is refused (atomic_file.h).
  * opts may be NULL. Returns 0, or -1 with a message. */
 int mesh_save(const mesh_t *m, const char *path, const mesh_save_options_t *opts, char err[BL_ERRLEN]);
-/* "stl", "ply", "obj", "off", "vtp" or NULL for an unknown extension (case-insensitive). */
+/* "stl", "ply", "obj", "off", "vtp", "blm" or NULL for an unknown extension (case-insensitive). */
 const char *mesh_format_of(const char *path);
 
 #ifdef __cplusplus

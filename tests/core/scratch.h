@@ -1,12 +1,14 @@
-/* scratch.h: a scratch folder for the C tests that write files: scratch_open makes it (under $TMPDIR),
- * at(name) is a path in it, write_file and write_text make fixtures, slurp reads a file back, and
- * scratch_close removes the folder unless a check failed (to look at what was written). Include after
- * test.h. */
+/* scratch.h: a scratch folder for the C tests that write mesh files: scratch_open makes it (under
+ * $TMPDIR), at(name) is a path in it, write_file and write_text make fixtures, slurp reads a file back,
+ * check_load_fails checks mesh_load's exact message, and scratch_close removes the folder unless a check
+ * failed (to look at what was written). Include after test.h. */
 #ifndef BONELAB_TEST_SCRATCH_H
 #define BONELAB_TEST_SCRATCH_H
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "mesh_io.h"
 
 static char dir[256];
 
@@ -45,6 +47,7 @@ static inline const char *write_text(const char *name, const char *text) { retur
 
 /* The whole file, NUL-terminated, and its size in *n; NULL when it does not open. The caller frees it. */
 static inline char *slurp(const char *path, size_t *n) {
+  *n = 0;
   FILE *f = fopen(path, "rb");
   if (!f) return NULL;
   fseek(f, 0, SEEK_END);
@@ -55,6 +58,17 @@ static inline char *slurp(const char *path, size_t *n) {
   s[*n] = '\0';
   fclose(f);
   return s;
+}
+
+/* mesh_load of path fails with "cannot load mesh 'path': problem", exactly. */
+static inline void check_load_fails(const char *path, const char *problem) {
+  char err[BL_ERRLEN] = "", expected[BL_ERRLEN + 64];
+  mesh_t *m = mesh_load(path, NULL, err);
+  CHECK(m == NULL);
+  mesh_free(m);
+  snprintf(expected, sizeof expected, "cannot load mesh '%s': %s", path, problem);
+  CHECK(strcmp(err, expected) == 0);
+  if (strcmp(err, expected) != 0) fprintf(stderr, "  got      %s\n  expected %s\n", err, expected);
 }
 
 #endif

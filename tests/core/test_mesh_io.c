@@ -42,16 +42,6 @@ static void check_same_shape(const mesh_t *a, const mesh_t *b, double tol) {
   CHECK_NEAR(worst, 0, tol);
 }
 
-static void check_load_fails(const char *path, const char *problem) {
-  char err[BL_ERRLEN] = "", expected[BL_ERRLEN + 64];
-  mesh_t *m = mesh_load(path, NULL, err);
-  CHECK(m == NULL);
-  mesh_free(m);
-  snprintf(expected, sizeof expected, "cannot load mesh '%s': %s", path, problem);
-  CHECK(strcmp(err, expected) == 0);
-  if (strcmp(err, expected) != 0) fprintf(stderr, "  got      %s\n  expected %s\n", err, expected);
-}
-
 /* 84-byte header + records; corners given as 9 floats per triangle */
 static size_t binary_stl(unsigned char *buf, const char *header, const float *corners, uint32_t ntri) {
   memset(buf, 0, 84);
@@ -70,7 +60,7 @@ static size_t binary_stl(unsigned char *buf, const char *header, const float *co
 static void round_trip(const char *name, int binary, double tol) {
   mesh_t *m = octahedron();
   char err[BL_ERRLEN] = "";
-  mesh_save_options_t o = {binary, NULL, 0, 0, NULL, NULL, 0};
+  mesh_save_options_t o = {.binary = binary};
   int status = mesh_save(m, at(name), &o, err);
   CHECK(status == 0);
   if (status != 0) fprintf(stderr, "  %s\n", err);
@@ -161,7 +151,7 @@ static void asciiStlCornersAreWelded(void) {
 static void unitsScaleCoordinates(void) {
   unsigned char buf[84 + 100];
   size_t n = binary_stl(buf, "metres", two_triangles, 2);
-  mesh_load_options_t o = {1000};
+  mesh_load_options_t o = {.scale = 1000};
   char err[BL_ERRLEN];
   mesh_t *m = mesh_load(write_file("metres.stl", buf, n), &o, err);
   CHECK(m != NULL);
@@ -258,7 +248,7 @@ static void nonFiniteCoordinates(void) {
   /* finite in the file, infinite in millimetres */
   corners[13] = 3e38f;
   n = binary_stl(buf, "big", corners, 2);
-  mesh_load_options_t o = {1e300};
+  mesh_load_options_t o = {.scale = 1e300};
   char err[BL_ERRLEN];
   CHECK(mesh_load(write_file("big.stl", buf, n), &o, err) == NULL);
   CHECK_CONTAINS(err, "vertex 4 has a non-finite coordinate (inf)");
@@ -370,7 +360,7 @@ static void saveErrors(void) {
   CHECK_CONTAINS(err, "': unknown extension '.xyz' (known: stl, ply, obj, off, vtp)");
   CHECK(mesh_save(m, "/nonexistent-dir/m.stl", NULL, err) == -1);
   CHECK(strcmp(err, "cannot save mesh '/nonexistent-dir/m.stl': no such file or directory") == 0);
-  mesh_save_options_t o = {1, "deviation", 0, 0, NULL, NULL, 0};
+  mesh_save_options_t o = {.binary = 1, .field = "deviation"};
   CHECK(mesh_save(m, at("m.ply"), &o, err) == -1);
   CHECK_CONTAINS(err, "': no field 'deviation' on this mesh");
   double d[6] = {0};
@@ -388,7 +378,7 @@ static void plyFieldIsPropertyAndColour(void) {
   mesh_t *m = octahedron();
   double d[6] = {-2, -1, 0, 0.5, 1, 2};
   mesh_set_field(m, "deviation", d, NULL);
-  mesh_save_options_t o = {0, "deviation", 0, 0, NULL, NULL, 0};
+  mesh_save_options_t o = {.binary = 0, .field = "deviation"};
   char err[BL_ERRLEN];
   CHECK(mesh_save(m, at("field.ply"), &o, err) == 0);
   size_t n;
@@ -420,7 +410,7 @@ static void vtpHasNamedPointData(void) {
   double d[6] = {-2, -1, 0, 0.5, 1, 2}, labels[6] = {1, 1, 2, 2, 3, 3};
   mesh_set_field(m, "deviation", d, NULL);
   mesh_set_field(m, "label & region", labels, NULL);
-  mesh_save_options_t o = {0, "deviation", 0, 0, NULL, NULL, 0};
+  mesh_save_options_t o = {.binary = 0, .field = "deviation"};
   char err[BL_ERRLEN];
   CHECK(mesh_save(m, at("m.vtp"), &o, err) == 0);
   size_t n;
@@ -463,7 +453,7 @@ static void vtpHasLabelSetsAsInt32(void) {
   char err[BL_ERRLEN];
   CHECK(mesh_set_labels(m, "regions", regions, NULL, 0, err) == 0);
   CHECK(mesh_set_labels(m, "side", (const int32_t[]){0, 1, 0, 1, 0, 1}, NULL, 0, err) == 0);
-  mesh_save_options_t o = {0, NULL, 0, 0, NULL, NULL, 0};
+  mesh_save_options_t o = {.binary = 0};
   CHECK(mesh_save(m, at("labels.vtp"), &o, err) == 0);
   size_t n;
   char *text = slurp(at("labels.vtp"), &n);

@@ -22,7 +22,7 @@ static int load_folder(const char *folder, const char *ext, double scale, size_t
     if (len < 5 || strcmp(e->d_name + len - 4, ext) != 0) continue;
     char file[1400], err[BL_ERRLEN];
     snprintf(file, sizeof file, "%s/%s", path, e->d_name);
-    mesh_load_options_t o = {scale};
+    mesh_load_options_t o = {.scale = scale};
     mesh_t *m = mesh_load(file, &o, err);
     CHECK(m != NULL);
     if (!m) {

@@ -37,7 +37,8 @@ static mesh_t *load(const char *path) {
   return m;
 }
 
-static void check_load_fails(const char *path, const char *problem) {
+/* mesh_load of path fails with a message that contains problem */
+static void check_load_fails_with(const char *path, const char *problem) {
   char err[BL_ERRLEN] = "";
   mesh_t *m = mesh_load(path, NULL, err);
   CHECK(m == NULL);
@@ -61,7 +62,7 @@ static void check_same_labels(const mesh_t *a, const mesh_t *b) {
 
 static void roundTrip(int binary) {
   mesh_t *m = labelled();
-  mesh_save_options_t o = {binary, NULL, 0, 0, NULL, NULL, 0};
+  mesh_save_options_t o = {.binary = binary};
   char err[BL_ERRLEN];
   const char *path = at(binary ? "labels-binary.ply" : "labels-ascii.ply");
   CHECK(mesh_save(m, path, &o, err) == 0);
@@ -83,7 +84,7 @@ static void binaryRoundTripKeepsValuesAndNames(void) { roundTrip(1); }
 
 static void labelsAsColoursOnRequest(void) {
   mesh_t *m = labelled();
-  mesh_save_options_t o = {0, NULL, 0, 0, NULL, "regions", 1};
+  mesh_save_options_t o = {.binary = 0, .labels = "regions", .colors = 1};
   char err[BL_ERRLEN];
   CHECK(mesh_save(m, at("colours.ply"), &o, err) == 0);
   size_t n;
@@ -107,7 +108,7 @@ static void labelsAsColoursOnRequest(void) {
 static void labelsBesideAField(void) {
   mesh_t *m = labelled();
   CHECK(mesh_set_field(m, "deviation", (const double[]){0.5, 1, 1.5, 2}, NULL) == 0);
-  mesh_save_options_t o = {1, "deviation", 0, 0, NULL, NULL, 0};
+  mesh_save_options_t o = {.binary = 1, .field = "deviation"};
   char err[BL_ERRLEN];
   CHECK(mesh_save(m, at("field.ply"), &o, err) == 0);
   size_t n;
@@ -202,16 +203,16 @@ static void commentsOfOtherSetsAndProgramsAreIgnored(void) {
 }
 
 static void brokenCommentsFailTheLoad(void) {
-  check_load_fails(with_comment("odd.ply", "comment bonelab labels regions 1"),
+  check_load_fails_with(with_comment("odd.ply", "comment bonelab labels regions 1"),
                    "PLY comment 'bonelab labels regions 1' is not understood (bonelab labels <set> <value> <name> ...)");
-  check_load_fails(with_comment("nan.ply", "comment bonelab labels regions one head"),
+  check_load_fails_with(with_comment("nan.ply", "comment bonelab labels regions one head"),
                    "PLY comment 'bonelab labels regions one head' is not understood");
-  check_load_fails(with_comment("escape.ply", "comment bonelab labels regions 1 he%2"), "is not understood");
-  check_load_fails(with_comment("nul.ply", "comment bonelab labels regions 1 he%00ad"), "is not understood");
-  check_load_fails(with_comment("huge.ply", "comment bonelab labels regions 4294967296 head"), "is not understood");
-  check_load_fails(with_comment("twice.ply", "comment bonelab labels regions 1 head 1 neck"),
+  check_load_fails_with(with_comment("escape.ply", "comment bonelab labels regions 1 he%2"), "is not understood");
+  check_load_fails_with(with_comment("nul.ply", "comment bonelab labels regions 1 he%00ad"), "is not understood");
+  check_load_fails_with(with_comment("huge.ply", "comment bonelab labels regions 4294967296 head"), "is not understood");
+  check_load_fails_with(with_comment("twice.ply", "comment bonelab labels regions 1 head 1 neck"),
                    "label set 'regions': label 1 has two names ('head' and 'neck')");
-  check_load_fails(with_comment("shared.ply", "comment bonelab labels regions 1 head 2 head"),
+  check_load_fails_with(with_comment("shared.ply", "comment bonelab labels regions 1 head 2 head"),
                    "label set 'regions': the name 'head' is given to labels 1 and 2");
 }
 
@@ -226,7 +227,7 @@ static void saveRefusesWhatCannotBeAPlyProperty(void) {
   mesh_clear_labels(m);
   CHECK(mesh_set_labels(m, "deviation", regions, NULL, 0, NULL) == 0);
   CHECK(mesh_set_field(m, "deviation", (const double[]){1, 2, 3, 4}, NULL) == 0);
-  mesh_save_options_t o = {1, "deviation", 0, 0, NULL, NULL, 0};
+  mesh_save_options_t o = {.binary = 1, .field = "deviation"};
   CHECK(mesh_save(m, at("clash.ply"), &o, err) == -1);
   CHECK_CONTAINS(err, "': label set 'deviation' has the name of the field saved with it");
   mesh_free(m);
@@ -235,7 +236,7 @@ static void saveRefusesWhatCannotBeAPlyProperty(void) {
 static void saveOptionErrors(void) {
   mesh_t *m = labelled();
   char err[BL_ERRLEN];
-  mesh_save_options_t o = {1, NULL, 0, 0, NULL, "nothing", 0};
+  mesh_save_options_t o = {.binary = 1, .labels = "nothing"};
   CHECK(mesh_save(m, at("x.ply"), &o, err) == -1);
   CHECK_CONTAINS(err, "': no label set 'nothing' on this mesh");
   o.labels = "regions";

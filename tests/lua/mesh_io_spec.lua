@@ -38,6 +38,23 @@ for _, case in ipairs {
   end
 end
 
+-- .blm, bonelab's own format (the meshes of every results folder): exact, the same bytes as the
+-- experiment's cache writes, and readable by mesh.load
+local core = require "bonelab.experiment_core"
+local odd = mesh.icosphere(1.2345678901234567, 2):translate(1 / 3, -0.0, 1e-300)
+assert(odd:save(at("exact.blm")))
+local exact = assert(mesh.load(at("exact.blm")))
+assert(core.hash_mesh(exact) == core.hash_mesh(odd) and bonelab.model.hash(exact) == core.hash_mesh(odd))
+for i = 1, #odd, 17 do
+  local p, q = {odd:vertex(i)}, {exact:vertex(i)}
+  assert(p[1] == q[1] and p[2] == q[2] and p[3] == q[3])
+end
+assert(core.save_mesh(at("cache.blm"), odd))
+assert(read(at("cache.blm")) == read(at("exact.blm")))
+assert(core.hash_mesh(assert(core.load_mesh(at("exact.blm")))) == core.hash_mesh(odd))
+checkfail("': not a bonelab cache mesh (it does not start with 'BLMESH1')", mesh.load(write("junk.blm", "junk")))
+checkfail("': truncated bonelab cache mesh (", mesh.load(write("cut.blm", read(at("exact.blm")):sub(1, 100))))
+
 -- units: a file in metres comes back in millimetres
 assert(sphere:save(at("metres.stl")))
 local mm = assert(mesh.load(at("metres.stl"), { units = "m" }))

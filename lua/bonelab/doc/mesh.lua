@@ -15,16 +15,18 @@ or a <close> variable; a closed mesh raises "attempt to use a closed mesh".]],
     {name = "mesh.load", usage = "mesh.load(path [, {units = \"mm\"|\"cm\"|\"m\"}]) -> m | nil, message",
      text = [[
 Reads STL (ASCII or binary; a binary file whose header starts with "solid" is still read as binary, the
-size decides), PLY (ASCII or binary), OBJ (polygons are triangulated) and OFF. The format is chosen by the
-extension. Duplicate STL corners are welded into shared vertices. units converts to millimetres
+size decides), PLY (ASCII or binary), OBJ (polygons are triangulated), OFF, and .blm, bonelab's own
+binary mesh with exact double coordinates (the meshes/ of every results folder). The format is chosen by
+the extension. Duplicate STL corners are welded into shared vertices. units converts to millimetres
 (default "mm": no change). Fails, returning nil and "cannot load mesh 'path': problem", on a missing or
 empty file, an unknown extension, a truncated binary STL, garbage, indices out of range, NaN or infinite
 coordinates, or a file without faces. A PLY file's integer vertex properties (but colours) become label
 sets, with the names of their values when bonelab wrote the file.]]},
     {name = "m:save", usage = "m:save(path [, {binary, field, range, colormap, labels, colors}]) -> true | nil, message",
      text = [[
-Writes the mesh, the format chosen by the extension: .stl, .ply, .obj, .off, or .vtp (VTK PolyData with
-every field as a named point-data array, so ParaView shows them). binary (default true) writes binary
+Writes the mesh, the format chosen by the extension: .stl, .ply, .obj, .off, .vtp (VTK PolyData with
+every field as a named point-data array, so ParaView shows them) or .blm (bonelab's own, exact: the
+vertices and faces, without fields or label sets). binary (default true) writes binary
 STL and PLY and appended raw VTP; false writes text; OBJ and OFF are always text. field writes that
 per-vertex field to PLY as a scalar property and as vertex colours (so MeshLab shows the map), and makes
 it the active scalars of a VTP file; colormap is "diverging" (blue-grey-red, for signed deviations; the
@@ -34,10 +36,10 @@ the diverging map, the field's own range for the sequential one). Every label se
 labels regions 1 head 2 neck") and to VTP (an Int32 point-data array); labels names the set to show: the
 active scalars of a VTP file (by default the first label set, when no field is shown), and with colors =
 true the PLY vertex colours (label 0 light grey, the others Okabe and Ito's colour-blind-safe palette). A
-field and labels cannot both be shown. Coordinates are written as single
-precision floats, except in VTP (doubles). The file is written to a temporary name beside path, synced
-and renamed, so a failure never leaves a partial file and an existing file stays as it was. A path
-that is a device (/dev/null), a FIFO or a folder is refused ("not a regular file"), not replaced.]]},
+field and labels cannot both be shown. Coordinates are written as single precision floats, except in
+VTP and BLM (doubles). The file is written to a temporary name beside path, synced and renamed, so a
+failure never leaves a partial file and an existing file stays as it was. A path that is a device
+(/dev/null), a FIFO or a folder is refused ("not a regular file"), not replaced.]]},
     {name = "mesh.from", usage = "mesh.from(vertices, faces) -> m",
      text = [[Builds a mesh from a table of {x, y, z} and a table of {i, j, k} 1-based vertex indices.]]},
     {name = "mesh.icosphere", usage = "mesh.icosphere([radius = 1 [, level = 3]]) -> m",
