@@ -231,7 +231,7 @@ static int make_labels(const mesh_t *m, const char *name, const int32_t *values,
   l->values = malloc((m->nvertices ? m->nvertices : 1) * sizeof *l->values);
   l->names = malloc((nnames ? nnames : 1) * sizeof *l->names);
   if (!l->name || !l->values || !l->names) goto nomem;
-  memcpy(l->values, values, m->nvertices * sizeof *l->values);
+  if (m->nvertices) memcpy(l->values, values, m->nvertices * sizeof *l->values);
   for (size_t i = 0; i < nnames; i++) {
     l->names[i].value = names[i].value;
     if (!(l->names[i].name = dup_string(names[i].name))) goto nomem;
