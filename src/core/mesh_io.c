@@ -253,7 +253,7 @@ typedef struct shown {
   int colors;
 } shown_t;
 
-/* PLY's label sets (every one of m's, as int properties) into w; NULL names and values for none. */
+/* PLY's label sets into w: every one of m's as an int property, with the comment lines of their names. */
 static int ply_label_options(const mesh_t *m, meshio_write_options_t *w, char *problem) {
   const char **names = malloc((m->nlabels ? m->nlabels : 1) * sizeof *names);
   const int32_t **values = malloc((m->nlabels ? m->nlabels : 1) * sizeof *values);
