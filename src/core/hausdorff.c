@@ -385,7 +385,8 @@ static int64_t *set_labels(const mesh_t *m, const char *name, const char *set, c
   return out;
 }
 
-/* r's region names from the names of the two label sets, which must agree where both name a label. */
+/* r's region names from the names of the two label sets, which must agree: where both name a label, and
+ * in naming each label differently. */
 static int name_regions(hd_result_t *r, const mesh_labels_t *la, const mesh_labels_t *lb, char err[BL_ERRLEN]) {
   if (!(r->region_names = calloc(r->nregions ? r->nregions : 1, sizeof *r->region_names))) return nomem(err);
   for (size_t k = 0; k < r->nregions; k++) {
@@ -394,6 +395,13 @@ static int name_regions(hd_result_t *r, const mesh_labels_t *la, const mesh_labe
     if (na && nb && strcmp(na, nb) != 0) {
       snprintf(err, BL_ERRLEN, "label %ld is '%s' in mesh a but '%s' in mesh b", (long)L, na, nb);
       return -1;
+    }
+    for (size_t j = 0; name && j < k; j++) { /* one set names it, the other set another label */
+      if (r->region_names[j] && strcmp(r->region_names[j], name) == 0) {
+        snprintf(err, BL_ERRLEN, "labels %ld and %ld are both named '%s' (one in mesh a, one in mesh b)",
+                 (long)r->region_labels[j], (long)L, name);
+        return -1;
+      }
     }
     if (name && !(r->region_names[k] = malloc(strlen(name) + 1))) return nomem(err);
     if (name) strcpy(r->region_names[k], name);

@@ -82,7 +82,7 @@ void hd_options_init(hd_options_t *o);
  * closest-point index (closest.h), reused by later calls. NULL on failure with a message that names the
  * mesh ("a" or "b"): no vertices, no faces, a non-finite coordinate, no area to sample or weight by, a
  * region present in one mesh but not the other, no label set of that name, a label named differently in
- * the two label sets, out of memory. */
+ * the two label sets or two labels named alike, out of memory. */
 hd_result_t *hd_compute(mesh_t *a, mesh_t *b, const hd_options_t *o, char err[BL_ERRLEN]);
 void hd_result_free(hd_result_t *r);
 

@@ -315,6 +315,10 @@ static void regions_from_a_label_set_are_named(void) {
   CHECK(mesh_set_labels(b, "side", lb, other, 1, err) == 0);
   CHECK(hd_compute(a, b, &o, err) == NULL);
   CHECK_CONTAINS(err, "label 1 is 'right' in mesh a but 'east' in mesh b");
+  mesh_label_name_t same[] = {{2, "right"}};
+  CHECK(mesh_set_labels(b, "side", lb, same, 1, err) == 0);
+  CHECK(hd_compute(a, b, &o, err) == NULL);
+  CHECK_CONTAINS(err, "labels 1 and 2 are both named 'right' (one in mesh a, one in mesh b)");
   mesh_free(a);
   mesh_free(b);
   mesh_free(bare);

@@ -65,9 +65,9 @@ sample takes the label of the nearest corner of its face.
 Raises on misuse, naming the option: an unknown option, a wrong type, samples or density without
 sampling = "surface", weighted with surface sampling, signed in vertex mode, label tables of the wrong
 length or with non-integers, a label set that a mesh does not have, a label named differently in the
-two meshes' sets, a region present in one mesh and missing from the other, weights without regions, for
-a label that is not a region (or a name that no label has), given twice (a label and its name), or
-negative. Raises on an empty mesh ("mesh a has no
+two meshes' sets (or two labels named alike), a region present in one mesh and missing from the other,
+weights without regions, for a label that is not a region (or a name that no label has), given twice (a
+label and its name), or negative. Raises on an empty mesh ("mesh a has no
 vertices"), a target without faces ("mesh b has no faces") and non-finite coordinates.]]},
     {name = "hausdorff.compute", usage = "hausdorff.compute(a, b [, opts]) -> r",
      text = [[The same function as hausdorff(a, b [, opts]): the module table is callable.]]},
