@@ -31,7 +31,7 @@ add_library(bonelab_core STATIC
   core/rng.c
   core/smooth_noise.c
   core/synth_long_bone.c
-  core/synth_measure.c
+  core/measure_long_bone.c
   core/synth_scan.c
   core/closest.c
   core/hausdorff.c

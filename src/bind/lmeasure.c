@@ -1,5 +1,5 @@
 /* lmeasure: the bonelab.measure_core C module: long-bone parameters of a mesh in a bone frame
- * (src/core/measure.h, by the definitions of synth_long_bone.h). measure.params is Lua (measure.lua). */
+ * (src/core/measure_long_bone.h, with the checks of measure.h). measure.params is Lua (measure.lua). */
 #include <lauxlib.h>
 #include <lua.h>
 #include <string.h>
@@ -8,31 +8,31 @@
 #include "lmesh.h"
 #include "lmeasure.h"
 #include "measure.h"
-#include "synth_long_bone.h"
+#include "measure_long_bone.h"
 
 static int param_index(const char *name) {
-  for (int k = 0; synth_param_names[k]; k++)
-    if (strcmp(synth_param_names[k], name) == 0) return k;
+  for (int k = 0; long_bone_param_names[k]; k++)
+    if (strcmp(long_bone_param_names[k], name) == 0) return k;
   return -1;
 }
 
 static void push_known(lua_State *L) {
   luaL_Buffer b;
   luaL_buffinit(L, &b);
-  for (int k = 0; synth_param_names[k]; k++) {
+  for (int k = 0; long_bone_param_names[k]; k++) {
     if (k) luaL_addstring(&b, ", ");
-    luaL_addstring(&b, synth_param_names[k]);
+    luaL_addstring(&b, long_bone_param_names[k]);
   }
   luaL_pushresult(&b);
 }
 
 /* Reads the names argument (nil: all; a string; a list of strings) into want[]. */
-static void check_names(lua_State *L, int arg, int want[SYNTH_NPARAMS]) {
+static void check_names(lua_State *L, int arg, int want[LONG_BONE_NPARAMS]) {
   if (lua_isnoneornil(L, arg)) {
-    for (int k = 0; k < SYNTH_NPARAMS; k++) want[k] = 1;
+    for (int k = 0; k < LONG_BONE_NPARAMS; k++) want[k] = 1;
     return;
   }
-  for (int k = 0; k < SYNTH_NPARAMS; k++) want[k] = 0;
+  for (int k = 0; k < LONG_BONE_NPARAMS; k++) want[k] = 0;
   int single = lua_type(L, arg) == LUA_TSTRING;
   if (!single) luaL_checktype(L, arg, LUA_TTABLE);
   lua_Integer n = single ? 1 : (lua_Integer)luaL_len(L, arg);
@@ -55,16 +55,16 @@ static void check_names(lua_State *L, int arg, int want[SYNTH_NPARAMS]) {
 /* measure.long_bone(m [, names]) -> table by name */
 static int l_measure_long_bone(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
-  int want[SYNTH_NPARAMS];
+  int want[LONG_BONE_NPARAMS];
   check_names(L, 2, want);
-  double P[SYNTH_NPARAMS];
+  double P[LONG_BONE_NPARAMS];
   char err[BL_ERRLEN];
   if (measure_long_bone(m, P, err) != 0) return luaL_error(L, "measure.long_bone: %s", err);
-  lua_createtable(L, 0, SYNTH_NPARAMS);
-  for (int k = 0; k < SYNTH_NPARAMS; k++) {
+  lua_createtable(L, 0, LONG_BONE_NPARAMS);
+  for (int k = 0; k < LONG_BONE_NPARAMS; k++) {
     if (!want[k]) continue;
     lua_pushnumber(L, P[k]);
-    lua_setfield(L, -2, synth_param_names[k]);
+    lua_setfield(L, -2, long_bone_param_names[k]);
   }
   return 1;
 }
@@ -85,9 +85,9 @@ static const luaL_Reg functions[] = {
 
 int luaopen_bonelab_measure_core(lua_State *L) {
   luaL_newlib(L, functions);
-  lua_createtable(L, SYNTH_NPARAMS, 0);
-  for (int k = 0; k < SYNTH_NPARAMS; k++) {
-    lua_pushstring(L, synth_param_names[k]);
+  lua_createtable(L, LONG_BONE_NPARAMS, 0);
+  for (int k = 0; k < LONG_BONE_NPARAMS; k++) {
+    lua_pushstring(L, long_bone_param_names[k]);
     lua_rawseti(L, -2, k + 1);
   }
   lua_setfield(L, -2, "names");

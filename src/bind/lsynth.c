@@ -9,16 +9,16 @@
 
 #include "bind_util.h"
 #include "lmesh.h"
+#include "measure_long_bone.h"
 #include "rng.h"
 #include "synth_long_bone.h"
-#include "synth_measure.h"
 #include "synth_scan.h"
 
 #define BL_RNG "bonelab.rng"
 
 /* Reads params (a table by parameter name) into P; unknown names and non-numbers raise. Missing parameters
  * keep the value already in P. */
-static void check_params(lua_State *L, int arg, double P[SYNTH_NPARAMS]) {
+static void check_params(lua_State *L, int arg, double P[LONG_BONE_NPARAMS]) {
   luaL_checktype(L, arg, LUA_TTABLE);
   lua_pushnil(L);
   while (lua_next(L, arg)) {
@@ -26,13 +26,13 @@ static void check_params(lua_State *L, int arg, double P[SYNTH_NPARAMS]) {
       luaL_argerror(L, arg, lua_pushfstring(L, "parameter names must be strings, got %s", luaL_typename(L, -2)));
     const char *name = lua_tostring(L, -2);
     int k = 0;
-    while (synth_param_names[k] && strcmp(synth_param_names[k], name) != 0) k++;
-    if (!synth_param_names[k]) {
+    while (long_bone_param_names[k] && strcmp(long_bone_param_names[k], name) != 0) k++;
+    if (!long_bone_param_names[k]) {
       luaL_Buffer b;
       luaL_buffinit(L, &b);
-      for (int i = 0; synth_param_names[i]; i++) {
+      for (int i = 0; long_bone_param_names[i]; i++) {
         if (i) luaL_addstring(&b, ", ");
-        luaL_addstring(&b, synth_param_names[i]);
+        luaL_addstring(&b, long_bone_param_names[i]);
       }
       luaL_pushresult(&b);
       luaL_argerror(L, arg, lua_pushfstring(L, "unknown parameter '%s' (known: %s)", name, lua_tostring(L, -1)));
@@ -49,11 +49,11 @@ static int optstyle(lua_State *L, int arg) {
   return bl_optchoice(L, arg, "style", "metatarsus", synth_style_names);
 }
 
-static void push_params(lua_State *L, const double P[SYNTH_NPARAMS]) {
-  lua_createtable(L, 0, SYNTH_NPARAMS);
-  for (int k = 0; k < SYNTH_NPARAMS; k++) {
+static void push_params(lua_State *L, const double P[LONG_BONE_NPARAMS]) {
+  lua_createtable(L, 0, LONG_BONE_NPARAMS);
+  for (int k = 0; k < LONG_BONE_NPARAMS; k++) {
     lua_pushnumber(L, P[k]);
-    lua_setfield(L, -2, synth_param_names[k]);
+    lua_setfield(L, -2, long_bone_param_names[k]);
   }
 }
 
@@ -78,7 +78,7 @@ static int l_synth_long_bone(lua_State *L) {
   o.vertices = (size_t)n;
   o.variation = bl_optnumber(L, 2, "variation", 0);
   o.seed = (uint64_t)bl_optinteger(L, 2, "seed", 1);
-  double P[SYNTH_NPARAMS];
+  double P[LONG_BONE_NPARAMS];
   synth_long_bone_defaults(o.style, given_length(L, 1, o.style), P);
   check_params(L, 1, P);
   char err[BL_ERRLEN];
@@ -93,7 +93,7 @@ static int l_synth_defaults(lua_State *L) {
   int style = luaL_checkoption(L, 1, "metatarsus", synth_style_names);
   double len = luaL_optnumber(L, 2, style == SYNTH_STYLE_FEMUR ? 200 : 80);
   luaL_argcheck(L, isfinite(len) && len > 0, 2, "length must be a positive number");
-  double P[SYNTH_NPARAMS];
+  double P[LONG_BONE_NPARAMS];
   synth_long_bone_defaults((synth_style_t)style, len, P);
   push_params(L, P);
   return 1;
@@ -101,9 +101,9 @@ static int l_synth_defaults(lua_State *L) {
 
 static int l_synth_measure(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
-  synth_measurement_t ms;
+  long_bone_measurement_t ms;
   char err[BL_ERRLEN];
-  if (synth_measure(m, &ms, err) != 0) return bl_fail(L, err);
+  if (measure_long_bone_as_is(m, &ms, err) != 0) return bl_fail(L, err);
   push_params(L, ms.params);
   return 1;
 }
@@ -214,9 +214,9 @@ int luaopen_bonelab_synth_core(lua_State *L) {
   bl_newclass(L, BL_RNG, rng_methods);
   lua_pop(L, 1);
   luaL_newlib(L, synth_functions);
-  lua_createtable(L, SYNTH_NPARAMS, 0);
-  for (int k = 0; k < SYNTH_NPARAMS; k++) {
-    lua_pushstring(L, synth_param_names[k]);
+  lua_createtable(L, LONG_BONE_NPARAMS, 0);
+  for (int k = 0; k < LONG_BONE_NPARAMS; k++) {
+    lua_pushstring(L, long_bone_param_names[k]);
     lua_rawseti(L, -2, k + 1);
   }
   lua_setfield(L, -2, "param_names");

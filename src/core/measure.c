@@ -1,4 +1,4 @@
-/* measure: long-bone parameters in a bone frame; see measure.h. */
+/* measure: the checks and the smoothing of every measurement; see measure.h. */
 #include "measure.h"
 
 #include <math.h>
@@ -7,8 +7,6 @@
 #include "align_pca.h"
 #include "mesh_check.h"
 #include "mesh_smooth.h"
-#include "mesh_transform.h"
-#include "synth_measure.h"
 
 int measure_check_bone_frame(const mesh_t *m, char err[BL_ERRLEN]) {
   if (m->nfaces < MEASURE_MIN_FACES) {
@@ -34,8 +32,7 @@ int measure_check_bone_frame(const mesh_t *m, char err[BL_ERRLEN]) {
   return 0;
 }
 
-int measure_long_bone(const mesh_t *m, double params[SYNTH_NPARAMS], char err[BL_ERRLEN]) {
-  if (measure_check_bone_frame(m, err) != 0) return -1;
+mesh_t *measure_smoothed_copy(const mesh_t *m, char err[BL_ERRLEN]) {
   /* Widths and heights are extents, and an extent over thousands of noisy vertices is biased outward by
    * about three noise deviations on each side. A few passes of Taubin smoothing, which keeps the shape's
    * size, remove most of that bias first. */
@@ -43,19 +40,7 @@ int measure_long_bone(const mesh_t *m, double params[SYNTH_NPARAMS], char err[BL
   if (!smooth || mesh_smooth_taubin(smooth, MEASURE_SMOOTHING, 0.5, -0.53, err) != 0) {
     if (err && !smooth) snprintf(err, BL_ERRLEN, "not enough memory to measure the mesh");
     mesh_free(smooth);
-    return -1;
+    return NULL;
   }
-  /* and in the bone's own canonical frame, found from its shape: an alignment onto another bone leaves a
-   * turn of a degree or two, and the ends' sections are cut by planes normal to z */
-  double M[16];
-  synth_measurement_t ms;
-  int status = synth_frame(smooth, M, err);
-  if (status == 0) {
-    mesh_transform(smooth, M);
-    status = synth_measure(smooth, &ms, err);
-  }
-  mesh_free(smooth);
-  if (status != 0) return -1;
-  for (int k = 0; k < SYNTH_NPARAMS; k++) params[k] = ms.params[k];
-  return 0;
+  return smooth;
 }

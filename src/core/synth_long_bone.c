@@ -1,4 +1,4 @@
-/* synth_long_bone: see synth_long_bone.h for the parameters and the construction. */
+/* synth_long_bone: see synth_long_bone.h for the construction, measure_long_bone.h for the parameters. */
 #include "synth_long_bone.h"
 
 #include <math.h>
@@ -6,14 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "measure_long_bone.h"
 #include "mesh_transform.h"
 #include "smooth_noise.h"
-#include "synth_measure.h"
-
-const char *const synth_param_names[SYNTH_NPARAMS + 1] = {
-  "length", "head_width", "head_height", "tail_width", "tail_height", "head_angle",
-  "tail_angle", "body_angle", "twist_angle", "shaft_width", "shaft_height", NULL,
-};
 const char *const synth_style_names[SYNTH_NSTYLES + 1] = {"metatarsus", "femur", NULL};
 
 #define PI 3.14159265358979323846
@@ -139,19 +134,21 @@ static int grid_init(grid_t *g, const double *P, const synth_options_t *o, size_
   memset(g, 0, sizeof *g);
   const style_def_t *st = &styles[o->style];
   g->style = o->style;
-  g->L = P[SYNTH_LENGTH];
-  g->depth_t = st->depth_tail * P[SYNTH_TAIL_HEIGHT] / 2;
-  g->depth_h = st->depth_head * P[SYNTH_HEAD_HEIGHT] / 2;
+  g->L = P[LONG_BONE_LENGTH];
+  g->depth_t = st->depth_tail * P[LONG_BONE_TAIL_HEIGHT] / 2;
+  g->depth_h = st->depth_head * P[LONG_BONE_HEAD_HEIGHT] / 2;
   g->za = g->depth_t;
   g->zb = g->L - g->depth_h;
-  g->head_radius_u = 0.3 * P[SYNTH_HEAD_HEIGHT] / g->L;
+  g->head_radius_u = 0.3 * P[LONG_BONE_HEAD_HEIGHT] / g->L;
   /* ring spacing close to the column spacing: M columns over the mean perimeter, K rings over the meridian */
-  double rt = (P[SYNTH_TAIL_WIDTH] + P[SYNTH_TAIL_HEIGHT]) / 4, rh = (P[SYNTH_HEAD_WIDTH] + P[SYNTH_HEAD_HEIGHT]) / 4;
+  double rt = (P[LONG_BONE_TAIL_WIDTH] + P[LONG_BONE_TAIL_HEIGHT]) / 4;
+  double rh = (P[LONG_BONE_HEAD_WIDTH] + P[LONG_BONE_HEAD_HEIGHT]) / 4;
   double st_ = PI / 2 * sqrt((rt * rt + g->depth_t * g->depth_t) / 2);
   double sh_ = PI / 2 * sqrt((rh * rh + g->depth_h * g->depth_h) / 2);
   double stube = g->zb - g->za, S = st_ + sh_ + stube;
-  double perim = PI / 2 * (P[SYNTH_HEAD_WIDTH] + P[SYNTH_HEAD_HEIGHT] + P[SYNTH_TAIL_WIDTH] +
-                           P[SYNTH_TAIL_HEIGHT] + 2 * (P[SYNTH_SHAFT_WIDTH] + P[SYNTH_SHAFT_HEIGHT])) / 4;
+  double perim = PI / 2 * (P[LONG_BONE_HEAD_WIDTH] + P[LONG_BONE_HEAD_HEIGHT] + P[LONG_BONE_TAIL_WIDTH] +
+                           P[LONG_BONE_TAIL_HEIGHT] +
+                           2 * (P[LONG_BONE_SHAFT_WIDTH] + P[LONG_BONE_SHAFT_HEIGHT])) / 4;
   double m0 = sqrt((double)nvertices * perim / S);
   size_t best_m = 0, best_k = 0, best_d = SIZE_MAX;
   for (long m = (long)m0 - 3; m <= (long)m0 + 3; m++) {
@@ -339,10 +336,10 @@ static void grid_vertices(const grid_t *g, const shape_t *s, mesh_t *m) {
   }
 }
 
-/* The canonical frame (synth_measure.h): the shaft axis along +z, the head's direction along x, c(0.5) on
- * the z axis, and z from 0 to L exactly. The built bone is close to it; a few rigid steps and a stretch
+/* The canonical frame (measure_long_bone.h): the shaft axis along +z, the head's direction along x, c(0.5)
+ * on the z axis, and z from 0 to L exactly. The built bone is close to it; a few rigid steps and a stretch
  * along z that makes the extent L (the bone is made, not measured, so it may be stretched) reach it. */
-static int normalise(mesh_t *m, double L, synth_measurement_t *ms, char err[BL_ERRLEN]) {
+static int normalise(mesh_t *m, double L, long_bone_measurement_t *ms, char err[BL_ERRLEN]) {
   double *V = m->vertices;
   for (int it = 0;; it++) {
     double z0 = V[2], z1 = V[2];
@@ -352,10 +349,10 @@ static int normalise(mesh_t *m, double L, synth_measurement_t *ms, char err[BL_E
     }
     double zs = L / (z1 - z0);
     for (size_t i = 0; i < m->nvertices; i++) V[3 * i + 2] = (V[3 * i + 2] - z0) * zs;
-    if (synth_measure(m, ms, err) != 0) return -1;
-    if (synth_frame_error(ms) <= SYNTH_FRAME_TOLERANCE || it == SYNTH_FRAME_ITERATIONS) break;
+    if (measure_long_bone_as_is(m, ms, err) != 0) return -1;
+    if (measure_long_bone_frame_error(ms) <= LONG_BONE_FRAME_TOLERANCE || it == LONG_BONE_FRAME_ITERATIONS) break;
     double M[16];
-    synth_frame_step(ms, M);
+    measure_long_bone_frame_step(ms, M);
     mesh_transform(m, M);
   }
   /* regions and sections depend on z only, so the translation below keeps them */
@@ -363,16 +360,17 @@ static int normalise(mesh_t *m, double L, synth_measurement_t *ms, char err[BL_E
     V[3 * i] -= ms->c50[0];
     V[3 * i + 1] -= ms->c50[1];
   }
-  return synth_measure(m, ms, err);
+  return measure_long_bone_as_is(m, ms, err);
 }
 
 /* ---- the fit: Newton steps on the shape numbers, with a finite-difference Jacobian ---- */
 
 #define NX 10
 /* the parameter that each unknown mostly moves, in the order of the unknowns */
-static const int fitted[NX] = {SYNTH_HEAD_WIDTH, SYNTH_HEAD_HEIGHT, SYNTH_TAIL_WIDTH, SYNTH_TAIL_HEIGHT,
-                               SYNTH_SHAFT_WIDTH, SYNTH_SHAFT_HEIGHT, SYNTH_HEAD_ANGLE, SYNTH_TAIL_ANGLE,
-                               SYNTH_BODY_ANGLE, SYNTH_TWIST_ANGLE};
+static const int fitted[NX] = {LONG_BONE_HEAD_WIDTH,  LONG_BONE_HEAD_HEIGHT, LONG_BONE_TAIL_WIDTH,
+                               LONG_BONE_TAIL_HEIGHT, LONG_BONE_SHAFT_WIDTH, LONG_BONE_SHAFT_HEIGHT,
+                               LONG_BONE_HEAD_ANGLE,  LONG_BONE_TAIL_ANGLE,  LONG_BONE_BODY_ANGLE,
+                               LONG_BONE_TWIST_ANGLE};
 
 /* Unknowns: logarithms of the semi-axes, the shear angles, the bend over L and the twist. */
 static void shape_to_x(const shape_t *s, double L, double x[NX]) {
@@ -403,7 +401,7 @@ static double norm_inf(const double r[NX]) {
 }
 
 /* Builds the bone of x on grid g into m, in the canonical frame, and its residuals. */
-static int evaluate(const grid_t *g, const double *P, const double x[NX], mesh_t *m, synth_measurement_t *ms,
+static int evaluate(const grid_t *g, const double *P, const double x[NX], mesh_t *m, long_bone_measurement_t *ms,
                     double r[NX], char err[BL_ERRLEN]) {
   shape_t s;
   x_to_shape(x, g->L, &s);
@@ -411,8 +409,9 @@ static int evaluate(const grid_t *g, const double *P, const double x[NX], mesh_t
     if (!(fabs(x[i]) < 50)) return -1;
   grid_vertices(g, &s, m);
   if (normalise(m, g->L, ms, err) != 0) return -1;
-  for (int k = 0; k < SYNTH_NPARAMS; k++)
-    if (!isfinite(ms->params[k]) || (!(ms->params[k] > 0) && (k < SYNTH_HEAD_ANGLE || k > SYNTH_TWIST_ANGLE)))
+  for (int k = 0; k < LONG_BONE_NPARAMS; k++)
+    if (!isfinite(ms->params[k]) ||
+        (!(ms->params[k] > 0) && (k < LONG_BONE_HEAD_ANGLE || k > LONG_BONE_TWIST_ANGLE)))
       return -1;
   residual(P, ms->params, r);
   return norm_inf(r) < 1e12 ? 0 : -1;
@@ -459,7 +458,7 @@ typedef struct fit_state {
 
 static int jacobian(const grid_t *g, const double *P, fit_state_t *fs, const double r0[NX], mesh_t *m,
                     char err[BL_ERRLEN]) {
-  synth_measurement_t ms;
+  long_bone_measurement_t ms;
   for (int j = 0; j < NX; j++) {
     double xj[NX], rj[NX], h = j < 6 ? 1e-3 : 1e-2; /* above the jitter of triangles changing sides */
     memcpy(xj, fs->x, sizeof xj);
@@ -481,7 +480,7 @@ static mesh_t *fit(const grid_t *g, const double *P, fit_state_t *fs, int maxit,
     return NULL;
   }
   grid_faces(g, m->faces);
-  synth_measurement_t ms;
+  long_bone_measurement_t ms;
   double r[NX];
   err[0] = 0;
   *worst = INFINITY;
@@ -521,7 +520,7 @@ static mesh_t *fit(const grid_t *g, const double *P, fit_state_t *fs, int maxit,
   }
   if (!err[0] || *worst < INFINITY)
     snprintf(err, BL_ERRLEN, "cannot make a bone with these parameters (%s cannot be reached together with "
-             "the others)", synth_param_names[*which]);
+             "the others)", long_bone_param_names[*which]);
   mesh_free(m);
   return NULL;
 }
@@ -533,50 +532,51 @@ void synth_options_defaults(synth_options_t *o) {
   o->seed = 1;
 }
 
-void synth_long_bone_defaults(synth_style_t style, double length, double P[SYNTH_NPARAMS]) {
+void synth_long_bone_defaults(synth_style_t style, double length, double P[LONG_BONE_NPARAMS]) {
   /* a typical 80 mm chicken tarsometatarsus and a 200 mm pig femur, as fractions of the length */
-  static const double frac[SYNTH_NSTYLES][SYNTH_NPARAMS] = {
+  static const double frac[SYNTH_NSTYLES][LONG_BONE_NPARAMS] = {
     {1, 0.175, 0.15, 0.19, 0.115, 0, 0, 3, 5, 0.095, 0.08},
     {1, 0.30, 0.17, 0.25, 0.29, -10, 0, 6, 8, 0.11, 0.12},
   };
-  for (int k = 0; k < SYNTH_NPARAMS; k++) {
-    int angle = k >= SYNTH_HEAD_ANGLE && k <= SYNTH_TWIST_ANGLE;
+  for (int k = 0; k < LONG_BONE_NPARAMS; k++) {
+    int angle = k >= LONG_BONE_HEAD_ANGLE && k <= LONG_BONE_TWIST_ANGLE;
     P[k] = angle ? frac[style][k] : frac[style][k] * length;
   }
 }
 
-int synth_long_bone_validate(const double P[SYNTH_NPARAMS], const synth_options_t *o, char err[BL_ERRLEN]) {
-  for (int k = 0; k < SYNTH_NPARAMS; k++)
+int synth_long_bone_validate(const double P[LONG_BONE_NPARAMS], const synth_options_t *o, char err[BL_ERRLEN]) {
+  for (int k = 0; k < LONG_BONE_NPARAMS; k++)
     if (!isfinite(P[k])) {
-      snprintf(err, BL_ERRLEN, "parameter '%s' must be a finite number (got %g)", synth_param_names[k], P[k]);
+      snprintf(err, BL_ERRLEN, "parameter '%s' must be a finite number (got %g)", long_bone_param_names[k], P[k]);
       return -1;
     }
-  for (int k = 0; k < SYNTH_NPARAMS; k++) {
-    int angle = k >= SYNTH_HEAD_ANGLE && k <= SYNTH_TWIST_ANGLE;
+  for (int k = 0; k < LONG_BONE_NPARAMS; k++) {
+    int angle = k >= LONG_BONE_HEAD_ANGLE && k <= LONG_BONE_TWIST_ANGLE;
     if (!angle && !(P[k] > 0)) {
-      snprintf(err, BL_ERRLEN, "parameter '%s' must be positive (got %g mm)", synth_param_names[k], P[k]);
+      snprintf(err, BL_ERRLEN, "parameter '%s' must be positive (got %g mm)", long_bone_param_names[k], P[k]);
       return -1;
     }
-    if (!angle && k != SYNTH_LENGTH && !(P[k] <= P[SYNTH_LENGTH] / 2)) {
+    if (!angle && k != LONG_BONE_LENGTH && !(P[k] <= P[LONG_BONE_LENGTH] / 2)) {
       snprintf(err, BL_ERRLEN, "parameter '%s' (%g mm) must be at most half the length (%g mm)",
-               synth_param_names[k], P[k], P[SYNTH_LENGTH]);
+               long_bone_param_names[k], P[k], P[LONG_BONE_LENGTH]);
       return -1;
     }
-    double lim = k == SYNTH_TWIST_ANGLE ? 40 : 30;
+    double lim = k == LONG_BONE_TWIST_ANGLE ? 40 : 30;
     if (angle && !(fabs(P[k]) <= lim)) {
-      snprintf(err, BL_ERRLEN, "parameter '%s' (%g degrees) must be between -%g and %g", synth_param_names[k],
+      snprintf(err, BL_ERRLEN, "parameter '%s' (%g degrees) must be between -%g and %g", long_bone_param_names[k],
                P[k], lim, lim);
       return -1;
     }
   }
-  static const int shaft[2] = {SYNTH_SHAFT_WIDTH, SYNTH_SHAFT_HEIGHT};
-  static const int ends[2][2] = {{SYNTH_HEAD_WIDTH, SYNTH_TAIL_WIDTH}, {SYNTH_HEAD_HEIGHT, SYNTH_TAIL_HEIGHT}};
+  static const int shaft[2] = {LONG_BONE_SHAFT_WIDTH, LONG_BONE_SHAFT_HEIGHT};
+  static const int ends[2][2] = {{LONG_BONE_HEAD_WIDTH, LONG_BONE_TAIL_WIDTH},
+                                 {LONG_BONE_HEAD_HEIGHT, LONG_BONE_TAIL_HEIGHT}};
   for (int d = 0; d < 2; d++)
     for (int e = 0; e < 2; e++)
       if (!(P[shaft[d]] < P[ends[d][e]])) {
         snprintf(err, BL_ERRLEN, "parameter '%s' (%g mm) must be less than '%s' (%g mm): the ends of a long bone "
-                 "are wider than its shaft", synth_param_names[shaft[d]], P[shaft[d]],
-                 synth_param_names[ends[d][e]], P[ends[d][e]]);
+                 "are wider than its shaft", long_bone_param_names[shaft[d]], P[shaft[d]],
+                 long_bone_param_names[ends[d][e]], P[ends[d][e]]);
         return -1;
       }
   if (o->vertices < 500 || o->vertices > 4000000) {
@@ -594,16 +594,17 @@ int synth_long_bone_validate(const double P[SYNTH_NPARAMS], const synth_options_
   return 0;
 }
 
-mesh_t *synth_long_bone(const double P[SYNTH_NPARAMS], const synth_options_t *o, char err[BL_ERRLEN]) {
+mesh_t *synth_long_bone(const double P[LONG_BONE_NPARAMS], const synth_options_t *o, char err[BL_ERRLEN]) {
   char scratch[BL_ERRLEN];
   if (!err) err = scratch;
   if (synth_long_bone_validate(P, o, err) != 0) return NULL;
-  shape_t s = {P[SYNTH_HEAD_WIDTH] / 2, P[SYNTH_HEAD_HEIGHT] / 2, P[SYNTH_TAIL_WIDTH] / 2,
-               P[SYNTH_TAIL_HEIGHT] / 2, P[SYNTH_SHAFT_WIDTH] / 2, P[SYNTH_SHAFT_HEIGHT] / 2,
-               tan(P[SYNTH_HEAD_ANGLE] * RAD), tan(P[SYNTH_TAIL_ANGLE] * RAD),
-               tan(P[SYNTH_BODY_ANGLE] * RAD / 2) * P[SYNTH_LENGTH] / 1.17, P[SYNTH_TWIST_ANGLE] * RAD};
+  shape_t s = {P[LONG_BONE_HEAD_WIDTH] / 2, P[LONG_BONE_HEAD_HEIGHT] / 2, P[LONG_BONE_TAIL_WIDTH] / 2,
+               P[LONG_BONE_TAIL_HEIGHT] / 2, P[LONG_BONE_SHAFT_WIDTH] / 2, P[LONG_BONE_SHAFT_HEIGHT] / 2,
+               tan(P[LONG_BONE_HEAD_ANGLE] * RAD), tan(P[LONG_BONE_TAIL_ANGLE] * RAD),
+               tan(P[LONG_BONE_BODY_ANGLE] * RAD / 2) * P[LONG_BONE_LENGTH] / 1.17,
+               P[LONG_BONE_TWIST_ANGLE] * RAD};
   fit_state_t fs = {{0}, {{0}}, 0, 0};
-  shape_to_x(&s, P[SYNTH_LENGTH], fs.x);
+  shape_to_x(&s, P[LONG_BONE_LENGTH], fs.x);
   double worst;
   int which;
   /* most of the fit on a coarse grid of the same continuous shape, the last steps at full resolution */
@@ -631,7 +632,7 @@ mesh_t *synth_long_bone(const double P[SYNTH_NPARAMS], const synth_options_t *o,
   grid_free(&g);
   if (m && worst > 3) {
     snprintf(err, BL_ERRLEN, "cannot make a bone with these parameters (%s cannot be reached together with "
-             "the others)", synth_param_names[which]);
+             "the others)", long_bone_param_names[which]);
     mesh_free(m);
     return NULL;
   }

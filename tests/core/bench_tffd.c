@@ -46,7 +46,7 @@ static double read_bandwidth(size_t bytes) {
 int main(int argc, char **argv) {
   size_t nv = argc > 1 ? (size_t)atol(argv[1]) : 100000, nc = argc > 2 ? (size_t)atol(argv[2]) : 53;
   char err[BL_ERRLEN];
-  double params[SYNTH_NPARAMS];
+  double params[LONG_BONE_NPARAMS];
   synth_options_t so;
   synth_options_defaults(&so);
   so.vertices = nv;

@@ -10,13 +10,13 @@
 #include "mesh_transform.h"
 #include "rng.h"
 #include "synth_long_bone.h"
-#include "synth_measure.h"
+#include "measure_long_bone.h"
 #include "synth_scan.h"
 #include "mesh_smooth.h"
 #include "test.h"
 
 static mesh_t *bone(synth_style_t style, size_t vertices, uint64_t seed) {
-  double P[SYNTH_NPARAMS];
+  double P[LONG_BONE_NPARAMS];
   synth_options_t o;
   synth_options_defaults(&o);
   o.style = style;
@@ -241,22 +241,22 @@ static void icpRejectsBadInput(void) {
 
 static void measureMatchesTheDefinitions(void) {
   mesh_t *m = bone(SYNTH_STYLE_FEMUR, 8000, 1);
-  double P[SYNTH_NPARAMS];
-  synth_measurement_t ms;
+  double P[LONG_BONE_NPARAMS];
+  long_bone_measurement_t ms;
   char err[BL_ERRLEN];
   CHECK(measure_long_bone(m, P, err) == 0);
-  /* exactly synth's definitions on the Taubin-smoothed copy in its own canonical frame ... */
+  /* exactly the definitions on the Taubin-smoothed copy in its own canonical frame ... */
   mesh_t *s = mesh_copy(m);
   CHECK(mesh_smooth_taubin(s, MEASURE_SMOOTHING, 0.5, -0.53, err) == 0);
   double F[16];
-  CHECK(synth_frame(s, F, err) == 0);
+  CHECK(measure_long_bone_frame(s, F, err) == 0);
   mesh_transform(s, F);
-  CHECK(synth_measure(s, &ms, err) == 0);
-  for (int k = 0; k < SYNTH_NPARAMS; k++) CHECK(P[k] == ms.params[k]);
+  CHECK(measure_long_bone_as_is(s, &ms, err) == 0);
+  for (int k = 0; k < LONG_BONE_NPARAMS; k++) CHECK(P[k] == ms.params[k]);
   /* ... which on a clean bone is within 0.5% (sizes) and 0.3 degree (angles) of the unsmoothed values */
-  CHECK(synth_measure(m, &ms, err) == 0);
-  for (int k = 0; k < SYNTH_NPARAMS; k++) {
-    int angle = k == SYNTH_HEAD_ANGLE || k == SYNTH_TAIL_ANGLE || k == SYNTH_BODY_ANGLE || k == SYNTH_TWIST_ANGLE;
+  CHECK(measure_long_bone_as_is(m, &ms, err) == 0);
+  for (int k = 0; k < LONG_BONE_NPARAMS; k++) {
+    int angle = k == LONG_BONE_HEAD_ANGLE || k == LONG_BONE_TAIL_ANGLE || k == LONG_BONE_BODY_ANGLE || k == LONG_BONE_TWIST_ANGLE;
     CHECK_NEAR(P[k], ms.params[k], angle ? 0.3 : 0.005 * fabs(ms.params[k]));
   }
   mesh_free(s);
@@ -268,7 +268,7 @@ static void measureMatchesTheDefinitions(void) {
 static void measureIsTheSameAfterASmallTurnAndTilt(void) {
   for (int style = 0; style < SYNTH_NSTYLES; style++) {
     mesh_t *m = bone((synth_style_t)style, 8000, 3);
-    double P[SYNTH_NPARAMS], Q[SYNTH_NPARAMS];
+    double P[LONG_BONE_NPARAMS], Q[LONG_BONE_NPARAMS];
     char err[BL_ERRLEN];
     CHECK(measure_long_bone(m, P, err) == 0);
     mesh_rotate(m, (const double[3]){0, 0, 1}, 2.5, NULL);
@@ -276,8 +276,8 @@ static void measureIsTheSameAfterASmallTurnAndTilt(void) {
     mesh_rotate(m, (const double[3]){1, 0, 0}, 1.5, NULL);
     mesh_translate(m, 3, -4, 5);
     CHECK(measure_long_bone(m, Q, err) == 0);
-    for (int k = 0; k < SYNTH_NPARAMS; k++) {
-      int angle = k >= SYNTH_HEAD_ANGLE && k <= SYNTH_TWIST_ANGLE;
+    for (int k = 0; k < LONG_BONE_NPARAMS; k++) {
+      int angle = k >= LONG_BONE_HEAD_ANGLE && k <= LONG_BONE_TWIST_ANGLE;
       CHECK_NEAR(Q[k], P[k], angle ? 1e-3 : 1e-5 * P[k]);
     }
     mesh_free(m);
@@ -286,7 +286,7 @@ static void measureIsTheSameAfterASmallTurnAndTilt(void) {
 
 static void measureRejectsBadMeshes(void) {
   char err[BL_ERRLEN];
-  double P[SYNTH_NPARAMS];
+  double P[LONG_BONE_NPARAMS];
   mesh_t *tiny = mesh_box(1, 1, 1);
   CHECK(measure_long_bone(tiny, P, err) == -1);
   CHECK_CONTAINS(err, "too small to measure (12 faces");

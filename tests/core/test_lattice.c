@@ -14,7 +14,7 @@
 #include "test.h"
 
 static mesh_t *bone(size_t vertices, double length) {
-  double params[SYNTH_NPARAMS];
+  double params[LONG_BONE_NPARAMS];
   synth_options_t o;
   synth_options_defaults(&o);
   o.vertices = vertices;

@@ -6,12 +6,12 @@
 #include "mesh_geometry.h"
 #include "rng.h"
 #include "synth_long_bone.h"
-#include "synth_measure.h"
+#include "measure_long_bone.h"
 #include "synth_scan.h"
 #include "test.h"
 
 static mesh_t *bone(synth_style_t style, double length, size_t n, double variation, uint64_t seed) {
-  double P[SYNTH_NPARAMS];
+  double P[LONG_BONE_NPARAMS];
   synth_options_t o;
   synth_options_defaults(&o);
   o.style = style;
@@ -71,10 +71,10 @@ static void longBoneHitsItsParameters(void) {
   rng_seed(&r, 42);
   for (int trial = 0; trial < 12; trial++) {
     synth_style_t style = (synth_style_t)(trial % 2);
-    double P[SYNTH_NPARAMS];
+    double P[LONG_BONE_NPARAMS];
     synth_long_bone_defaults(style, style ? 180 + 50 * rng_uniform(&r) : 70 + 20 * rng_uniform(&r), P);
-    for (int k = 1; k < SYNTH_NPARAMS; k++) {
-      int angle = k >= SYNTH_HEAD_ANGLE && k <= SYNTH_TWIST_ANGLE;
+    for (int k = 1; k < LONG_BONE_NPARAMS; k++) {
+      int angle = k >= LONG_BONE_HEAD_ANGLE && k <= LONG_BONE_TWIST_ANGLE;
       P[k] = angle ? P[k] + 4 * rng_normal(&r) : P[k] * (1 + 0.08 * rng_normal(&r));
     }
     synth_options_t o;
@@ -90,22 +90,22 @@ static void longBoneHitsItsParameters(void) {
       fprintf(stderr, "trial %d: %s\n", trial, err);
       continue;
     }
-    synth_measurement_t ms;
-    CHECK(synth_measure(m, &ms, err) == 0);
-    for (int k = 0; k < SYNTH_NPARAMS; k++) {
-      int angle = k >= SYNTH_HEAD_ANGLE && k <= SYNTH_TWIST_ANGLE;
-      double tol = angle ? 0.03 : k == SYNTH_LENGTH ? 1e-9 * P[k] : 3e-4 * P[k];
+    long_bone_measurement_t ms;
+    CHECK(measure_long_bone_as_is(m, &ms, err) == 0);
+    for (int k = 0; k < LONG_BONE_NPARAMS; k++) {
+      int angle = k >= LONG_BONE_HEAD_ANGLE && k <= LONG_BONE_TWIST_ANGLE;
+      double tol = angle ? 0.03 : k == LONG_BONE_LENGTH ? 1e-9 * P[k] : 3e-4 * P[k];
       CHECK_NEAR(ms.params[k], P[k], tol);
     }
     /* the canonical frame */
     double lo[3], hi[3];
     mesh_bbox(m, lo, hi);
     CHECK_NEAR(lo[2], 0, 1e-9);
-    CHECK_NEAR(hi[2], P[SYNTH_LENGTH], 1e-9);
+    CHECK_NEAR(hi[2], P[LONG_BONE_LENGTH], 1e-9);
 
     CHECK_NEAR(ms.c50[0], 0, 1e-3);
     CHECK_NEAR(ms.c50[1], 0, 1e-3);
-    CHECK(synth_frame_error(&ms) < 1e-9); /* the shaft axis along z, the head's direction along x */
+    CHECK(measure_long_bone_frame_error(&ms) < 1e-9); /* the shaft axis along z, the head's direction along x */
     mesh_free(m);
   }
 }
@@ -116,7 +116,7 @@ static void longBoneHitsItsParameters(void) {
 static void longBoneHitsItsTwist(void) {
   for (int style = 0; style < SYNTH_NSTYLES; style++)
     for (int twist = -30; twist <= 30; twist += 15) {
-      double P[SYNTH_NPARAMS];
+      double P[LONG_BONE_NPARAMS];
       synth_options_t o;
       synth_options_defaults(&o);
       o.style = (synth_style_t)style;
@@ -124,7 +124,7 @@ static void longBoneHitsItsTwist(void) {
       o.variation = twist % 30 ? 0.05 : 0;
       o.seed = (uint64_t)(twist + 100);
       synth_long_bone_defaults(o.style, style ? 200 : 80, P);
-      P[SYNTH_TWIST_ANGLE] = twist;
+      P[LONG_BONE_TWIST_ANGLE] = twist;
       char err[BL_ERRLEN];
       mesh_t *m = synth_long_bone(P, &o, err);
       CHECK(m != NULL);
@@ -132,9 +132,9 @@ static void longBoneHitsItsTwist(void) {
         fprintf(stderr, "twist %d: %s\n", twist, err);
         continue;
       }
-      synth_measurement_t ms;
-      CHECK(synth_measure(m, &ms, err) == 0);
-      CHECK_NEAR(ms.params[SYNTH_TWIST_ANGLE], twist, 0.03);
+      long_bone_measurement_t ms;
+      CHECK(measure_long_bone_as_is(m, &ms, err) == 0);
+      CHECK_NEAR(ms.params[LONG_BONE_TWIST_ANGLE], twist, 0.03);
       CHECK_NEAR(ms.head_phi, 0, 1e-9);
       mesh_free(m);
     }
@@ -161,28 +161,28 @@ static void longBoneResolutionFollowsVertices(void) {
 }
 
 static void longBoneRejectsBadParameters(void) {
-  double P[SYNTH_NPARAMS];
+  double P[LONG_BONE_NPARAMS];
   synth_options_t o;
   synth_options_defaults(&o);
   char err[BL_ERRLEN];
   synth_long_bone_defaults(SYNTH_STYLE_METATARSUS, 80, P);
-  P[SYNTH_LENGTH] = -1;
+  P[LONG_BONE_LENGTH] = -1;
   CHECK(synth_long_bone(P, &o, err) == NULL);
   CHECK_CONTAINS(err, "parameter 'length' must be positive");
   synth_long_bone_defaults(SYNTH_STYLE_METATARSUS, 80, P);
-  P[SYNTH_TAIL_HEIGHT] = NAN;
+  P[LONG_BONE_TAIL_HEIGHT] = NAN;
   CHECK(synth_long_bone(P, &o, err) == NULL);
   CHECK_CONTAINS(err, "parameter 'tail_height' must be a finite number");
   synth_long_bone_defaults(SYNTH_STYLE_METATARSUS, 80, P);
-  P[SYNTH_HEAD_WIDTH] = 100;
+  P[LONG_BONE_HEAD_WIDTH] = 100;
   CHECK(synth_long_bone(P, &o, err) == NULL);
   CHECK_CONTAINS(err, "'head_width' (100 mm) must be at most half the length (80 mm)");
   synth_long_bone_defaults(SYNTH_STYLE_METATARSUS, 80, P);
-  P[SYNTH_SHAFT_WIDTH] = 20;
+  P[LONG_BONE_SHAFT_WIDTH] = 20;
   CHECK(synth_long_bone(P, &o, err) == NULL);
   CHECK_CONTAINS(err, "'shaft_width' (20 mm) must be less than 'head_width'");
   synth_long_bone_defaults(SYNTH_STYLE_METATARSUS, 80, P);
-  P[SYNTH_BODY_ANGLE] = 50;
+  P[LONG_BONE_BODY_ANGLE] = 50;
   CHECK(synth_long_bone(P, &o, err) == NULL);
   CHECK_CONTAINS(err, "'body_angle' (50 degrees) must be between -30 and 30");
   synth_long_bone_defaults(SYNTH_STYLE_METATARSUS, 80, P);
@@ -193,15 +193,15 @@ static void longBoneRejectsBadParameters(void) {
 
 static void measureRejectsEmptyAndFlatMeshes(void) {
   char err[BL_ERRLEN];
-  synth_measurement_t ms;
+  long_bone_measurement_t ms;
   mesh_t *e = mesh_new(0, 0);
-  CHECK(synth_measure(e, &ms, err) == -1);
+  CHECK(measure_long_bone_as_is(e, &ms, err) == -1);
   CHECK_CONTAINS(err, "empty mesh");
   mesh_free(e);
   double v[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
   uint32_t f[] = {0, 1, 2};
   mesh_t *flat = mesh_from_arrays(v, 3, f, 1, err);
-  CHECK(synth_measure(flat, &ms, err) == -1);
+  CHECK(measure_long_bone_as_is(flat, &ms, err) == -1);
   CHECK_CONTAINS(err, "flat mesh");
   mesh_free(flat);
 }

@@ -1,12 +1,18 @@
-/* synth_measure: long-bone parameters by the definitions of synth_long_bone.h. */
-#include "synth_measure.h"
+/* measure_long_bone: long-bone parameters by their definitions; see measure_long_bone.h. */
+#include "measure_long_bone.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "align_pca.h"
+#include "measure.h"
 #include "mesh_transform.h"
+
+const char *const long_bone_param_names[LONG_BONE_NPARAMS + 1] = {
+  "length", "head_width", "head_height", "tail_width", "tail_height", "head_angle",
+  "tail_angle", "body_angle", "twist_angle", "shaft_width", "shaft_height", NULL,
+};
 
 #define NSECTIONS 7
 static const double section_at[NSECTIONS] = {0.05, 0.15, 0.25, 0.5, 0.75, 0.85, 0.95};
@@ -106,7 +112,7 @@ static double end_phi(const bands_t *b) {
 
 static double deg(double r) { return r * 57.29577951308232; }
 
-int synth_measure(const mesh_t *m, synth_measurement_t *out, char err[BL_ERRLEN]) {
+int measure_long_bone_as_is(const mesh_t *m, long_bone_measurement_t *out, char err[BL_ERRLEN]) {
   if (m->nvertices == 0 || m->nfaces == 0) {
     if (err) snprintf(err, BL_ERRLEN, "cannot measure an empty mesh");
     return -1;
@@ -186,19 +192,19 @@ int synth_measure(const mesh_t *m, synth_measurement_t *out, char err[BL_ERRLEN]
   double fz = 0.1 * L; /* z distance between the sections of each end's axis */
   double shaft = atan2(cx[S75] - cx[S25], 0.5 * L);
   double *P = out->params;
-  P[SYNTH_LENGTH] = L;
-  P[SYNTH_HEAD_WIDTH] = hhi[0] - hlo[0];
-  P[SYNTH_HEAD_HEIGHT] = hhi[1] - hlo[1];
-  P[SYNTH_TAIL_WIDTH] = thi[0] - tlo[0];
-  P[SYNTH_TAIL_HEIGHT] = thi[1] - tlo[1];
-  P[SYNTH_SHAFT_WIDTH] = sec[S50].hi[0] - sec[S50].lo[0];
-  P[SYNTH_SHAFT_HEIGHT] = sec[S50].hi[1] - sec[S50].lo[1];
-  P[SYNTH_HEAD_ANGLE] = deg(atan2(cx[S95] - cx[S85], fz) - shaft);
-  P[SYNTH_TAIL_ANGLE] = deg(shaft - atan2(cx[S15] - cx[S05], fz));
-  P[SYNTH_BODY_ANGLE] = deg(atan2(cy[S50] - cy[S25], 0.25 * L) - atan2(cy[S75] - cy[S50], 0.25 * L));
+  P[LONG_BONE_LENGTH] = L;
+  P[LONG_BONE_HEAD_WIDTH] = hhi[0] - hlo[0];
+  P[LONG_BONE_HEAD_HEIGHT] = hhi[1] - hlo[1];
+  P[LONG_BONE_TAIL_WIDTH] = thi[0] - tlo[0];
+  P[LONG_BONE_TAIL_HEIGHT] = thi[1] - tlo[1];
+  P[LONG_BONE_SHAFT_WIDTH] = sec[S50].hi[0] - sec[S50].lo[0];
+  P[LONG_BONE_SHAFT_HEIGHT] = sec[S50].hi[1] - sec[S50].lo[1];
+  P[LONG_BONE_HEAD_ANGLE] = deg(atan2(cx[S95] - cx[S85], fz) - shaft);
+  P[LONG_BONE_TAIL_ANGLE] = deg(shaft - atan2(cx[S15] - cx[S05], fz));
+  P[LONG_BONE_BODY_ANGLE] = deg(atan2(cy[S50] - cy[S25], 0.25 * L) - atan2(cy[S75] - cy[S50], 0.25 * L));
   out->head_phi = end_phi(&head);
   out->tail_phi = end_phi(&tail);
-  P[SYNTH_TWIST_ANGLE] = deg(out->tail_phi - out->head_phi);
+  P[LONG_BONE_TWIST_ANGLE] = deg(out->tail_phi - out->head_phi);
   out->z0 = z0;
   out->z1 = z1;
   out->c50[0] = cx[S50];
@@ -208,7 +214,7 @@ int synth_measure(const mesh_t *m, synth_measurement_t *out, char err[BL_ERRLEN]
   return 0;
 }
 
-void synth_frame_step(const synth_measurement_t *ms, double M[16]) {
+void measure_long_bone_frame_step(const long_bone_measurement_t *ms, double M[16]) {
   /* the least rotation taking the shaft axis s onto +z (Rodrigues), then a turn about z by -head_phi */
   const double *s = ms->shaft;
   double k[3] = {s[1], -s[0], 0}, sn = sqrt(k[0] * k[0] + k[1] * k[1]), c = s[2];
@@ -236,24 +242,24 @@ void synth_frame_step(const synth_measurement_t *ms, double M[16]) {
   M[15] = 1;
 }
 
-double synth_frame_error(const synth_measurement_t *ms) {
+double measure_long_bone_frame_error(const long_bone_measurement_t *ms) {
   return fmax(acos(fmin(1, ms->shaft[2])), fabs(ms->head_phi));
 }
 
-int synth_frame(const mesh_t *m, double M[16], char err[BL_ERRLEN]) {
+int measure_long_bone_frame(const mesh_t *m, double M[16], char err[BL_ERRLEN]) {
   mesh_t *w = mesh_copy(m);
   if (!w) {
     if (err) snprintf(err, BL_ERRLEN, "not enough memory to find the mesh's frame");
     return -1;
   }
   double T[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-  synth_measurement_t ms;
+  long_bone_measurement_t ms;
   int status = -1;
-  for (int it = 0; it < SYNTH_FRAME_ITERATIONS; it++) {
-    if (synth_measure(w, &ms, err) != 0) goto done;
-    if (synth_frame_error(&ms) <= SYNTH_FRAME_TOLERANCE) break;
+  for (int it = 0; it < LONG_BONE_FRAME_ITERATIONS; it++) {
+    if (measure_long_bone_as_is(w, &ms, err) != 0) goto done;
+    if (measure_long_bone_frame_error(&ms) <= LONG_BONE_FRAME_TOLERANCE) break;
     double S[16];
-    synth_frame_step(&ms, S);
+    measure_long_bone_frame_step(&ms, S);
     mesh_transform(w, S);
     align_mat_mul(S, T, T);
   }
@@ -264,4 +270,23 @@ int synth_frame(const mesh_t *m, double M[16], char err[BL_ERRLEN]) {
 done:
   mesh_free(w);
   return status;
+}
+
+int measure_long_bone(const mesh_t *m, double params[LONG_BONE_NPARAMS], char err[BL_ERRLEN]) {
+  if (measure_check_bone_frame(m, err) != 0) return -1;
+  mesh_t *smooth = measure_smoothed_copy(m, err);
+  if (!smooth) return -1;
+  /* and in the bone's own canonical frame, found from its shape: an alignment onto another bone leaves a
+   * turn of a degree or two, and the ends' sections are cut by planes normal to z */
+  double M[16];
+  long_bone_measurement_t ms;
+  int status = measure_long_bone_frame(smooth, M, err);
+  if (status == 0) {
+    mesh_transform(smooth, M);
+    status = measure_long_bone_as_is(smooth, &ms, err);
+  }
+  mesh_free(smooth);
+  if (status != 0) return -1;
+  for (int k = 0; k < LONG_BONE_NPARAMS; k++) params[k] = ms.params[k];
+  return 0;
 }
