@@ -1,28 +1,18 @@
-/* test_synth: the long-bone generator, its measurement, scan defects and the random generator. */
+/* test_synth_long_bone: the long-bone generator: closed, manifold and outward, reproducible bit for bit, on
+ * its parameters (by the definitions of measure_long_bone.h) at every resolution, and its refusals. */
 #include <stdlib.h>
 #include <time.h>
 
+#include "fixtures.h"
+#include "measure_long_bone.h"
 #include "mesh_check.h"
 #include "mesh_geometry.h"
 #include "rng.h"
 #include "synth_long_bone.h"
-#include "measure_long_bone.h"
-#include "synth_scan.h"
 #include "test.h"
 
 static mesh_t *bone(synth_style_t style, double length, size_t n, double variation, uint64_t seed) {
-  double P[LONG_BONE_NPARAMS];
-  synth_options_t o;
-  synth_options_defaults(&o);
-  o.style = style;
-  o.vertices = n;
-  o.variation = variation;
-  o.seed = seed;
-  synth_long_bone_defaults(style, length, P);
-  char err[BL_ERRLEN] = "";
-  mesh_t *m = synth_long_bone(P, &o, err);
-  if (!m) fprintf(stderr, "synth_long_bone: %s\n", err);
-  return m;
+  return synth_bone(style, length, n, variation, seed);
 }
 
 static void check_valid(const mesh_t *m) {
@@ -191,110 +181,40 @@ static void longBoneRejectsBadParameters(void) {
   CHECK_CONTAINS(err, "option 'vertices' must be between 500 and 4000000 (got 10)");
 }
 
-static void measureRejectsEmptyAndFlatMeshes(void) {
-  char err[BL_ERRLEN];
-  long_bone_measurement_t ms;
-  mesh_t *e = mesh_new(0, 0);
-  CHECK(measure_long_bone_as_is(e, &ms, err) == -1);
-  CHECK_CONTAINS(err, "empty mesh");
-  mesh_free(e);
-  double v[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-  uint32_t f[] = {0, 1, 2};
-  mesh_t *flat = mesh_from_arrays(v, 3, f, 1, err);
-  CHECK(measure_long_bone_as_is(flat, &ms, err) == -1);
-  CHECK_CONTAINS(err, "flat mesh");
-  mesh_free(flat);
-}
-
-static void holesOpenTheMeshAndNoiseMovesIt(void) {
-  mesh_t *m = bone(SYNTH_STYLE_METATARSUS, 80, 10000, 0, 1);
-  CHECK(m != NULL);
-  if (!m) return;
-  char err[BL_ERRLEN];
-  mesh_t *h = synth_punch_holes(m, 3, 2.0, 5, err);
-  CHECK(h != NULL);
-  if (h) {
-    mesh_report_t r;
-    CHECK(mesh_check(h, &r, err) == 0);
-    CHECK(!r.closed);
-    CHECK(r.boundary_loops >= 1 && r.boundary_loops <= 3);
-    CHECK(r.unreferenced_vertices == 0);
-    CHECK(h->nfaces < m->nfaces);
-    mesh_t *h2 = synth_punch_holes(m, 3, 2.0, 5, err);
-    CHECK(h2 && h2->nfaces == h->nfaces &&
-          memcmp(h2->vertices, h->vertices, h->nvertices * 3 * sizeof(double)) == 0);
-    mesh_free(h2);
-  }
-  mesh_free(h);
-  CHECK(synth_punch_holes(m, 1, 1000, 5, err) == NULL);
-  CHECK_CONTAINS(err, "would remove the whole mesh");
-  mesh_t *n = mesh_copy(m);
-  CHECK(synth_add_noise(n, 0.05, 3, err) == 0);
-  double sum = 0, sum2 = 0;
-  for (size_t i = 0; i < 3 * m->nvertices; i++) {
-    double d = n->vertices[i] - m->vertices[i];
-    sum += d;
-    sum2 += d * d;
-  }
-  double rms = sqrt(sum2 / (double)m->nvertices); /* per vertex displacement length */
-  CHECK_NEAR(rms, 0.05, 0.005);
-  mesh_free(n);
-  mesh_free(m);
-}
-
-static void rngIsTheSameEverywhere(void) {
-  rng_t a, b;
-  rng_seed(&a, 1);
-  rng_seed(&b, 1);
-  for (int i = 0; i < 100; i++) CHECK(rng_next(&a) == rng_next(&b));
-  /* splitmix64(1) then xoshiro256**: a fixed sequence, whatever the platform */
-  rng_seed(&a, 0);
-  uint64_t first = rng_next(&a);
-  rng_seed(&a, 0);
-  CHECK(rng_next(&a) == first);
-  double s = 0, s2 = 0;
-  const int n = 200000;
-  for (int i = 0; i < n; i++) {
-    double x = rng_normal(&a);
-    s += x;
-    s2 += x * x;
-  }
-  CHECK_NEAR(s / n, 0, 0.01);
-  CHECK_NEAR(s2 / n, 1, 0.02);
-  for (int i = 0; i < 1000; i++) {
-    double u = rng_uniform(&a);
-    CHECK(u >= 0 && u < 1);
-    CHECK(rng_below(&a, 7) < 7);
-  }
-}
-
-/* Holes fall where a scanner turning the bone about z cannot see: the ends (faces along z) lose a larger
- * share of their area than the shaft. */
-static void holesFavourTheEnds(void) {
-  char err[BL_ERRLEN];
-  mesh_t *m = bone(SYNTH_STYLE_FEMUR, 200, 20000, 0, 1);
-  double lo[3], hi[3];
-  mesh_bbox(m, lo, hi);
-  double L = hi[2] - lo[2];
-  mesh_t *h = synth_punch_holes(m, 60, 0.01 * L, 3, err);
-  CHECK(h != NULL);
-  /* the area of the ends (outer 15% of the length) before and after, against the whole */
-  double end_before = 0, end_after = 0, n[3];
-  for (int pass = 0; pass < 2; pass++) {
-    const mesh_t *x = pass ? h : m;
-    for (size_t f = 0; x && f < x->nfaces; f++) {
-      double z = 0;
-      for (int j = 0; j < 3; j++) z += x->vertices[3 * (size_t)x->faces[3 * f + j] + 2] / 3;
-      if (z < lo[2] + 0.15 * L || z > hi[2] - 0.15 * L) *(pass ? &end_after : &end_before) += 0.5 * mesh_face_normal(x, f, n);
+/* Sizes scale with the length, angles do not. */
+static void defaultsScaleSizesNotAngles(void) {
+  for (int style = 0; style < SYNTH_NSTYLES; style++) {
+    double a[LONG_BONE_NPARAMS], b[LONG_BONE_NPARAMS];
+    synth_long_bone_defaults((synth_style_t)style, 100, a);
+    synth_long_bone_defaults((synth_style_t)style, 250, b);
+    CHECK(a[LONG_BONE_LENGTH] == 100 && b[LONG_BONE_LENGTH] == 250);
+    for (int k = 0; k < LONG_BONE_NPARAMS; k++) {
+      int angle = k >= LONG_BONE_HEAD_ANGLE && k <= LONG_BONE_TWIST_ANGLE;
+      CHECK_NEAR(b[k], angle ? a[k] : 2.5 * a[k], 1e-12);
     }
   }
-  double total_before = mesh_area(m), total_after = h ? mesh_area(h) : 0;
-  double end_loss = (end_before - end_after) / end_before;
-  double shaft_loss = ((total_before - end_before) - (total_after - end_after)) / (total_before - end_before);
-  CHECK(end_loss > 2 * shaft_loss);
-  fprintf(stderr, "holes: ends lose %.2f%% of their area, the shaft %.2f%%\n", 100 * end_loss, 100 * shaft_loss);
-  mesh_free(h);
-  mesh_free(m);
+}
+
+static void validateRefusesBadOptionsAndTwists(void) {
+  double P[LONG_BONE_NPARAMS];
+  synth_options_t o;
+  char err[BL_ERRLEN];
+  synth_long_bone_defaults(SYNTH_STYLE_FEMUR, 200, P);
+  synth_options_defaults(&o);
+  CHECK(synth_long_bone_validate(P, &o, err) == 0);
+  o.style = SYNTH_NSTYLES;
+  CHECK(synth_long_bone_validate(P, &o, err) == -1);
+  CHECK_CONTAINS(err, "unknown bone style 2");
+  synth_options_defaults(&o);
+  o.variation = 0.3;
+  CHECK(synth_long_bone_validate(P, &o, err) == -1);
+  CHECK_CONTAINS(err, "option 'variation' must be between 0 and 0.2 (got 0.3)");
+  synth_options_defaults(&o);
+  P[LONG_BONE_TWIST_ANGLE] = 35; /* the twist may go to 40 degrees, the other angles to 30 */
+  CHECK(synth_long_bone_validate(P, &o, err) == 0);
+  P[LONG_BONE_TWIST_ANGLE] = -41;
+  CHECK(synth_long_bone_validate(P, &o, err) == -1);
+  CHECK_CONTAINS(err, "parameter 'twist_angle' (-41 degrees) must be between -40 and 40");
 }
 
 int main(void) {
@@ -304,9 +224,7 @@ int main(void) {
   RUN(longBoneHitsItsTwist);
   RUN(longBoneResolutionFollowsVertices);
   RUN(longBoneRejectsBadParameters);
-  RUN(measureRejectsEmptyAndFlatMeshes);
-  RUN(holesOpenTheMeshAndNoiseMovesIt);
-  RUN(holesFavourTheEnds);
-  RUN(rngIsTheSameEverywhere);
+  RUN(defaultsScaleSizesNotAngles);
+  RUN(validateRefusesBadOptionsAndTwists);
   return TEST_SUMMARY();
 }
