@@ -1,15 +1,17 @@
-/* fixtures.h: what several core tests start from: a synthetic long bone, a random rigid pose, and the
- * determinant of a pose's rotation. static inline, so that a test using one of them is not warned about the
- * others. */
+/* fixtures.h: what several core tests start from: a synthetic long bone, a random rigid pose, the
+ * determinant of a pose's rotation, and a mesh's validity report. static inline, so that a test using one
+ * of them is not warned about the others. */
 #ifndef BONELAB_TEST_FIXTURES_H
 #define BONELAB_TEST_FIXTURES_H
 
 #include <math.h>
 #include <stdio.h>
 
+#include "mesh_check.h"
 #include "mesh_transform.h"
 #include "rng.h"
 #include "synth_long_bone.h"
+#include "test.h"
 
 /* The typical bone of a style scaled to `length` mm, with `n` vertices; NULL (with the reason on stderr)
  * when the generator fails. */
@@ -41,6 +43,14 @@ static inline void random_pose(rng_t *r, double M[16]) {
 static inline double det3(const double M[16]) {
   return M[0] * (M[5] * M[10] - M[6] * M[9]) - M[1] * (M[4] * M[10] - M[6] * M[8]) +
          M[2] * (M[4] * M[9] - M[5] * M[8]);
+}
+
+/* The validity report of m (a failed check, only when out of memory, counts as a failed CHECK). */
+static inline mesh_report_t report(const mesh_t *m) {
+  mesh_report_t r;
+  char err[BL_ERRLEN];
+  CHECK(mesh_check(m, &r, err) == 0);
+  return r;
 }
 
 #endif

@@ -7,7 +7,6 @@
 #include "mesh_io.h"
 #include "mesh_primitives.h"
 #include "mesh_transform.h"
-#include "stats.h"
 #include "surface_sampling.h"
 #include "test.h"
 
@@ -155,29 +154,6 @@ static void matches_brute_force_on_random_meshes(void) {
   hd_result_free(r);
   mesh_free(a);
   mesh_free(b);
-}
-
-static void statistics_follow_their_definitions(void) {
-  double v[100], w[100];
-  for (int i = 0; i < 100; i++) v[i] = 100 - i, w[i] = 1;
-  stats_segment_t seg = {v, NULL, 100};
-  stats_sorted_t *s = stats_sort(&seg, 1, 0);
-  CHECK(stats_percentile(s, 95) == 95 && stats_percentile(s, 0) == 1 && stats_percentile(s, 100) == 100);
-  CHECK(stats_percentile(s, 50) == 50 && stats_percentile(s, 50.5) == 51);
-  stats_sorted_free(s);
-  w[0] = 100; /* the value 100 now carries just over half the weight */
-  stats_segment_t ws = {v, w, 100};
-  s = stats_sort(&ws, 1, 0);
-  CHECK(stats_percentile(s, 50) == 100 && stats_percentile(s, 49.7) == 99); /* 99 of 199 below 100 */
-  stats_sorted_free(s);
-  stats_summary_t sum;
-  stats_summarize(&seg, 1, 0, &sum);
-  CHECK_NEAR(sum.mean, 50.5, 1e-12);
-  CHECK_NEAR(sum.rms, sqrt(338350.0 / 100), 1e-12);
-  CHECK(sum.max == 100 && sum.argmax == 0);
-  double counts[4];
-  stats_histogram(&seg, 1, 0, 0, 100, 4, counts);
-  CHECK(counts[0] == 24 && counts[1] == 25 && counts[2] == 25 && counts[3] == 26); /* [0,25) ... [75,100] */
 }
 
 static void symmetric_statistics_are_over_the_union(void) {
@@ -397,7 +373,6 @@ int main(void) {
   RUN(translated_copy);
   RUN(point_above_a_plane);
   RUN(matches_brute_force_on_random_meshes);
-  RUN(statistics_follow_their_definitions);
   RUN(symmetric_statistics_are_over_the_union);
   RUN(surface_samples_are_reproducible);
   RUN(regions_and_weighted_total);

@@ -1,6 +1,8 @@
-/* test_mesh: the core mesh type, its geometry, transforms, checks, repairs and primitives. */
+/* test_mesh: the core mesh type (its arrays, fields and label sets, the empty mesh) and, until they have
+ * their own file, the geometry of a box. */
 #include <stdlib.h>
 
+#include "fixtures.h"
 #include "mesh.h"
 #include "mesh_check.h"
 #include "mesh_geometry.h"
@@ -8,13 +10,6 @@
 #include "mesh_stl.h"
 #include "mesh_transform.h"
 #include "test.h"
-
-static mesh_report_t report(const mesh_t *m) {
-  mesh_report_t r;
-  char err[BL_ERRLEN];
-  CHECK(mesh_check(m, &r, err) == 0);
-  return r;
-}
 
 static void boxMeasuresItsSides(void) {
   mesh_t *m = mesh_box(1, 2, 3);
@@ -29,173 +24,6 @@ static void boxMeasuresItsSides(void) {
   mesh_edge_lengths(m, &emin, &emean, &emax);
   CHECK_NEAR(emin, 1, 1e-12);
   CHECK_NEAR(emax, sqrt(13), 1e-12);
-  mesh_free(m);
-}
-
-static void primitivesAreClosedOrientedManifolds(void) {
-  mesh_t *ms[] = {mesh_box(1, 1, 1), mesh_icosphere(2, 3), mesh_cylinder(1, 3, 24)};
-  for (int i = 0; i < 3; i++) {
-    mesh_report_t r = report(ms[i]);
-    CHECK(r.closed && r.oriented && r.outward);
-    CHECK(r.components == 1 && r.boundary_loops == 0 && r.nonmanifold_edges == 0);
-    CHECK(r.nonmanifold_vertices == 0 && r.degenerate_faces == 0 && r.duplicate_vertices == 0);
-    CHECK(mesh_volume(ms[i]) > 0);
-    /* Euler: V - E + F = 2 for a sphere; E = 3F/2 */
-    CHECK(2 * ms[i]->nvertices + ms[i]->nfaces == 4 + 2 * ms[i]->nfaces);
-    mesh_free(ms[i]);
-  }
-}
-
-static void icosphereConvergesToTheSphere(void) {
-  mesh_t *m = mesh_icosphere(10, 5);
-  CHECK(m->nvertices == 10 * 1024 + 2);
-  CHECK_NEAR(mesh_area(m), 4 * M_PI * 100, 4 * M_PI * 100 * 1e-3);
-  CHECK_NEAR(mesh_volume(m), 4.0 / 3 * M_PI * 1000, 4.0 / 3 * M_PI * 1000 * 2e-3);
-  double n[3 * 10242];
-  mesh_vertex_normals(m, n);
-  for (size_t i = 0; i < m->nvertices; i += 97) /* normals point outward, along the radius */
-    CHECK_NEAR(n[3 * i] * m->vertices[3 * i] + n[3 * i + 1] * m->vertices[3 * i + 1] +
-                   n[3 * i + 2] * m->vertices[3 * i + 2], 10, 1e-2);
-  mesh_free(m);
-}
-
-static void rotationKeepsShapeAndMovesPoints(void) {
-  mesh_t *m = mesh_box(1, 2, 3);
-  double axis[3] = {0, 0, 1}, centre[3] = {1, 0, 0};
-  uint64_t v0 = m->version;
-  mesh_rotate(m, axis, 90, centre);
-  CHECK(m->version > v0);
-  double lo[3], hi[3];
-  mesh_bbox(m, lo, hi);
-  CHECK_NEAR(hi[0] - lo[0], 2, 1e-12); /* x and y extents swapped */
-  CHECK_NEAR((hi[0] + lo[0]) / 2, 1, 1e-12);
-  CHECK_NEAR((hi[1] + lo[1]) / 2, -1, 1e-12); /* the centre (0,0) went to (1,-1) about (1,0) */
-  CHECK_NEAR(mesh_volume(m), 6, 1e-12);
-  mesh_free(m);
-}
-
-static void mirrorKeepsNormalsOutward(void) {
-  mesh_t *m = mesh_icosphere(1, 2);
-  mesh_translate(m, 5, 0, 0);
-  mesh_mirror(m, 0);
-  CHECK(mesh_volume(m) > 0);
-  mesh_report_t r = report(m);
-  CHECK(r.oriented);
-  double c[3];
-  mesh_centroid(m, c);
-  CHECK_NEAR(c[0], -5, 1e-9);
-  mesh_free(m);
-}
-
-static void transformAppliesRowMajorMatrix(void) {
-  mesh_t *m = mesh_box(1, 1, 1);
-  const double M[16] = {2, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-  mesh_transform(m, M);
-  CHECK_NEAR(mesh_volume(m), 2, 1e-12);
-  double c[3];
-  mesh_centroid(m, c);
-  CHECK_NEAR(c[0], 1, 1e-12);
-  mesh_free(m);
-}
-
-/* Two triangles of a square, as an STL gives them: 6 corners, none shared. */
-static mesh_t *unwelded_square(void) {
-  const double v[] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0, 1, 0};
-  const uint32_t f[] = {0, 1, 2, 3, 4, 5};
-  return mesh_from_arrays(v, 6, f, 2, NULL);
-}
-
-static void checkCountsOpenAndDuplicateVertices(void) {
-  mesh_t *m = unwelded_square();
-  mesh_report_t r = report(m);
-  CHECK(!r.closed);
-  CHECK(r.duplicate_vertices == 2);
-  CHECK(r.components == 2);
-  CHECK(r.boundary_loops == 2);
-  mesh_free(m);
-}
-
-static void repairWeldsAndDropsDegenerateAndDuplicateFaces(void) {
-  const double v[] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0, 1, 0, 9, 9, 9};
-  const uint32_t f[] = {0, 1, 2, 3, 4, 5, 0, 2, 1, 1, 1, 2};
-  char err[BL_ERRLEN];
-  mesh_t *m = mesh_from_arrays(v, 7, f, 4, err);
-  mesh_repair_options_t o;
-  mesh_repair_log_t log;
-  mesh_repair_defaults(&o);
-  CHECK(mesh_repair(m, &o, &log, err) == 0);
-  CHECK(log.welded_vertices == 2);
-  CHECK(log.removed_degenerate == 1);
-  CHECK(log.removed_duplicate_faces == 1); /* 0 2 1 is 0 1 2 reversed */
-  CHECK(log.removed_unreferenced == 1);
-  CHECK(m->nvertices == 4 && m->nfaces == 2);
-  mesh_report_t r = report(m);
-  CHECK(r.components == 1 && r.boundary_loops == 1 && r.oriented);
-  mesh_free(m);
-}
-
-static void repairOrientsInsideOutAndMixedFaces(void) {
-  mesh_t *m = mesh_icosphere(1, 2);
-  for (size_t f = 0; f < m->nfaces; f += 3) { /* flip a third of the faces */
-    uint32_t t = m->faces[3 * f + 1];
-    m->faces[3 * f + 1] = m->faces[3 * f + 2];
-    m->faces[3 * f + 2] = t;
-  }
-  CHECK(!report(m).oriented);
-  mesh_repair_options_t o;
-  mesh_repair_log_t log;
-  char err[BL_ERRLEN];
-  mesh_repair_defaults(&o);
-  CHECK(mesh_repair(m, &o, &log, err) == 0);
-  CHECK(log.flipped_faces == (m->nfaces + 2) / 3);
-  CHECK(report(m).oriented);
-  CHECK(mesh_volume(m) > 0);
-  /* a fully inside-out sphere is turned outward */
-  mesh_t *s = mesh_icosphere(1, 1);
-  mesh_t *inv = mesh_copy(s);
-  for (size_t f = 0; f < inv->nfaces; f++) {
-    uint32_t t = inv->faces[3 * f + 1];
-    inv->faces[3 * f + 1] = inv->faces[3 * f + 2];
-    inv->faces[3 * f + 2] = t;
-  }
-  CHECK(mesh_volume(inv) < 0);
-  CHECK(report(inv).oriented && !report(inv).outward);
-  CHECK(mesh_repair(inv, &o, &log, err) == 0);
-  CHECK(log.flipped_faces == inv->nfaces);
-  CHECK_NEAR(mesh_volume(inv), mesh_volume(s), 1e-12);
-  CHECK(report(inv).outward);
-  mesh_free(s);
-  mesh_free(inv);
-  mesh_free(m);
-}
-
-static void checkFindsNonManifoldEdgesAndVertices(void) {
-  /* three triangles on one edge (0,1): a fin */
-  const double v[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1};
-  const uint32_t f[] = {0, 1, 2, 1, 0, 3, 0, 1, 4};
-  mesh_t *m = mesh_from_arrays(v, 5, f, 3, NULL);
-  mesh_report_t r = report(m);
-  CHECK(r.nonmanifold_edges == 1);
-  CHECK(!r.closed);
-  mesh_free(m);
-  /* two triangles touching at one vertex: a bow tie */
-  const double w[] = {0, 0, 0, 1, 0, 0, 1, 1, 0, -1, 0, 0, -1, -1, 0};
-  const uint32_t g[] = {0, 1, 2, 0, 3, 4};
-  m = mesh_from_arrays(w, 5, g, 2, NULL);
-  r = report(m);
-  CHECK(r.nonmanifold_vertices == 1);
-  CHECK(r.nonmanifold_edges == 0);
-  CHECK(r.components == 1);
-  mesh_free(m);
-}
-
-static void checkCountsNonFiniteAndDegenerate(void) {
-  mesh_t *m = mesh_box(1, 1, 1);
-  m->vertices[4] = NAN;
-  m->faces[0] = m->faces[1];
-  mesh_report_t r = report(m);
-  CHECK(r.nonfinite == 1);
-  CHECK(r.degenerate_faces >= 1);
   mesh_free(m);
 }
 
@@ -315,16 +143,6 @@ static void repairAndWeldDropLabels(void) {
 
 int main(void) {
   RUN(boxMeasuresItsSides);
-  RUN(primitivesAreClosedOrientedManifolds);
-  RUN(icosphereConvergesToTheSphere);
-  RUN(rotationKeepsShapeAndMovesPoints);
-  RUN(mirrorKeepsNormalsOutward);
-  RUN(transformAppliesRowMajorMatrix);
-  RUN(checkCountsOpenAndDuplicateVertices);
-  RUN(repairWeldsAndDropsDegenerateAndDuplicateFaces);
-  RUN(repairOrientsInsideOutAndMixedFaces);
-  RUN(checkFindsNonManifoldEdgesAndVertices);
-  RUN(checkCountsNonFiniteAndDegenerate);
   RUN(fromArraysRejectsOutOfRangeIndex);
   RUN(emptyMeshIsSafeEverywhere);
   RUN(fieldsAreCopiedAndReplaced);

@@ -4,18 +4,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fixtures.h"
 #include "mesh_check.h"
 #include "mesh_geometry.h"
 #include "mesh_primitives.h"
 #include "mesh_transform.h"
 #include "test.h"
-
-static mesh_report_t report(const mesh_t *m) {
-  mesh_report_t r;
-  char err[BL_ERRLEN];
-  CHECK(mesh_check(m, &r, err) == 0);
-  return r;
-}
 
 /* Two faces taken out far apart on a sphere: two loops of three edges; the sphere stays one component. */
 static void holesAreCountedAsLoops(void) {
@@ -114,11 +108,117 @@ static void defaultsRepairEverythingExactly(void) {
   CHECK(o.remove_unreferenced == 1 && o.orient == 1);
 }
 
+/* Two triangles of a square, as an STL gives them: 6 corners, none shared. */
+static mesh_t *unwelded_square(void) {
+  const double v[] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0, 1, 0};
+  const uint32_t f[] = {0, 1, 2, 3, 4, 5};
+  return mesh_from_arrays(v, 6, f, 2, NULL);
+}
+
+static void checkCountsOpenAndDuplicateVertices(void) {
+  mesh_t *m = unwelded_square();
+  mesh_report_t r = report(m);
+  CHECK(!r.closed);
+  CHECK(r.duplicate_vertices == 2);
+  CHECK(r.components == 2);
+  CHECK(r.boundary_loops == 2);
+  mesh_free(m);
+}
+
+static void repairWeldsAndDropsDegenerateAndDuplicateFaces(void) {
+  const double v[] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0, 1, 0, 9, 9, 9};
+  const uint32_t f[] = {0, 1, 2, 3, 4, 5, 0, 2, 1, 1, 1, 2};
+  char err[BL_ERRLEN];
+  mesh_t *m = mesh_from_arrays(v, 7, f, 4, err);
+  mesh_repair_options_t o;
+  mesh_repair_log_t log;
+  mesh_repair_defaults(&o);
+  CHECK(mesh_repair(m, &o, &log, err) == 0);
+  CHECK(log.welded_vertices == 2);
+  CHECK(log.removed_degenerate == 1);
+  CHECK(log.removed_duplicate_faces == 1); /* 0 2 1 is 0 1 2 reversed */
+  CHECK(log.removed_unreferenced == 1);
+  CHECK(m->nvertices == 4 && m->nfaces == 2);
+  mesh_report_t r = report(m);
+  CHECK(r.components == 1 && r.boundary_loops == 1 && r.oriented);
+  mesh_free(m);
+}
+
+static void repairOrientsInsideOutAndMixedFaces(void) {
+  mesh_t *m = mesh_icosphere(1, 2);
+  for (size_t f = 0; f < m->nfaces; f += 3) { /* flip a third of the faces */
+    uint32_t t = m->faces[3 * f + 1];
+    m->faces[3 * f + 1] = m->faces[3 * f + 2];
+    m->faces[3 * f + 2] = t;
+  }
+  CHECK(!report(m).oriented);
+  mesh_repair_options_t o;
+  mesh_repair_log_t log;
+  char err[BL_ERRLEN];
+  mesh_repair_defaults(&o);
+  CHECK(mesh_repair(m, &o, &log, err) == 0);
+  CHECK(log.flipped_faces == (m->nfaces + 2) / 3);
+  CHECK(report(m).oriented);
+  CHECK(mesh_volume(m) > 0);
+  /* a fully inside-out sphere is turned outward */
+  mesh_t *s = mesh_icosphere(1, 1);
+  mesh_t *inv = mesh_copy(s);
+  for (size_t f = 0; f < inv->nfaces; f++) {
+    uint32_t t = inv->faces[3 * f + 1];
+    inv->faces[3 * f + 1] = inv->faces[3 * f + 2];
+    inv->faces[3 * f + 2] = t;
+  }
+  CHECK(mesh_volume(inv) < 0);
+  CHECK(report(inv).oriented && !report(inv).outward);
+  CHECK(mesh_repair(inv, &o, &log, err) == 0);
+  CHECK(log.flipped_faces == inv->nfaces);
+  CHECK_NEAR(mesh_volume(inv), mesh_volume(s), 1e-12);
+  CHECK(report(inv).outward);
+  mesh_free(s);
+  mesh_free(inv);
+  mesh_free(m);
+}
+
+static void checkFindsNonManifoldEdgesAndVertices(void) {
+  /* three triangles on one edge (0,1): a fin */
+  const double v[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1};
+  const uint32_t f[] = {0, 1, 2, 1, 0, 3, 0, 1, 4};
+  mesh_t *m = mesh_from_arrays(v, 5, f, 3, NULL);
+  mesh_report_t r = report(m);
+  CHECK(r.nonmanifold_edges == 1);
+  CHECK(!r.closed);
+  mesh_free(m);
+  /* two triangles touching at one vertex: a bow tie */
+  const double w[] = {0, 0, 0, 1, 0, 0, 1, 1, 0, -1, 0, 0, -1, -1, 0};
+  const uint32_t g[] = {0, 1, 2, 0, 3, 4};
+  m = mesh_from_arrays(w, 5, g, 2, NULL);
+  r = report(m);
+  CHECK(r.nonmanifold_vertices == 1);
+  CHECK(r.nonmanifold_edges == 0);
+  CHECK(r.components == 1);
+  mesh_free(m);
+}
+
+static void checkCountsNonFiniteAndDegenerate(void) {
+  mesh_t *m = mesh_box(1, 1, 1);
+  m->vertices[4] = NAN;
+  m->faces[0] = m->faces[1];
+  mesh_report_t r = report(m);
+  CHECK(r.nonfinite == 1);
+  CHECK(r.degenerate_faces >= 1);
+  mesh_free(m);
+}
+
 int main(void) {
   RUN(holesAreCountedAsLoops);
   RUN(separatePartsAreComponents);
   RUN(duplicateFacesAndUnreferencedVerticesAreCounted);
   RUN(eachRepairDoesOnlyItsOwnPart);
   RUN(defaultsRepairEverythingExactly);
+  RUN(checkCountsOpenAndDuplicateVertices);
+  RUN(repairWeldsAndDropsDegenerateAndDuplicateFaces);
+  RUN(repairOrientsInsideOutAndMixedFaces);
+  RUN(checkFindsNonManifoldEdgesAndVertices);
+  RUN(checkCountsNonFiniteAndDegenerate);
   return TEST_SUMMARY();
 }

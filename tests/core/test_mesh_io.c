@@ -12,7 +12,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "colormap.h"
 #include "mesh.h"
 #include "mesh_io.h"
 #include "test.h"
@@ -484,38 +483,6 @@ static void vtpHasLabelSetsAsInt32(void) {
   mesh_free(m);
 }
 
-static void colormapEnds(void) {
-  double v[4] = {-1, 0, 1, NAN};
-  unsigned char rgb[12];
-  colormap_apply(COLORMAP_DIVERGING, v, 4, -1, 1, rgb);
-  CHECK(rgb[0] == 59 && rgb[1] == 76 && rgb[2] == 192);
-  CHECK(rgb[3] == 221 && rgb[4] == 221 && rgb[5] == 221);
-  CHECK(rgb[6] == 180 && rgb[7] == 4 && rgb[8] == 38);
-  CHECK(rgb[9] == 128 && rgb[10] == 128 && rgb[11] == 128);
-  double lo, hi;
-  colormap_default_range(COLORMAP_DIVERGING, v, 4, &lo, &hi);
-  CHECK(lo == -1 && hi == 1);
-  double w[3] = {2, 5, 3};
-  colormap_default_range(COLORMAP_SEQUENTIAL, w, 3, &lo, &hi);
-  CHECK(lo == 2 && hi == 5);
-  colormap_apply(COLORMAP_SEQUENTIAL, w, 3, lo, hi, rgb);
-  CHECK(rgb[0] == 255 && rgb[1] == 255 && rgb[2] == 204);
-  CHECK(rgb[3] == 128 && rgb[4] == 0 && rgb[5] == 38);
-}
-
-static void colormapLabelsTellNeighboursApart(void) {
-  const int32_t labels[6] = {0, 1, 7, 8, 0 - 1, INT32_MIN};
-  unsigned char rgb[18];
-  colormap_labels(labels, 6, rgb);
-  CHECK(rgb[0] == 200 && rgb[1] == 200 && rgb[2] == 200); /* 0: unlabelled grey */
-  CHECK(rgb[3] == 230 && rgb[4] == 159 && rgb[5] == 0);   /* 1: orange */
-  CHECK(rgb[6] == 204 && rgb[7] == 121 && rgb[8] == 167); /* 7: reddish purple */
-  CHECK(memcmp(rgb + 9, rgb + 3, 3) == 0);                /* 8: orange again */
-  CHECK(rgb[12] == 213 && rgb[13] == 94 && rgb[14] == 0); /* -1: (-2 mod 7) = 5, vermillion */
-  /* INT32_MIN - 1 = -2147483649 (no overflow), mod 7 = 4: blue */
-  CHECK(rgb[15] == 0 && rgb[16] == 114 && rgb[17] == 178);
-}
-
 /* ---- what the fuzzer found ---- */
 
 static void fuzzRegressions(void) {
@@ -574,8 +541,6 @@ int main(void) {
   RUN(plyFieldIsPropertyAndColour);
   RUN(vtpHasNamedPointData);
   RUN(vtpHasLabelSetsAsInt32);
-  RUN(colormapEnds);
-  RUN(colormapLabelsTellNeighboursApart);
   RUN(failedSaveLeavesExistingFileAlone);
   RUN(fuzzRegressions);
   scratch_close();

@@ -4,6 +4,8 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "fixtures.h"
+#include "mesh_check.h"
 #include "mesh_geometry.h"
 #include "mesh_primitives.h"
 #include "test.h"
@@ -62,10 +64,39 @@ static void badArgumentsGiveNoMesh(void) {
   CHECK(mesh_icosphere(1, 11) == NULL);
 }
 
+static void primitivesAreClosedOrientedManifolds(void) {
+  mesh_t *ms[] = {mesh_box(1, 1, 1), mesh_icosphere(2, 3), mesh_cylinder(1, 3, 24)};
+  for (int i = 0; i < 3; i++) {
+    mesh_report_t r = report(ms[i]);
+    CHECK(r.closed && r.oriented && r.outward);
+    CHECK(r.components == 1 && r.boundary_loops == 0 && r.nonmanifold_edges == 0);
+    CHECK(r.nonmanifold_vertices == 0 && r.degenerate_faces == 0 && r.duplicate_vertices == 0);
+    CHECK(mesh_volume(ms[i]) > 0);
+    /* Euler: V - E + F = 2 for a sphere; E = 3F/2 */
+    CHECK(2 * ms[i]->nvertices + ms[i]->nfaces == 4 + 2 * ms[i]->nfaces);
+    mesh_free(ms[i]);
+  }
+}
+
+static void icosphereConvergesToTheSphere(void) {
+  mesh_t *m = mesh_icosphere(10, 5);
+  CHECK(m->nvertices == 10 * 1024 + 2);
+  CHECK_NEAR(mesh_area(m), 4 * M_PI * 100, 4 * M_PI * 100 * 1e-3);
+  CHECK_NEAR(mesh_volume(m), 4.0 / 3 * M_PI * 1000, 4.0 / 3 * M_PI * 1000 * 2e-3);
+  double n[3 * 10242];
+  mesh_vertex_normals(m, n);
+  for (size_t i = 0; i < m->nvertices; i += 97) /* normals point outward, along the radius */
+    CHECK_NEAR(n[3 * i] * m->vertices[3 * i] + n[3 * i + 1] * m->vertices[3 * i + 1] +
+                   n[3 * i + 2] * m->vertices[3 * i + 2], 10, 1e-2);
+  mesh_free(m);
+}
+
 int main(void) {
   RUN(boxIsCentredWithItsEdgeLengths);
   RUN(icosphereVerticesLieOnTheSphere);
   RUN(cylinderIsItsPolygonPrism);
   RUN(badArgumentsGiveNoMesh);
+  RUN(primitivesAreClosedOrientedManifolds);
+  RUN(icosphereConvergesToTheSphere);
   return TEST_SUMMARY();
 }

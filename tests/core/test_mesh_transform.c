@@ -4,6 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fixtures.h"
+#include "mesh_check.h"
 #include "mesh_geometry.h"
 #include "mesh_primitives.h"
 #include "mesh_transform.h"
@@ -90,11 +92,53 @@ static void changesBumpTheVersionAndKeepFields(void) {
   mesh_free(m);
 }
 
+static void rotationKeepsShapeAndMovesPoints(void) {
+  mesh_t *m = mesh_box(1, 2, 3);
+  double axis[3] = {0, 0, 1}, centre[3] = {1, 0, 0};
+  uint64_t v0 = m->version;
+  mesh_rotate(m, axis, 90, centre);
+  CHECK(m->version > v0);
+  double lo[3], hi[3];
+  mesh_bbox(m, lo, hi);
+  CHECK_NEAR(hi[0] - lo[0], 2, 1e-12); /* x and y extents swapped */
+  CHECK_NEAR((hi[0] + lo[0]) / 2, 1, 1e-12);
+  CHECK_NEAR((hi[1] + lo[1]) / 2, -1, 1e-12); /* the centre (0,0) went to (1,-1) about (1,0) */
+  CHECK_NEAR(mesh_volume(m), 6, 1e-12);
+  mesh_free(m);
+}
+
+static void mirrorKeepsNormalsOutward(void) {
+  mesh_t *m = mesh_icosphere(1, 2);
+  mesh_translate(m, 5, 0, 0);
+  mesh_mirror(m, 0);
+  CHECK(mesh_volume(m) > 0);
+  mesh_report_t r = report(m);
+  CHECK(r.oriented);
+  double c[3];
+  mesh_centroid(m, c);
+  CHECK_NEAR(c[0], -5, 1e-9);
+  mesh_free(m);
+}
+
+static void transformAppliesRowMajorMatrix(void) {
+  mesh_t *m = mesh_box(1, 1, 1);
+  const double M[16] = {2, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  mesh_transform(m, M);
+  CHECK_NEAR(mesh_volume(m), 2, 1e-12);
+  double c[3];
+  mesh_centroid(m, c);
+  CHECK_NEAR(c[0], 1, 1e-12);
+  mesh_free(m);
+}
+
 int main(void) {
   RUN(rotationIsRightHandedAboutItsAxis);
   RUN(rotationKeepsItsCentre);
   RUN(translateAndScaleMoveEveryVertex);
   RUN(reflectionsKeepNormalsOutward);
   RUN(changesBumpTheVersionAndKeepFields);
+  RUN(rotationKeepsShapeAndMovesPoints);
+  RUN(mirrorKeepsNormalsOutward);
+  RUN(transformAppliesRowMajorMatrix);
   return TEST_SUMMARY();
 }

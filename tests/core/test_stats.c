@@ -97,11 +97,35 @@ static void histogramBinsWeightsOverItsRange(void) {
   CHECK(one[0] == 15);
 }
 
+static void statistics_follow_their_definitions(void) {
+  double v[100], w[100];
+  for (int i = 0; i < 100; i++) v[i] = 100 - i, w[i] = 1;
+  stats_segment_t seg = {v, NULL, 100};
+  stats_sorted_t *s = stats_sort(&seg, 1, 0);
+  CHECK(stats_percentile(s, 95) == 95 && stats_percentile(s, 0) == 1 && stats_percentile(s, 100) == 100);
+  CHECK(stats_percentile(s, 50) == 50 && stats_percentile(s, 50.5) == 51);
+  stats_sorted_free(s);
+  w[0] = 100; /* the value 100 now carries just over half the weight */
+  stats_segment_t ws = {v, w, 100};
+  s = stats_sort(&ws, 1, 0);
+  CHECK(stats_percentile(s, 50) == 100 && stats_percentile(s, 49.7) == 99); /* 99 of 199 below 100 */
+  stats_sorted_free(s);
+  stats_summary_t sum;
+  stats_summarize(&seg, 1, 0, &sum);
+  CHECK_NEAR(sum.mean, 50.5, 1e-12);
+  CHECK_NEAR(sum.rms, sqrt(338350.0 / 100), 1e-12);
+  CHECK(sum.max == 100 && sum.argmax == 0);
+  double counts[4];
+  stats_histogram(&seg, 1, 0, 0, 100, 4, counts);
+  CHECK(counts[0] == 24 && counts[1] == 25 && counts[2] == 25 && counts[3] == 26); /* [0,25) ... [75,100] */
+}
+
 int main(void) {
   RUN(summaryFollowsTheWeightedDefinitions);
   RUN(segmentsAndMergesAreTheUnion);
   RUN(percentilesInvertTheWeightedDistribution);
   RUN(emptyAndWeightlessSamplesHaveNoStatistics);
   RUN(histogramBinsWeightsOverItsRange);
+  RUN(statistics_follow_their_definitions);
   return TEST_SUMMARY();
 }
