@@ -20,6 +20,8 @@
 
 #include "atomic_file.h"
 #include "bind_util.h"
+#include "fs_tree.h"
+#include "process.h"
 #include "sha256.h"
 #include "lexperiment.h"
 #include "lmesh.h"
@@ -139,20 +141,23 @@ static int l_exists(lua_State *L) {
 /* experiment_core.mkdir(path) -> true | nil, message: makes the folder and its parents (like mkdir -p) */
 static int l_mkdir(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
-  char buf[4096];
-  size_t n = strlen(path);
-  if (n == 0 || n >= sizeof buf) return bl_fail(L, lua_pushfstring(L, "cannot make folder '%s'", path));
-  memcpy(buf, path, n + 1);
-  for (size_t i = 1; i <= n; i++) {
-    if (buf[i] != '/' && buf[i] != '\0') continue;
-    char c = buf[i];
-    buf[i] = '\0';
-    if (mkdir(buf, 0755) != 0 && errno != EEXIST) return fail_errno(L, "make folder", buf);
-    buf[i] = c;
+  size_t failed;
+  char problem[256];
+  if (fs_tree_make(path, &failed, problem, sizeof problem) != 0) {
+    lua_pushlstring(L, path, failed);
+    return bl_fail(L, lua_pushfstring(L, "cannot make folder '%s': %s", lua_tostring(L, -1), problem));
   }
-  struct stat st;
-  if (stat(path, &st) != 0 || !S_ISDIR(st.st_mode))
-    return bl_fail(L, lua_pushfstring(L, "cannot make folder '%s': a file of that name exists", path));
+  lua_pushboolean(L, 1);
+  return 1;
+}
+
+/* experiment_core.remove_tree(path) -> true | nil, message: removes a file, a link or a folder with its
+ * contents (like rm -rf, never following a link: fs_tree.h); a missing path is no error */
+static int l_remove_tree(lua_State *L) {
+  const char *path = luaL_checkstring(L, 1);
+  char problem[256];
+  if (fs_tree_remove(path, problem, sizeof problem) != 0)
+    return bl_fail(L, lua_pushfstring(L, "cannot remove '%s': %s", path, problem));
   lua_pushboolean(L, 1);
   return 1;
 }
@@ -213,14 +218,117 @@ static int l_getpid(lua_State *L) {
   return 1;
 }
 
-/* experiment_core.kill(pid [, "term" | "kill" | 0]) -> true | false: signal 0 asks whether pid lives */
+/* experiment_core.kill(pid [, "term" | "kill" | "int" | "alive"]) -> true | false: "alive" (signal 0) asks
+ * whether pid lives (a child that has ended lives on as a zombie until experiment_core.wait reaps it) */
 static int l_kill(lua_State *L) {
   lua_Integer pid = luaL_checkinteger(L, 1);
   if (pid <= 1) luaL_argerror(L, 1, "a process id above 1 expected");
   static const char *const names[] = {"term", "kill", "int", "alive", NULL};
   static const int sigs[] = {SIGTERM, SIGKILL, SIGINT, 0};
   int sig = sigs[luaL_checkoption(L, 2, "term", names)];
-  lua_pushboolean(L, kill((pid_t)pid, sig) == 0);
+  lua_pushboolean(L, process_signal((pid_t)pid, sig) == 0);
+  return 1;
+}
+
+/* The strings of the list at arg as a NULL-terminated array (a userdata on the stack: a raised error
+ * leaks nothing). The strings stay the list's, alive while it is on the stack. */
+static char **check_argv(lua_State *L, int arg) {
+  luaL_checktype(L, arg, LUA_TTABLE);
+  lua_Integer n = (lua_Integer)lua_rawlen(L, arg);
+  luaL_argcheck(L, n >= 1, arg, "a list of arguments expected, the program's name first");
+  char **argv = lua_newuserdatauv(L, (size_t)(n + 1) * sizeof *argv, 0);
+  for (lua_Integer i = 1; i <= n; i++) {
+    if (lua_rawgeti(L, arg, i) != LUA_TSTRING)
+      luaL_argerror(L, arg, lua_pushfstring(L, "item %d: string expected, got %s", (int)i, luaL_typename(L, -1)));
+    argv[i - 1] = (char *)lua_tostring(L, -1);
+    lua_pop(L, 1);
+  }
+  argv[n] = NULL;
+  return argv;
+}
+
+/* The option env = {NAME = value} of the options at arg as "NAME=value" strings, NULL-terminated, or NULL
+ * without it. Pushes the array (a userdata) and a table that keeps the strings alive. */
+static const char **check_env(lua_State *L, int arg) {
+  int t = lua_isnoneornil(L, arg) ? LUA_TNIL : lua_getfield(L, arg, "env");
+  if (t == LUA_TNIL) {
+    if (!lua_isnoneornil(L, arg)) lua_pop(L, 1);
+    return NULL;
+  }
+  if (t != LUA_TTABLE)
+    luaL_argerror(L, arg, lua_pushfstring(L, "option 'env': a table of variables expected, got %s", luaL_typename(L, -1)));
+  int env = lua_gettop(L);
+  size_t n = 0;
+  for (lua_pushnil(L); lua_next(L, env); lua_pop(L, 1)) n++;
+  const char **list = lua_newuserdatauv(L, (n + 1) * sizeof *list, 1);
+  lua_newtable(L); /* the strings, kept as the array's user value */
+  int strings = lua_gettop(L);
+  size_t k = 0;
+  for (lua_pushnil(L); lua_next(L, env); lua_pop(L, 1)) {
+    const char *name = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : NULL;
+    if (!name || !*name || strchr(name, '='))
+      luaL_argerror(L, arg, "option 'env': variable names must be strings without '='");
+    if (!lua_isstring(L, -1))
+      luaL_argerror(L, arg, lua_pushfstring(L, "option 'env': the value of '%s' must be a string, got %s", name,
+                                            luaL_typename(L, -1)));
+    lua_pushvalue(L, -1); /* a copy: lua_tostring converts numbers in place */
+    list[k] = lua_pushfstring(L, "%s=%s", name, lua_tostring(L, -1));
+    lua_rawseti(L, strings, (lua_Integer)++k);
+    lua_pop(L, 1);
+  }
+  list[k] = NULL;
+  lua_setiuservalue(L, -2, 1);
+  lua_remove(L, env);
+  return list;
+}
+
+/* experiment_core.spawn(file, argv [, {env = {NAME = value}, log = path}]) -> pid | nil, message: starts
+ * file (looked for in PATH when it has no '/') with the arguments argv (argv[1] is the program's name),
+ * standard input /dev/null, standard output and errors to log, the variables of env set (process.h). The
+ * child must be waited for (experiment_core.wait). */
+static int l_spawn(lua_State *L) {
+  const char *file = luaL_checkstring(L, 1);
+  lua_settop(L, 3); /* the options stay argument 3 when the arrays are pushed */
+  static const char *const known[] = {"env", "log", NULL};
+  bl_checkoptions(L, 3, known);
+  const char *log = bl_optstring(L, 3, "log", NULL);
+  char **argv = check_argv(L, 2);
+  const char **env = check_env(L, 3);
+  pid_t pid;
+  char problem[256];
+  if (process_spawn(file, argv, env, log, &pid, problem, sizeof problem) != 0)
+    return bl_fail(L, lua_pushfstring(L, "cannot start '%s': %s", file, problem));
+  lua_pushinteger(L, (lua_Integer)pid);
+  return 1;
+}
+
+/* experiment_core.wait(pid [, "block" | "poll"]) -> "exit", status | "signal", number | "running" | nil,
+ * message: waits for the child pid to end (or, with "poll", asks whether it has: "running" when not) and
+ * reaps it */
+static int l_wait(lua_State *L) {
+  lua_Integer pid = luaL_checkinteger(L, 1);
+  luaL_argcheck(L, pid > 1, 1, "a process id above 1 expected");
+  static const char *const modes[] = {"block", "poll", NULL};
+  int block = luaL_checkoption(L, 2, "block", modes) == 0;
+  int code = 0;
+  int r = process_wait((pid_t)pid, block, &code);
+  if (r < 0) {
+    char why[128];
+    atomic_file_strerror(errno, why, sizeof why);
+    return bl_fail(L, lua_pushfstring(L, "cannot wait for process %d: %s", (int)pid, why));
+  }
+  if (r == PROCESS_RUNNING) {
+    lua_pushliteral(L, "running");
+    return 1;
+  }
+  lua_pushstring(L, r == PROCESS_EXITED ? "exit" : "signal");
+  lua_pushinteger(L, code);
+  return 2;
+}
+
+/* experiment_core.cores() -> the number of online processors */
+static int l_cores(lua_State *L) {
+  lua_pushinteger(L, process_cores());
   return 1;
 }
 
@@ -252,6 +360,10 @@ static const luaL_Reg functions[] = {
   {"getpid", l_getpid},
   {"kill", l_kill},
   {"executable", l_executable},
+  {"remove_tree", l_remove_tree},
+  {"spawn", l_spawn},
+  {"wait", l_wait},
+  {"cores", l_cores},
   {NULL, NULL},
 };
 
