@@ -1,6 +1,7 @@
 -- measure: the parameters of long bones in a bone frame, by the definitions of the synth module's
 -- parameters (measure.long_bone), and the parameter table of a dataset: measured, given (the dataset's own
--- values, from params.csv), or a mix of both (measure.params).
+-- values, from params.csv), or a mix of both (measure.params), chosen name by name as the models and
+-- experiments read them (measure.rows).
 local core = require "bonelab.measure_core"
 local dataset = require "bonelab.dataset"
 
@@ -74,6 +75,63 @@ function measure.params(ds, names, opts)
   local order = {}
   for i, k in ipairs(names) do order[i] = k end
   return rows, order
+end
+
+local function check_number(v, sample, name, level)
+  if v == nil then error(string.format("sample '%s' has no value of parameter '%s'", sample, name), level + 1) end
+  if type(v) ~= "number" then
+    error(string.format("sample '%s': parameter '%s' must be a number, got %s", sample, name, type(v)), level + 1)
+  end
+  if v ~= v or v == math.huge or v == -math.huge then
+    error(string.format("sample '%s': parameter '%s' is not finite (%s)", sample, name, v ~= v and "nan" or tostring(v)),
+          level + 1)
+  end
+end
+
+local hows = {auto = true, given = true, measured = true}
+
+-- measure.rows(ds, names [, how [, level]]) -> rows, source: the parameters of every sample, the one reading
+-- of a dataset's parameters that model.train and experiment.new share. A name is given (the samples' own
+-- params) when every sample has it (how = "auto"), else measured; how = "given" or "measured" forces either.
+-- Raises at level (as error's, counted from the caller: 1, the default, is the caller of measure.rows).
+function measure.rows(ds, names, how, level)
+  level = (level or 1) + 1
+  local why = dataset.invalid(ds)
+  if why then error("bad argument #1 to 'rows' (" .. why .. ")", 2) end
+  if type(names) ~= "table" then error("bad argument #2 to 'rows' (list of parameter names expected)", 2) end
+  how = how or "auto"
+  if not hows[how] then error("bad argument #3 to 'rows' (\"auto\", \"given\" or \"measured\" expected)", 2) end
+  local given, measured = {}, {}
+  for _, k in ipairs(names) do
+    local everywhere = true
+    for i = 1, #ds do
+      if (ds[i].params or {})[k] == nil then everywhere = false end
+    end
+    if how == "given" or (how == "auto" and everywhere) then
+      given[#given + 1] = k
+    else
+      if not known[k] then
+        error(string.format("unknown parameter '%s' (not given by every sample, and not measurable; measurable: %s)",
+                            k, table.concat(core.names, ", ")), level)
+      end
+      measured[#measured + 1] = k
+    end
+  end
+  local rows = {}
+  for i = 1, #ds do rows[i] = {} end
+  if #measured > 0 then
+    -- under pcall the error of measure.params names no place (its level 2 is pcall): it gets the caller's
+    local ok, mrows = pcall(measure.params, ds, measured)
+    if not ok then error(tostring(mrows), level) end
+    for i = 1, #ds do
+      for _, k in ipairs(measured) do rows[i][k] = mrows[i][k] end
+    end
+  end
+  for i = 1, #ds do
+    for _, k in ipairs(given) do rows[i][k] = (ds[i].params or {})[k] end
+    for _, k in ipairs(names) do check_number(rows[i][k], ds[i].name, k, level) end
+  end
+  return rows, #measured == 0 and "given" or #given == 0 and "measured" or "given and measured"
 end
 
 return measure

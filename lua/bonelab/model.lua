@@ -157,9 +157,20 @@ Model.__index = Model
 -- fit (fit mean 0.18 mm).
 model.fit_defaults = {regularize = 1e-3}
 
-local train_options = {data = true, template = true, vertices = true, beta = true, params = true, regression = true,
-                       samples = true, align = true, measure = true, fit = true, cache = true, units = true,
-                       use = true, quiet = true, name = true}
+local test = argcheck.test
+-- In the order of their checks; data, params, samples, template and cache get theirs in model.train.
+local train_options = {
+  {"data", true}, {"params", true}, {"vertices", true},
+  {"beta", {"a positive number", test.positive}},
+  {"fit", "table"}, {"units", "table"},
+  {"align", {"true, false or a table of align.dataset options", test.boolean_or_table}},
+  {"samples", {"a list of sample indices", function(v) return type(v) == "table" end}},
+  {"regression", {"a kind or a table of regression options", test.string_or_table}},
+  {"template", true},
+  {"use", {"\"mesh\" or \"clean\"", test.one_of("mesh", "clean")}},
+  {"measure", {"\"auto\", \"given\" or \"measured\"", test.one_of("auto", "given", "measured")}},
+  {"cache", true}, {"quiet", true}, {"name", true},
+}
 
 local function fail(msg) error("bad argument #1 to 'train' (" .. msg .. ")", 3) end
 
@@ -179,60 +190,9 @@ local function unflatten(y)
   return points
 end
 
-local function check_number(v, sample, name, level)
-  if v == nil then error(string.format("sample '%s' has no value of parameter '%s'", sample, name), level) end
-  if type(v) ~= "number" then
-    error(string.format("sample '%s': parameter '%s' must be a number, got %s", sample, name, type(v)), level)
-  end
-  if v ~= v or v == math.huge or v == -math.huge then
-    error(string.format("sample '%s': parameter '%s' is not finite (%s)", sample, name, v ~= v and "nan" or tostring(v)), level)
-  end
-end
-
--- The parameter rows of every sample: given (the dataset's params) where every sample has the value, else
--- measured on the aligned meshes.
-local function parameter_rows(ds, names, how)
-  local given, measured = {}, {}
-  local known = {}
-  for _, k in ipairs(measure.names) do known[k] = true end
-  for _, k in ipairs(names) do
-    local everywhere = true
-    for i = 1, #ds do
-      if (ds[i].params or {})[k] == nil then everywhere = false end
-    end
-    if how == "given" or (how == "auto" and everywhere) then
-      given[#given + 1] = k
-    elseif how == "measured" or how == "auto" then
-      if not known[k] then
-        error(string.format("unknown parameter '%s' (not given by every sample, and not measurable; measurable: %s)",
-                            k, list_names(measure.names)), 3)
-      end
-      measured[#measured + 1] = k
-    end
-  end
-  local rows = {}
-  for i = 1, #ds do rows[i] = {} end
-  if #measured > 0 then
-    local ok, mrows = pcall(measure.params, ds, measured)
-    if not ok then error(tostring(mrows), 3) end
-    for i = 1, #ds do
-      for _, k in ipairs(measured) do rows[i][k] = mrows[i][k] end
-    end
-  end
-  for i = 1, #ds do
-    for _, k in ipairs(given) do rows[i][k] = (ds[i].params or {})[k] end
-    for _, k in ipairs(names) do check_number(rows[i][k], ds[i].name, k, 3) end
-  end
-  local source = #measured == 0 and "given" or #given == 0 and "measured" or "given and measured"
-  return rows, source
-end
-
 -- model.train{data =, template =, vertices =, params =, ...} -> mdl
 function model.train(opts)
-  if type(opts) ~= "table" then error("bad argument #1 to 'train' (table of options expected)", 2) end
-  for k in pairs(opts) do
-    if not train_options[k] then fail(string.format("unknown option '%s'", tostring(k))) end
-  end
+  argcheck.options(opts, train_options, "train")
   local ds = opts.data
   if type(ds) ~= "table" or #ds == 0 then fail("option 'data': a dataset with samples expected") end
   local why = dataset.invalid(ds)
@@ -248,22 +208,12 @@ function model.train(opts)
   local vertices = opts.vertices
   if math.type(vertices) ~= "integer" or vertices < 4 then fail("option 'vertices': an integer >= 4 expected") end
   local beta = opts.beta or 2
-  if math.type(beta) == nil or not (beta > 0 and beta < math.huge) then fail("option 'beta': a positive number expected") end
-  for _, k in ipairs{"fit", "units"} do
-    if opts[k] ~= nil and type(opts[k]) ~= "table" then
-      fail(string.format("option '%s': a table expected, got %s", k, type(opts[k])))
-    end
-  end
-  if opts.align ~= nil and type(opts.align) ~= "boolean" and type(opts.align) ~= "table" then
-    fail("option 'align': true, false or a table of align.dataset options expected")
-  end
   local n = #ds
   local samples = opts.samples
   if samples == nil then
     samples = {}
     for i = 1, n do samples[i] = i end
   end
-  if type(samples) ~= "table" then fail("option 'samples': a list of sample indices expected") end
   local used = {}
   for _, i in ipairs(samples) do
     if math.type(i) ~= "integer" or i < 1 or i > n then
@@ -278,7 +228,6 @@ function model.train(opts)
   end
   local reg_opts = opts.regression or "linear"
   if type(reg_opts) == "string" then reg_opts = {kind = reg_opts} end
-  if type(reg_opts) ~= "table" then fail("option 'regression': a kind or a table of regression options expected") end
   local template = opts.template or 1
   local tindex
   if math.type(template) == "integer" then
@@ -288,11 +237,7 @@ function model.train(opts)
     fail("option 'template': a sample index or a mesh expected")
   end
   local use = opts.use or "mesh"
-  if use ~= "mesh" and use ~= "clean" then fail("option 'use': \"mesh\" or \"clean\" expected") end
   local how = opts.measure or "auto"
-  if how ~= "auto" and how ~= "given" and how ~= "measured" then
-    fail("option 'measure': \"auto\", \"given\" or \"measured\" expected")
-  end
   local cache = opts.cache
   if cache == nil then cache = model.default_cache
   elseif cache == false then cache = model.cache()
@@ -329,7 +274,7 @@ function model.train(opts)
   end
   local tmesh = tindex and work[tindex].mesh or template
 
-  local rows, source = parameter_rows(work, names, how)
+  local rows, source = measure.rows(work, names, how, 2)
 
   -- the lattice and the fits
   local lat, lkey = cache:lattice(tmesh, vertices, beta)

@@ -95,6 +95,36 @@ do
   h.checkerr("bad argument #1 to 'params' (sample 1 is a number, not a table {name =, mesh =})", measure.params, {5})
 end
 
+-- measure.rows: the one reading of a dataset's parameters (model.train and experiment.new), name by name
+do
+  local ds = synth.population("chicken-metatarsus", {n = 3, seed = 2, vertices = 6000})
+  local rows, source = measure.rows(ds, {"length", "head_width"})
+  assert(source == "given" and rows[2].length == ds[2].params.length and rows[3].head_width == ds[3].params.head_width)
+  rows, source = measure.rows(ds, {"length"}, "measured")
+  assert(source == "measured" and rows[1].length ~= ds[1].params.length)
+  h.near(rows[1].length, ds[1].params.length, 1e-2 * ds[1].params.length)
+  ds[2].params.length = nil -- not given by every sample: measured, the others given
+  rows, source = measure.rows(ds, {"length", "tail_width"})
+  assert(source == "given and measured" and rows[1].tail_width == ds[1].params.tail_width)
+  assert(rows[1].length ~= ds[1].params.length and rows[2].length > 0)
+  h.checkerr("sample 'chicken-metatarsus-2' has no value of parameter 'length'", measure.rows, ds, {"length"}, "given")
+  h.checkerr("unknown parameter 'bmi' (not given by every sample, and not measurable; measurable: length, ",
+             measure.rows, ds, {"bmi"})
+  ds[1].params.bmi, ds[2].params.bmi, ds[3].params.bmi = 20, "tall", 22
+  h.checkerr("sample 'chicken-metatarsus-2': parameter 'bmi' must be a number, got string", measure.rows, ds, {"bmi"})
+  ds[2].params.bmi = 0 / 0
+  h.checkerr("sample 'chicken-metatarsus-2': parameter 'bmi' is not finite (nan)", measure.rows, ds, {"bmi"})
+  h.checkerr("bad argument #3 to 'rows' (\"auto\", \"given\" or \"measured\" expected)", measure.rows, ds, {"bmi"}, "guess")
+  h.checkerr("bad argument #1 to 'rows' (dataset expected, got number)", measure.rows, 5, {"bmi"})
+  -- the errors name the caller's line (level 1), or its caller's (level 2: model.train's caller)
+  local line = debug.getinfo(1, "l").currentline
+  local ok, msg = pcall(function() local r = measure.rows(ds, {"shoe"}) return r end)
+  assert(not ok and msg:find("measure_spec.lua:" .. (line + 1) .. ": unknown parameter 'shoe'", 1, true), msg)
+  local function train_like() local r = measure.rows(ds, {"shoe"}, nil, 2) return r end
+  ok, msg = pcall(function() local r = train_like() return r end)
+  assert(not ok and msg:find("measure_spec.lua:" .. (line + 4) .. ": unknown parameter 'shoe'", 1, true), msg)
+end
+
 -- bad input: tiny, open, not in a bone frame, unknown names
 do
   h.checkerr("measure.long_bone: the mesh is too small to measure (12 faces", measure.long_bone, mesh.box(1, 1, 1))

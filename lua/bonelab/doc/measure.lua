@@ -25,7 +25,8 @@ populations with noise, posed and aligned so, every sample is within 0.1% (lengt
 heights) and 0.5 degree (angles) of its truth.
 
 measure.params gives the parameter table of a dataset: measured, or the user's own values (the dataset's
-params.csv, as ds[i].params), or a mix: the first paper measured by hand, and both are first-class.]],
+params.csv, as ds[i].params), or a mix: the first paper measured by hand, and both are first-class.
+measure.rows chooses between them name by name, as model.train and experiment.new read a dataset.]],
   entries = {
     {name = "measure.long_bone", usage = "measure.long_bone(m [, names]) -> table by name",
      text = [[
@@ -38,6 +39,16 @@ rows[i] is the table by name of sample i; names the list asked, in order (defaul
 in given are read from ds[i].params instead of measured (given = true: all of them); a given name may be
 any column of params.csv, a measured one must be a long-bone parameter. Raises "cannot measure sample
 'name': why", or "sample 'name' has no given value of 'p'".]]},
+    {name = "measure.rows", usage = "measure.rows(ds, names [, how [, level]]) -> rows, source",
+     text = [[
+The parameters of every sample (rows[i] by name) as models and experiments read them: with how = "auto"
+(the default) a name is given (ds[i].params) when every sample has a value of it, else measured on the
+meshes (measure.params, which needs them in a bone frame: align them first); "given" or "measured" forces
+either. source says which: "given", "measured" or "given and measured". Raises "unknown parameter 'p' (not
+given by every sample, and not measurable; measurable: ...)", "sample 'name' has no value of parameter
+'p'", "sample 'name': parameter 'p' must be a number, got string" or "... is not finite (nan)", at level
+(as error's, counted from the caller: 1, the default, is the caller of measure.rows; model.train passes 2,
+so that the message names the line that trained the model).]]},
     {name = "measure.check", usage = "measure.check(m) -> true | nil, why",
      text = [[Whether measure.long_bone can measure m, and if not why.]]},
     {name = "measure.names", usage = "measure.names",
