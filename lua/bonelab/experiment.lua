@@ -54,10 +54,25 @@ debug.getregistry()["bonelab.experiment"] = meta
 
 experiment.render = require "bonelab.render"
 
-local new_options = {data = true, template = true, models = true, metrics = true, evaluate = true, dir = true,
-                     sets = true, align = true, measure = true, fit = true, distance = true, beta = true,
-                     regression = true, name = true, quiet = true}
-local model_options = {vertices = true, params = true, samples = true, regression = true, name = true}
+local test = argcheck.test
+-- In the order of their checks; data, template, models and the values of sets, metrics and evaluate get
+-- theirs in experiment.new.
+local new_options = {
+  {"data", true}, {"template", true},
+  {"sets", "table"}, {"metrics", "table"}, {"fit", "table"}, {"distance", "table"},
+  {"evaluate", {"\"all\", \"loo\" or a list of them", test.string_or_table}},
+  {"dir", {"a folder name", function(v) return type(v) == "string" end}},
+  {"beta", {"a positive number", test.positive}},
+  {"align", {"true, false or a table of align.dataset options", test.boolean_or_table}},
+  {"models", true},
+  {"measure", {"\"auto\", \"given\" or \"measured\"", test.one_of("auto", "given", "measured")}},
+  {"name", true}, {"quiet", true},
+}
+local model_options = {
+  {"vertices", true}, {"params", true}, {"samples", true},
+  {"regression", {"a kind or a table of regression options", test.string_or_table}},
+  {"name", true},
+}
 
 local function bad(msg) error("bad argument #1 to 'new' (" .. msg .. ")", 3) end
 
@@ -69,9 +84,7 @@ end
 -- Resolves a model description to {vertices, names, set, samples (list), regression, label}.
 local function resolve_model(j, m, sets, n)
   if type(m) ~= "table" then bad(string.format("model %d: a table expected", j)) end
-  for k in pairs(m) do
-    if not model_options[k] then bad(string.format("model %d: unknown option '%s'", j, tostring(k))) end
-  end
+  argcheck.options(m, model_options, "new", string.format("model %d: ", j), 4)
   if math.type(m.vertices) ~= "integer" or m.vertices < 4 then
     bad(string.format("model %d: option 'vertices': an integer >= 4 expected", j))
   end
@@ -118,17 +131,13 @@ local function resolve_model(j, m, sets, n)
   end
   local reg = m.regression or "linear"
   if type(reg) == "string" then reg = {kind = reg} end
-  if type(reg) ~= "table" then bad(string.format("model %d: option 'regression': a kind or a table of regression options expected", j)) end
   return {vertices = m.vertices, names = names, set = set, samples = list, regression = reg,
           label = m.name or tostring(j)}
 end
 
 -- experiment.new{data =, template =, models = {...}, metrics =, evaluate =, dir =, ...} -> ex
 function experiment.new(opts)
-  if type(opts) ~= "table" then error("bad argument #1 to 'new' (table of options expected)", 2) end
-  for k in pairs(opts) do
-    if not new_options[k] then bad(string.format("unknown option '%s'", tostring(k))) end
-  end
+  argcheck.options(opts, new_options, "new")
   local ds = opts.data
   if type(ds) ~= "table" or #ds == 0 then bad("option 'data': a dataset with samples expected") end
   local why = dataset.invalid(ds)
@@ -137,19 +146,6 @@ function experiment.new(opts)
   local template = opts.template or 1
   if math.type(template) ~= "integer" or template < 1 or template > n then
     bad(string.format("option 'template': a sample index (1..%d) expected", n))
-  end
-  for _, k in ipairs{"sets", "metrics", "fit", "distance"} do
-    if opts[k] ~= nil and type(opts[k]) ~= "table" then bad(string.format("option '%s': a table expected, got %s", k, type(opts[k]))) end
-  end
-  if opts.evaluate ~= nil and type(opts.evaluate) ~= "table" and type(opts.evaluate) ~= "string" then
-    bad("option 'evaluate': \"all\", \"loo\" or a list of them expected")
-  end
-  if opts.dir ~= nil and type(opts.dir) ~= "string" then bad("option 'dir': a folder name expected") end
-  if opts.beta ~= nil and (math.type(opts.beta) == nil or not (opts.beta > 0 and opts.beta < math.huge)) then
-    bad("option 'beta': a positive number expected")
-  end
-  if opts.align ~= nil and type(opts.align) ~= "boolean" and type(opts.align) ~= "table" then
-    bad("option 'align': true, false or a table of align.dataset options expected")
   end
   local sets = {}
   for k, v in pairs(experiment.sets) do sets[k] = v end
@@ -171,9 +167,6 @@ function experiment.new(opts)
   end
   local name = opts.name or (ds[1].name and tostring(ds[1].name):gsub("[-_]?%d+$", "")) or "experiment"
   local how = opts.measure or "auto"
-  if how ~= "auto" and how ~= "given" and how ~= "measured" then
-    bad("option 'measure': \"auto\", \"given\" or \"measured\" expected")
-  end
   return setmetatable({
     data = ds, template = template, models = models, metrics = metrics, evaluate = evaluate,
     dir = opts.dir or default_dir(name), align = opts.align, measure = how, fit = opts.fit or {},
@@ -205,31 +198,6 @@ local function needed_names(ex)
   return names
 end
 
--- The parameters of every sample: given (the dataset's) where every sample has them, else measured.
-local function parameter_rows(ex, work)
-  local names = needed_names(ex)
-  local rows, given, measured = {}, {}, {}
-  for i = 1, #work do rows[i] = {} end
-  for _, k in ipairs(names) do
-    local everywhere = true
-    for i = 1, #work do if (work[i].params or {})[k] == nil then everywhere = false end end
-    if ex.measure == "given" or (ex.measure == "auto" and everywhere) then given[#given + 1] = k
-    else measured[#measured + 1] = k end
-  end
-  if #measured > 0 then
-    local mrows = measure.params(work, measured)
-    for i = 1, #work do for _, k in ipairs(measured) do rows[i][k] = mrows[i][k] end end
-  end
-  for i = 1, #work do
-    for _, k in ipairs(given) do
-      local v = (work[i].params or {})[k]
-      if type(v) ~= "number" then error(string.format("sample '%s' has no value of '%s'", tostring(work[i].name), k), 3) end
-      rows[i][k] = v
-    end
-  end
-  return rows, #measured == 0 and "given" or #given == 0 and "measured" or "given and measured"
-end
-
 local function prepare(ex)
   if ex.prepared then return ex.prepared end
   local ds = ex.data
@@ -246,7 +214,8 @@ local function prepare(ex)
     a.reference = ex.template
     work = align.dataset(ds, a)
   end
-  local rows, source = parameter_rows(ex, work)
+  -- level 3: the line that called ex:run (or ex:model, ex:sample)
+  local rows, source = measure.rows(work, needed_names(ex), ex.measure, 3)
   assert(core.mkdir(ex.dir .. "/meshes"))
   assert(core.mkdir(ex.dir .. "/cells"))
   local samples, hashes = {}, {}
@@ -562,16 +531,15 @@ local function run_phase(ex, p, cells, jobs, stats)
   for k = 1, #logs do os.remove(logs[k]) end
 end
 
+local run_options = {{"jobs", {"an integer >= 0", function(v) return math.type(v) == "integer" and v >= 0 end}}}
+
 -- ex:run([{jobs = 2}]) -> ex: computes every cell without a result, then reads them all
 function Experiment.run(ex, opts)
   argcheck.self(ex, meta, "run")
   opts = opts or {}
   if type(opts) ~= "table" then error("bad argument #1 to 'run' (options table expected)", 2) end
-  for k in pairs(opts) do
-    if k ~= "jobs" then error(string.format("bad argument #1 to 'run' (unknown option '%s')", tostring(k)), 2) end
-  end
+  argcheck.options(opts, run_options, "run")
   local jobs = opts.jobs or 2
-  if math.type(jobs) ~= "integer" or jobs < 0 then error("bad argument #1 to 'run' (option 'jobs': an integer >= 0 expected)", 2) end
   local t0 = core.now()
   local prep = prepare(ex)
   local phases = cells_of(ex, prep.task)
