@@ -7,6 +7,7 @@ local bonelab = {
   regression = require "bonelab.regression",
   model = require "bonelab.model",
   experiment = require "bonelab.experiment",
+  cells = require "bonelab.cells",
   lattice = require "bonelab.lattice",
   align = require "bonelab.align",
   measure = require "bonelab.measure",

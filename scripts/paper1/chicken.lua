@@ -25,7 +25,8 @@ local models = {
 }
 
 local ex = bl.experiment.new{data = ds, template = 7, models = models, evaluate = {"all", "loo"}, dir = dir}
-ex:run{jobs = 2}
+local ran, why = ex:run{jobs = 2}
+if not ran then args.fail("chicken.lua", why) end
 
 local files = {}
 local function save(tbl, name)

@@ -17,7 +17,8 @@ local models = {
   {vertices = 17, params = "3", samples = 10}, {vertices = 52, params = "3", samples = 8},
 }
 local ex = bl.experiment.new{data = ds, template = 1, models = models, evaluate = {"all", "loo"}, dir = dir}
-ex:run{jobs = 2}
+local ran, why = ex:run{jobs = 2}
+if not ran then args.fail("pig.lua", why) end
 
 local function save(tbl, name)
   for _, ext in ipairs({"md", "csv", "tex", "html"}) do

@@ -29,7 +29,8 @@ local models = {
 }
 local ex = bl.experiment.new{data = ds, template = template, models = models, evaluate = {"all", "loo"}, dir = dir,
                              measure = "auto", name = "scans-" .. name}
-ex:run{jobs = 2}
+local ran, why = ex:run{jobs = 2}
+if not ran then args.fail("scans.lua", why) end
 
 for _, e in ipairs({"all", "loo"}) do
   local loo = e == "loo" and "-loo" or ""

@@ -12,7 +12,7 @@ Tables 1-3 (ex:table), Figures 6 and 7 (ex:plot) and the deviation maps of Figur
     local ex = experiment.new{data = ds, template = 7, evaluate = {"all", "loo"},
                               models = {{vertices = 17, params = "3", samples = 8},
                                         {vertices = 17, params = "5a", samples = 13}}}
-    ex:run{jobs = 2}
+    assert(ex:run{jobs = 2})
     print(ex:table{metric = "max"})
 
 Evaluation. "all" (the paper's) predicts every sample from its parameters with the model trained on the
@@ -34,16 +34,17 @@ into model.lua's cache in DIR/cache/, which ex:model and model.train{cache = DIR
 holds the aligned meshes (meshes/, exact doubles) and the task file the workers read; delete DIR to start
 afresh.
 
-Workers. ex:run{jobs = J} starts J processes of the bonelab program itself (bonelab -e), which claim cells
-one at a time (an exclusive create of a claim file), so a cell is computed once however the workers race;
-each gets cores/J OpenMP threads. The results folder may be shared: on a cluster, the same cells map onto a
-Slurm job array whose tasks run experiment.worker on a shared folder. Ctrl-C stops the workers and the run;
-running the script again resumes it.
+Workers. The cells run through the cells module (help(cells)): ex:run{jobs = J} starts J processes of the
+bonelab program itself (bonelab -e), which claim cells one at a time (an exclusive create of a claim file),
+so a cell is computed once however the workers race; each gets cores/J OpenMP threads. The results folder
+may be shared: on a cluster, the same cells map onto a Slurm job array whose tasks run experiment.worker on
+a shared folder. Ctrl-C stops the workers and the run; running the script again resumes it.
 
 Parameters. A model's params is the name of one of experiment.sets (the paper's "1", "3", "4a", "4b", "5a",
 "5b"), of a set given with experiment.new{sets = {...}}, or a list of parameter names. The values are the
 dataset's own (ds[i].params, e.g. a synthetic population's ground truth or params.csv) when every sample has
-them, else measured on the aligned meshes (measure.params); measure = "given" or "measured" forces either.]],
+them, else measured on the aligned meshes (measure.rows, as model.train reads them); measure = "given" or
+"measured" forces either.]],
   entries = {
     {name = "experiment.new", usage = "experiment.new{data =, template =, models = {...} [, evaluate =, metrics =, dir =, sets =, align =, measure =, fit =, distance =, beta =, name =, quiet =]} -> ex",
      text = [[
@@ -63,15 +64,16 @@ the parameters (at least parameters + 1), an index that is not a sample.]]},
 The first paper's parameter sets: "1" = length; "3" = length, head_width, tail_width; "4a" = 3 + body_angle;
 "4b" = 3 + twist_angle; "5a" = 3 + head_angle, tail_angle; "5b" = 3 + head_height, tail_height. Adding a set
 here makes it known to every later experiment.new.]]},
-    {name = "ex:run", usage = "ex:run([{jobs = 2}]) -> ex",
+    {name = "ex:run", usage = "ex:run([{jobs = 2}]) -> ex | nil, message",
      text = [[
 Aligns and measures the samples, writes them to the results folder, computes the cells that have no result
 (phase by phase: lattices, fits, evaluations) on jobs worker processes (jobs = 0: in this process), and
 reads every result. Progress goes to stderr: on a terminal one line updated in place (cells done of the
 phase's total, elapsed, remaining), otherwise a plain line every 5 seconds. ex.stats then says {cells,
-cached, computed, time}. A worker that stops (killed, or out of memory) leaves its cells undone: the run
-raises "N of M cells were not computed (a worker stopped); run again to resume" with the end of the worker's
-log; what the workers finished is kept.]]},
+cached, computed, time}. Returns nil and a message when the results folder cannot be made or written. A
+worker that stops (killed, or out of memory) leaves its cells undone: the run raises "N of M cells were not
+computed (a worker stopped); run again to resume" with the end of the worker's log; what the workers
+finished is kept.]]},
     {name = "ex:result", usage = "ex:result(model, sample [, evaluate]) -> {max =, p95 =, mean =, rms =} | {error =}",
      text = [[The deviation of one cell (mm). A model that cannot be trained (a singular design) gives {error = message}.]]},
     {name = "ex:table", usage = "ex:table{metric = \"max\" | metrics = {...} [, evaluate =, models =, title =, digits = 2]} -> tbl",
@@ -105,18 +107,22 @@ deviation from the actual bone (hausdorff with signed = true: positive outside t
 of the prediction), as PATH.png (front and back views with a colour bar, rendered by the program: see
 experiment.render.png), PATH.ply (vertex colours, for MeshLab) and PATH.vtp (the field "deviation", for
 ParaView). The colour range is symmetric about 0 by default. Also returns the hausdorff result.]]},
-    {name = "ex:model", usage = "ex:model(j [, left_out]) -> mdl",
-     text = [[The trained model of column j (without sample left_out), from the results folder's fit cache.]]},
-    {name = "ex:sample", usage = "ex:sample(i) -> mesh, params, name",
-     text = [[Sample i as the experiment uses it: aligned, with the parameter values of its models.]]},
+    {name = "ex:model", usage = "ex:model(j [, left_out]) -> mdl | nil, message",
+     text = [[
+The trained model of column j (without sample left_out), from the results folder's fit cache; nil and a
+message when the results folder cannot be made or written.]]},
+    {name = "ex:sample", usage = "ex:sample(i) -> mesh, params, name | nil, message",
+     text = [[
+Sample i as the experiment uses it: aligned, with the parameter values of its models (nil and a message
+when the results folder cannot be made or written).]]},
     {name = "ex:close", usage = "ex:close()",
-     text = [[Stops the workers of a run that did not finish (an error or Ctrl-C in ex:run stops them already).]]},
+     text = [[Stops the workers of a run that did not finish (an error or Ctrl-C in ex:run stops them already): cells.stop.]]},
     {name = "experiment.worker", usage = "experiment.worker(phase_file)",
      text = [[
-The body of a worker process (bonelab -e "require('bonelab.experiment').worker(FILE)"): computes the unclaimed
-cells without a result of a phase file written by ex:run. BONELAB_EXPERIMENT_STOP = k in its environment makes
-it exit after k cells (for tests of interrupted runs).]]},
-    {name = "experiment.cores", usage = "experiment.cores() -> n", text = [[The number of online processors.]]},
+The body of a worker process, cells.worker: computes the unclaimed cells without a result of a phase file
+written by ex:run. BONELAB_EXPERIMENT_STOP = k in its environment makes it exit after k cells (for tests of
+interrupted runs).]]},
+    {name = "experiment.cores", usage = "experiment.cores() -> n", text = [[The number of online processors (cells.cores).]]},
     {name = "experiment.to_text", usage = "experiment.to_text(v) -> text",
      text = [[A Lua table constructor of v (numbers to 17 digits: exact), the form of the result files.]]},
     {name = "experiment.render.png", usage = "experiment.render.png(m, path [, {values = | field =, range = {min, max}, map = \"diverging\", width = 1200, height = 800, title =, unit = \"mm\", views =, colorbar = true}]) -> true | nil, message",

@@ -1,0 +1,376 @@
+-- cells: a runner of cached cells. A cell is a pure function of its inputs, named by a key (the SHA-256 of
+-- those inputs): {key =, kind =, ...} with whatever else its computation needs. A run computes, phase by
+-- phase, the cells whose result is not yet in the results folder, and stores each as DIR/cells/KK/KEY.lua,
+-- written atomically: an interrupted run (Ctrl-C, kill, power loss) resumes where it stopped, and a finished
+-- one costs the reading of its files. The experiment's grid (experiment.lua) and the second paper's pipeline
+-- run through it.
+--
+-- The cells are computed in this process (jobs = 0) or by worker processes that claim them one at a time
+-- (an exclusive create of DIR/claims/RUN/KEY), so a cell is computed once however the workers race. The
+-- workers are started by a backend; the one backend now is "local" (processes of this program on this
+-- machine). A backend only starts, counts and stops workers: the workers and the runner talk through the
+-- results folder alone (claims, atomic results), so that a backend whose workers run elsewhere on a shared
+-- folder (a Slurm job array, a later issue) needs nothing else. The contract is in cells.backends below and
+-- in lua/bonelab/doc/cells.lua.
+local core = require "bonelab.experiment_core"
+local store = require "bonelab.store"
+local argcheck = require "bonelab.argcheck"
+
+local cells = {}
+
+local to_text, read_value = store.to_text, store.read_value
+
+------------------------------------------------------------------------------------------------------------
+-- Results.
+
+-- cells.path(dir, key) -> the file of the cell's result
+function cells.path(dir, key) return dir .. "/cells/" .. key:sub(1, 2) .. "/" .. key .. ".lua" end
+
+-- cells.read(dir, key) -> the cell's value, or nil when it has none (not computed, or a broken file)
+function cells.read(dir, key)
+  local rec = read_value(cells.path(dir, key))
+  if type(rec) == "table" and rec.key == key then return rec.value end
+  return nil
+end
+
+local function store_cell(dir, cell, value)
+  local path = cells.path(dir, cell.key)
+  local ok, err = core.mkdir(path:match("^(.*)/"))
+  if not ok then return nil, err end
+  local text = "-- bonelab cell (" .. cell.kind .. ")\nreturn " .. to_text({key = cell.key, value = value}) .. "\n"
+  return core.write_atomic(path, text)
+end
+
+------------------------------------------------------------------------------------------------------------
+-- The cell function.
+
+-- The cell functions made in this process, by module and task; weak, so that one lives as long as its user
+-- (an experiment keeps its own for ex:model) and no longer.
+local computers = setmetatable({}, {__mode = "v"})
+
+-- cells.computer(compute, task) -> f | nil, message: the cell function of the module compute (a name for
+-- require, or a file ending in .lua for dofile) for task: compute's setup(task), made once per process.
+function cells.computer(compute, task)
+  local id = compute .. "\n" .. core.sha256(to_text(task))
+  local f = computers[id]
+  if f then return f end
+  local module = compute:match("%.lua$") and dofile(compute) or require(compute)
+  if type(module) ~= "table" or type(module.setup) ~= "function" then
+    error(string.format("'%s' has no function setup(task) that makes a cell function", compute), 2)
+  end
+  local err
+  f, err = module.setup(task)
+  if not f then return nil, err end
+  computers[id] = f
+  return f
+end
+
+-- The value of one cell: the cell function's result, or nil and its message (a failure of the outside
+-- world); a function that gives neither is a mistake.
+local function compute_cell(f, cell)
+  local v, err = f(cell)
+  if v == nil and type(err) ~= "string" then
+    error(string.format("the cell function returned no value for cell '%s' (%s)", cell.key, cell.kind), 0)
+  end
+  return v, err
+end
+
+------------------------------------------------------------------------------------------------------------
+-- Workers.
+
+-- cells.worker(phase_file): the body of a worker process (bonelab -e "require('bonelab.cells').worker(FILE)").
+-- Claims the phase's cells one at a time, computes those without a result and stores them; raises (the
+-- message goes to the worker's log) on any failure. BONELAB_EXPERIMENT_STOP = k makes it exit after k cells,
+-- for the tests of interruption.
+function cells.worker(phase_file)
+  local phase = assert(read_value(phase_file), "cannot read the phase file '" .. phase_file .. "'")
+  local task = assert(read_value(phase.task_file), "cannot read the task file '" .. phase.task_file .. "'")
+  local f = assert(cells.computer(phase.compute, task))
+  local stop = tonumber(os.getenv("BONELAB_EXPERIMENT_STOP") or "")
+  local done = 0
+  assert(core.mkdir(phase.claims))
+  for _, cell in ipairs(phase.cells) do
+    if not core.exists(cells.path(phase.dir, cell.key)) then
+      local mine, err = core.claim(phase.claims .. "/" .. cell.key)
+      if mine == nil then error(err, 0) end
+      if mine then
+        assert(store_cell(phase.dir, cell, assert(compute_cell(f, cell))))
+        done = done + 1
+        if stop and done >= stop then os.exit(3) end
+      end
+    end
+  end
+end
+
+-- cells.cores() -> the number of online processors
+cells.cores = core.cores
+
+-- The backends, by name. A backend starts the workers of one phase and counts and stops them:
+--   backend.start(run) -> handle | nil, message: starts run.workers processes, each running
+--     cells.worker(run.phase_file) with run.threads OpenMP threads, worker k's output and errors going to
+--     run.logs[k] (run.dir is the results folder, which every worker must see);
+--   backend.running(handle) -> the number of workers that have not ended;
+--   backend.stop(handle): ends the workers that run, and returns once none does.
+cells.backends = {}
+
+local processes = {}
+cells.backends["local"] = processes
+
+-- Each worker gets its share of the cores for its OpenMP loops: spinning threads of several processes on
+-- the same cores would slow every one of them down.
+function processes.start(run)
+  local exe = core.executable() or (arg and arg[-1]) or "bonelab"
+  local chunk = string.format("require('bonelab.cells').worker(%q)", run.phase_file)
+  local env = {OMP_NUM_THREADS = tostring(run.threads), OMP_WAIT_POLICY = "passive"}
+  local h = {pids = {}, ended = {}}
+  for k = 1, run.workers do
+    local pid, err = core.spawn(exe, {exe, "-e", chunk}, {env = env, log = run.logs[k]})
+    if not pid then
+      processes.stop(h)
+      return nil, err
+    end
+    h.pids[k] = pid
+  end
+  return h
+end
+
+-- A worker that has ended is waited for (reaped) here, so none is left a zombie.
+function processes.running(h)
+  local n = 0
+  for k, pid in ipairs(h.pids) do
+    if not h.ended[k] then
+      local how = core.wait(pid, "poll")
+      if how == "running" then n = n + 1 else h.ended[k] = true end
+    end
+  end
+  return n
+end
+
+function processes.stop(h)
+  for k, pid in ipairs(h.pids) do
+    if not h.ended[k] then core.kill(pid, "term") end
+  end
+  for k, pid in ipairs(h.pids) do
+    if not h.ended[k] then
+      core.wait(pid)
+      h.ended[k] = true
+    end
+  end
+end
+
+-- The workers of runs of this process that have not ended (for cells.stop).
+local active = {}
+
+-- cells.stop(): ends the workers of this process's runs that still run (a run that raises stops its own)
+function cells.stop()
+  for h, backend in pairs(active) do
+    backend.stop(h)
+    active[h] = nil
+  end
+end
+
+------------------------------------------------------------------------------------------------------------
+-- Running.
+
+local function fmt_time(s)
+  s = math.floor(s + 0.5)
+  if s >= 3600 then return string.format("%d:%02d:%02d", s // 3600, s // 60 % 60, s % 60) end
+  return string.format("%d:%02d", s // 60, s % 60)
+end
+
+local function progress(job, label, done, total, start, last, final)
+  if job.quiet then return last end
+  local now = core.now()
+  local tty = core.isatty(io.stderr)
+  if not final and now - last < (tty and 0.2 or 5) then return last end
+  local elapsed = now - start
+  local remaining = done > 0 and elapsed / done * (total - done) or nil
+  local line = string.format("%-9s %4d of %d cells  elapsed %s  remaining %s", label, done, total, fmt_time(elapsed),
+                             remaining and fmt_time(remaining) or "?")
+  if tty then
+    io.stderr:write("\r", line, "\027[K")
+    if final then io.stderr:write("\n") end
+  else
+    io.stderr:write(line, "\n")
+  end
+  io.stderr:flush()
+  return now
+end
+
+local function tail(path)
+  local f = io.open(path, "r")
+  if not f then return "" end
+  local text = f:read("a")
+  f:close()
+  return text:sub(-2000)
+end
+
+local function in_process(job, label, pending, stats)
+  local f, err = cells.computer(job.compute, job.task)
+  if not f then return nil, err end
+  local start, last = core.now(), -math.huge
+  for k, c in ipairs(pending) do
+    local v
+    v, err = compute_cell(f, c)
+    if v == nil then return nil, err end
+    local ok
+    ok, err = store_cell(job.dir, c, v)
+    if not ok then return nil, err end
+    stats.computed = stats.computed + 1
+    last = progress(job, label, k, #pending, start, last, k == #pending)
+  end
+  return true
+end
+
+-- Polls the results folder until every pending cell has a result or no worker runs; the count done.
+local function watch(job, label, backend, h, pending, count)
+  local start, last = core.now(), -math.huge
+  while true do
+    local alive = backend.running(h)
+    local d = count()
+    if alive == 0 or d == #pending then
+      -- workers that are done exit on their own; wait for them so that none writes after we return
+      for _ = 1, 50 do
+        if backend.running(h) == 0 then break end
+        core.sleep(0.05)
+      end
+      progress(job, label, d, #pending, start, last, true)
+      return d
+    end
+    last = progress(job, label, d, #pending, start, last, false)
+    core.sleep(0.1)
+  end
+end
+
+local function on_workers(job, p, label, pending, stats)
+  local dir = job.dir
+  local runid = string.format("%d-%d-%d", core.getpid(), os.time(), p)
+  local ok, err = core.mkdir(dir .. "/logs")
+  if not ok then return nil, err end
+  local phase = {dir = dir, task_file = job.task_file, compute = job.compute, claims = dir .. "/claims/" .. runid,
+                 cells = pending}
+  local pfile = dir .. "/phase-" .. runid .. ".lua"
+  ok, err = core.write_atomic(pfile, "return " .. to_text(phase) .. "\n")
+  if not ok then return nil, err end
+  local n = math.min(job.jobs, #pending)
+  local logs = {}
+  for k = 1, n do logs[k] = string.format("%s/logs/worker-%s-%d.log", dir, runid, k) end
+  local backend = cells.backends[job.backend]
+  local h
+  h, err = backend.start{dir = dir, phase_file = pfile, workers = n, threads = math.max(1, cells.cores() // job.jobs),
+                         logs = logs}
+  if not h then
+    os.remove(pfile)
+    return nil, err
+  end
+  active[h] = backend
+  local function count()
+    local d = 0
+    for _, c in ipairs(pending) do if core.exists(cells.path(dir, c.key)) then d = d + 1 end end
+    return d
+  end
+  local watched, d = pcall(watch, job, label, backend, h, pending, count)
+  backend.stop(h)
+  active[h] = nil
+  if not watched then
+    if not job.quiet and core.isatty(io.stderr) then io.stderr:write("\n") end
+    if tostring(d):find("interrupted!", 1, true) then
+      d = string.format("interrupted: %s: %d of %d cells done and kept; run again to resume", label, count(), #pending)
+    end
+    error(d, 0)
+  end
+  os.remove(pfile)
+  core.remove_tree(phase.claims)
+  stats.computed = stats.computed + d
+  if d < #pending then
+    local why = ""
+    for k = 1, #logs do
+      local t = tail(logs[k])
+      if t:find("%S") then why = why .. "\n-- " .. logs[k] .. ":\n" .. t end
+    end
+    error(string.format("%s: %d of %d cells were not computed (a worker stopped); run again to resume%s", label,
+                        #pending - d, #pending, why), 0)
+  end
+  for k = 1, #logs do os.remove(logs[k]) end
+  return true
+end
+
+local function is_string(v) return type(v) == "string" and v ~= "" end
+
+local run_options = {
+  {"dir", {"a folder name", is_string}},
+  {"task", "table"},
+  {"compute", {"a module name or a .lua file", is_string}},
+  {"phases", "table"},
+  {"jobs", {"an integer >= 0", function(v) return math.type(v) == "integer" and v >= 0 end}},
+  {"backend", {"the name of one of cells.backends", function(v) return cells.backends[v] ~= nil end}},
+  {"quiet", true},
+}
+
+-- level: as error's, from bad (3 when cells.run calls it, 4 from a helper of cells.run)
+local function bad(msg, level) error("bad argument #1 to 'run' (" .. msg .. ")", level) end
+
+-- The phases' cells, checked, without repeated keys (a key that appears twice is one cell).
+local function check_phases(phases)
+  local seen = {}
+  local out = {}
+  for p, phase in ipairs(phases) do
+    if type(phase) ~= "table" or type(phase.cells) ~= "table" then
+      bad(string.format("phase %d: a table {label =, cells = {...}} expected", p), 4)
+    end
+    local list = {}
+    for i, c in ipairs(phase.cells) do
+      if type(c) ~= "table" or type(c.key) ~= "string" or not c.key:match("^[%w_%-][%w_%-]+$") then
+        bad(string.format("phase %d, cell %d: a table with a key of two or more letters, digits, '_' or '-' expected",
+                          p, i), 4)
+      end
+      if type(c.kind) ~= "string" then bad(string.format("phase %d, cell %d: its kind: a string expected", p, i), 4) end
+      if not seen[c.key] then
+        seen[c.key] = true
+        list[#list + 1] = c
+      end
+    end
+    out[p] = {label = tostring(phase.label or p), cells = list}
+  end
+  return out
+end
+
+-- cells.run{dir =, compute =, phases = {{label =, cells = {...}}, ...} [, task =, jobs = 2, backend = "local",
+-- quiet =]} -> stats | nil, message
+function cells.run(job)
+  argcheck.options(job, run_options, "run")
+  if job.dir == nil then bad("option 'dir': a folder name expected", 3) end
+  if job.compute == nil then bad("option 'compute': a module name or a .lua file expected", 3) end
+  if job.phases == nil then bad("option 'phases': a list of phases expected", 3) end
+  local phases = check_phases(job.phases)
+  local t0 = core.now()
+  local r = {dir = job.dir, task = job.task or {}, compute = job.compute, jobs = job.jobs or 2,
+             backend = job.backend or "local", quiet = job.quiet}
+  local ok, err = core.mkdir(r.dir .. "/cells")
+  if not ok then return nil, err end
+  -- the task the workers read, by content
+  local text = to_text(r.task)
+  r.task_file = r.dir .. "/task-" .. core.sha256(text):sub(1, 16) .. ".lua"
+  if not core.exists(r.task_file) then
+    ok, err = core.write_atomic(r.task_file, "return " .. text .. "\n")
+    if not ok then return nil, err end
+  end
+  local stats = {cells = 0, cached = 0, computed = 0}
+  for p, phase in ipairs(phases) do
+    local pending = {}
+    for _, c in ipairs(phase.cells) do
+      if not core.exists(cells.path(r.dir, c.key)) then pending[#pending + 1] = c end
+    end
+    stats.cells = stats.cells + #phase.cells
+    stats.cached = stats.cached + (#phase.cells - #pending)
+    if #pending > 0 then
+      if r.jobs == 0 then ok, err = in_process(r, phase.label, pending, stats)
+      else ok, err = on_workers(r, p, phase.label, pending, stats) end
+      if not ok then return nil, err end
+    end
+  end
+  stats.time = core.now() - t0
+  return stats
+end
+
+return cells

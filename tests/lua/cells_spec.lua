@@ -1,0 +1,225 @@
+-- cells_spec: the runner of cached cells (lua/bonelab/cells.lua) on the cells of cells_fixture.lua: every
+-- cell computed once, in phases, whatever the number of workers; jobs = 0 and jobs = 2 give the same
+-- results; a second run reads them back; a run whose workers stop resumes; a failing cell function; a folder
+-- that cannot be written returns nil and a message (the experiment's too); the backend contract; misuse.
+local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local here = arg[0]:match("^(.*/)")
+local fixture = dofile(here .. "cells_fixture.lua")
+local bl = require "bonelab"
+local cells = bl.cells
+local core = require "bonelab.experiment_core"
+local to_text = require("bonelab.store").to_text
+
+local root = helper.tmpdir()
+local N = 10 -- squares; 4 sums
+
+local function listing(dir)
+  local p = io.popen("ls -A '" .. dir .. "' 2>/dev/null")
+  local names = {}
+  for name in p:lines() do names[#names + 1] = name end
+  p:close()
+  table.sort(names)
+  return table.concat(names, " ")
+end
+
+-- Every cell of the job has its result, each computed exactly once.
+local function check_complete(dir, job)
+  local counts = fixture.computed(dir)
+  for _, phase in ipairs(job.phases) do
+    for _, c in ipairs(phase.cells) do
+      assert(cells.read(dir, c.key) ~= nil, c.key .. " has no result")
+      assert(counts[c.key] == 1, string.format("%s computed %s times", c.key, tostring(counts[c.key])))
+    end
+  end
+end
+
+local function results(dir, job)
+  local out = {}
+  for _, phase in ipairs(job.phases) do
+    for _, c in ipairs(phase.cells) do out[#out + 1] = c.key .. "=" .. to_text(cells.read(dir, c.key)) end
+  end
+  return table.concat(out, " ")
+end
+
+local function once_in_phases_and_read_back()
+  for _, jobs in ipairs({0, 2}) do
+    local dir = root .. "/once-" .. jobs
+    local job = fixture.job(dir, jobs, N)
+    local stats = assert(cells.run(job))
+    assert(stats.cells == N + 4 and stats.computed == N + 4 and stats.cached == 0, to_text(stats))
+    check_complete(dir, job)
+    -- the sums (phase 2) read the squares (phase 1): 3 * (1 + 4 + 9) for the first
+    assert(cells.read(dir, "sum01") == 42 and cells.read(dir, "sq03").y == 27)
+    -- a second run computes nothing
+    local again = assert(cells.run(fixture.job(dir, jobs, N)))
+    assert(again.computed == 0 and again.cached == N + 4)
+    check_complete(dir, job)
+    -- the phase files, claims and logs of finished phases are gone
+    assert(not listing(dir):find("phase-", 1, true), listing(dir))
+    assert(listing(dir .. "/claims") == "" and listing(dir .. "/logs") == "", listing(dir .. "/claims"))
+  end
+  assert(results(root .. "/once-0", fixture.job("", 0, N)) == results(root .. "/once-2", fixture.job("", 0, N)))
+  -- more workers than cells, and a key that appears twice is one cell
+  local dir = root .. "/few"
+  local job = fixture.job(dir, 4, 2)
+  table.insert(job.phases[1].cells, {key = "sq01", kind = "square", x = 1})
+  local stats = assert(cells.run(job))
+  assert(stats.cells == 3 and stats.computed == 3)
+  assert(fixture.computed(dir).sq01 == 1)
+end
+
+-- A child bonelab that runs the job of fixture.job(dir, 2, N), with env; its status and its output.
+local function run_child(dir, env)
+  local exe = assert(core.executable())
+  local chunk = string.format("local fx = dofile(%q); assert(require('bonelab.cells').run(fx.job(%q, 2, %d)))",
+                              here .. "cells_fixture.lua", dir, N)
+  local log = root .. "/child.log"
+  local pid = assert(core.spawn(exe, {exe, "-e", chunk}, {env = env, log = log}))
+  local how, code = core.wait(pid)
+  return how == "exit" and code == 0, helper.read(log)
+end
+
+local function resume_after_stopped_workers()
+  local dir = root .. "/stopped"
+  -- each worker stops after one cell: the run says so, and each rerun advances
+  local ok, out = run_child(dir, {BONELAB_EXPERIMENT_STOP = "1"})
+  assert(not ok and out:find("squares: %d+ of 10 cells were not computed %(a worker stopped%); run again to resume"), out)
+  local function done()
+    local n = 0
+    for _ in pairs(fixture.computed(dir)) do n = n + 1 end
+    return n
+  end
+  local first = done()
+  assert(first >= 1 and first <= 2, first)
+  ok, out = run_child(dir, {BONELAB_EXPERIMENT_STOP = "1"})
+  assert(not ok and done() > first, out)
+  -- then a run without the stop finishes; nothing finished before is computed again
+  local before = done()
+  local stats = assert(cells.run(fixture.job(dir, 2, N)))
+  assert(stats.cached == before and stats.computed == N + 4 - before, to_text(stats))
+  check_complete(dir, fixture.job(dir, 2, N))
+  assert(results(dir, fixture.job("", 0, N)) == results(root .. "/once-0", fixture.job("", 0, N)))
+end
+
+local function failing_cell_function()
+  local fail = {{key = "bad1", kind = "fail"}}
+  -- in this process the error is raised as it is; the cells before it are kept
+  local dir = root .. "/fail-0"
+  helper.checkerr("cell bad1 failed on purpose", cells.run, fixture.job(dir, 0, N, fail))
+  assert(cells.read(dir, "sq10") ~= nil and cells.read(dir, "bad1") == nil)
+  -- in a worker it stops the worker: the run raises with the end of its log; the other cells are done
+  dir = root .. "/fail-2"
+  local ok, err = pcall(cells.run, fixture.job(dir, 2, N, fail))
+  assert(not ok and err:find("squares: 1 of 11 cells were not computed (a worker stopped); run again to resume", 1, true), err)
+  assert(err:find("cell bad1 failed on purpose", 1, true), err)
+  for i = 1, N do assert(cells.read(dir, string.format("sq%02d", i)) ~= nil) end
+  -- a failure of the outside world in the cell function: nil and its message
+  helper.checkfail("cannot read 'nothing.blm': no such file or directory",
+                   cells.run(fixture.job(root .. "/missing", 0, 2, {{key = "gone", kind = "missing"}})))
+  -- a cell function that gives nothing is a mistake
+  local f = assert(io.open(root .. "/nothing.lua", "w"))
+  f:write("return {setup = function() return function() end end}\n")
+  f:close()
+  local job = fixture.job(root .. "/nothing", 0, 1)
+  job.compute = root .. "/nothing.lua"
+  helper.checkerr("the cell function returned no value for cell 'sq01' (square)", cells.run, job)
+end
+
+local function unwritable_folders()
+  local file = root .. "/a-file"
+  assert(core.write_atomic(file, "x"))
+  helper.checkfail("cannot make folder '" .. file .. "/results': not a directory",
+                   cells.run(fixture.job(file .. "/results", 0, N)))
+  -- the workers' logs cannot be made
+  local dir = root .. "/no-logs"
+  assert(core.mkdir(dir))
+  assert(core.write_atomic(dir .. "/logs", "x"))
+  helper.checkfail("cannot make folder '" .. dir .. "/logs': a file of that name exists", cells.run(fixture.job(dir, 2, N)))
+  -- a result cannot be stored (in this process)
+  dir = root .. "/no-cells"
+  assert(core.mkdir(dir .. "/cells"))
+  assert(core.write_atomic(dir .. "/cells/sq", "x"))
+  helper.checkfail("cannot make folder '" .. dir .. "/cells/sq': a file of that name exists", cells.run(fixture.job(dir, 0, N)))
+  -- an experiment whose results folder cannot be made: nil and the message from ex:run, ex:model, ex:sample
+  -- and ex:deviation_map (ex:run raised it, from an assert in experiment.lua)
+  local ds = bl.synth.population("chicken-metatarsus", {n = 4, seed = 5, vertices = 800})
+  local ex = bl.experiment.new{data = ds, dir = file .. "/ex", quiet = true, models = {{vertices = 6, params = "1"}}}
+  local why = "cannot make folder '" .. file .. "/ex': not a directory"
+  helper.checkfail(why, ex:run{jobs = 0})
+  helper.checkfail(why, ex:run{jobs = 2})
+  helper.checkfail(why, ex:model(1))
+  helper.checkfail(why, ex:sample(1))
+  helper.checkfail(why, ex:deviation_map{model = 1, bone = 1, path = root .. "/map"})
+end
+
+local function the_backend_contract()
+  local local_backend = cells.backends["local"]
+  local seen = {running = 0, stop = 0}
+  cells.backends.spy = {
+    start = function(run) seen.run = run; return local_backend.start(run) end,
+    running = function(h) seen.running = seen.running + 1; return local_backend.running(h) end,
+    stop = function(h) seen.stop = seen.stop + 1; return local_backend.stop(h) end,
+  }
+  local dir = root .. "/spy"
+  local job = fixture.job(dir, 2, N)
+  job.backend = "spy"
+  assert(cells.run(job))
+  check_complete(dir, job)
+  local run = seen.run
+  assert(run.dir == dir and run.workers == 2 and #run.logs == 2 and run.threads == math.max(1, cells.cores() // 2))
+  assert(run.phase_file:find(dir .. "/phase-", 1, true) == 1 and run.logs[1]:find(dir .. "/logs/worker-", 1, true) == 1)
+  assert(seen.running >= 2 and seen.stop == 2) -- polled, and stopped at the end of each phase
+  cells.backends.spy = nil
+  -- a backend that cannot start its workers: nil and its message
+  cells.backends.broken = {start = function() return nil, "cannot submit: no scheduler" end,
+                           running = function() return 0 end, stop = function() end}
+  job = fixture.job(root .. "/broken", 2, N)
+  job.backend = "broken"
+  helper.checkfail("cannot submit: no scheduler", cells.run(job))
+  cells.backends.broken = nil
+  cells.stop() -- nothing runs: nothing to do
+end
+
+local function the_cell_function_is_made_once()
+  local task = {scale = 1, dir = root, log = root .. "/unused.log"}
+  local f = assert(cells.computer(fixture.file, task))
+  assert(cells.computer(fixture.file, task) == f)
+  assert(cells.computer(fixture.file, {scale = 2, dir = root, log = root .. "/unused.log"}) ~= f)
+  helper.checkerr("'bonelab.store' has no function setup(task) that makes a cell function", cells.computer,
+                  "bonelab.store", task)
+end
+
+local function misuse()
+  local function run(job) return cells.run(job) end
+  local function job_with(k, v)
+    local job = fixture.job(root .. "/misuse", 0, 2)
+    job[k] = v
+    return job
+  end
+  helper.checkerr("bad argument #1 to 'run' (table of options expected)", run, "x")
+  helper.checkerr("bad argument #1 to 'run' (unknown option 'job')", run, job_with("job", 2))
+  helper.checkerr("bad argument #1 to 'run' (option 'jobs': an integer >= 0 expected)", run, job_with("jobs", -1))
+  helper.checkerr("bad argument #1 to 'run' (option 'backend': the name of one of cells.backends expected)", run,
+                  job_with("backend", "slurm"))
+  helper.checkerr("bad argument #1 to 'run' (option 'dir': a folder name expected)", run, job_with("dir", nil))
+  helper.checkerr("bad argument #1 to 'run' (option 'compute': a module name or a .lua file expected)", run,
+                  job_with("compute", nil))
+  helper.checkerr("bad argument #1 to 'run' (option 'task': a table expected, got number)", run, job_with("task", 3))
+  helper.checkerr("bad argument #1 to 'run' (phase 1, cell 1: a table with a key of two or more letters", run,
+                  job_with("phases", {{cells = {{key = "../x", kind = "square"}}}}))
+  helper.checkerr("bad argument #1 to 'run' (phase 1, cell 1: its kind: a string expected)", run,
+                  job_with("phases", {{cells = {{key = "ab"}}}}))
+  helper.checkerr("bad argument #1 to 'run' (phase 2: a table {label =, cells = {...}} expected)", run,
+                  job_with("phases", {{cells = {}}, 5}))
+end
+
+once_in_phases_and_read_back()
+resume_after_stopped_workers()
+failing_cell_function()
+unwritable_folders()
+the_backend_contract()
+the_cell_function_is_made_once()
+misuse()
+assert(core.remove_tree(root))
+assert(not core.exists(root))
+print("cells_spec: ok")
