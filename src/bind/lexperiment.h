@@ -1,5 +1,6 @@
-/* lexperiment: the bonelab.experiment_core C module: content hashes, atomic files and the process helpers
- * (a monotonic clock, sleep, isatty, pids) that experiment.lua's workers and results folder need. */
+/* lexperiment: the bonelab.experiment_core C module: content hashes, atomic files, folders (mkdir, remove_tree:
+ * fs_tree.h), worker processes (spawn, wait, kill, cores: process.h) and the other process helpers (a
+ * monotonic clock, sleep, isatty, pids) that the cell runner (cells.lua) and its results folders need. */
 #ifndef BONELAB_LEXPERIMENT_H
 #define BONELAB_LEXPERIMENT_H
 #include <lua.h>
