@@ -5,11 +5,14 @@
 #include <math.h>
 #include <string.h>
 
-void bl_newclass(lua_State *L, const char *tname, const luaL_Reg *methods) {
+void bl_newclass(lua_State *L, const char *tname, int methods, const luaL_Reg *meta, lua_CFunction index) {
+  methods = lua_absindex(L, methods);
   luaL_newmetatable(L, tname);
-  luaL_setfuncs(L, methods, 0);
-  lua_pushvalue(L, -1);
+  luaL_setfuncs(L, meta, 0);
+  lua_pushvalue(L, methods);
+  if (index) lua_pushcclosure(L, index, 1);
   lua_setfield(L, -2, "__index");
+  lua_pop(L, 1);
 }
 
 int bl_fail(lua_State *L, const char *msg) {

@@ -9,8 +9,11 @@
 #include <lauxlib.h>
 #include <stddef.h>
 
-/* Makes (or finds) the metatable `tname`, whose __index is the table itself, with the given methods. */
-void bl_newclass(lua_State *L, const char *tname, const luaL_Reg *methods);
+/* Makes (or finds) the metatable `tname` of a bound type, sets the metamethods `meta` (__gc, __close,
+ * __tostring, ...) in it, and leaves the stack as it was. Its __index is the table at index `methods` (the
+ * module table, so that m:area() and mesh.area(m) are the same function) or, when `index` is not NULL, the
+ * closure of `index` with that table as upvalue 1 (for a type that also has fields). */
+void bl_newclass(lua_State *L, const char *tname, int methods, const luaL_Reg *meta, lua_CFunction index);
 
 /* Returns the usual outside-world failure: pushes nil and msg, returns 2. */
 int bl_fail(lua_State *L, const char *msg);

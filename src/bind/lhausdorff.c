@@ -284,7 +284,7 @@ static int l_index(lua_State *L) {
   view_t *v = checkview(L, 1);
   const char *key = lua_tostring(L, 2);
   if (lua_type(L, 2) != LUA_TSTRING) return 0;
-  if (luaL_getmetafield(L, 1, "methods") && lua_getfield(L, -1, key) != LUA_TNIL) return 1;
+  if (lua_getfield(L, lua_upvalueindex(1), key) != LUA_TNIL) return 1; /* a method */
   const hd_result_t *r = v->node;
   const stats_summary_t *s = hd_summary(r, v->which, 0), *ss = hd_summary(r, v->which, 1);
   if (strcmp(key, "max") == 0) return push_number_or_nil(L, s->max, s->n);
@@ -451,15 +451,12 @@ int luaopen_bonelab_hausdorff(lua_State *L) {
     {NULL, NULL},
   };
   static const luaL_Reg meta[] = {
-    {"__index", l_index},
     {"__tostring", l_tostring},
     {"__gc", l_gc},
     {NULL, NULL},
   };
-  luaL_newmetatable(L, BL_HAUSDORFF);
-  luaL_setfuncs(L, meta, 0);
   luaL_newlib(L, methods);
-  lua_setfield(L, -2, "methods");
+  bl_newclass(L, BL_HAUSDORFF, -1, meta, l_index);
   lua_pop(L, 1);
   lua_createtable(L, 0, 1);
   lua_pushcfunction(L, l_compute);

@@ -670,10 +670,6 @@ static const luaL_Reg metamethods[] = {
 
 int luaopen_bonelab_mesh(lua_State *L) {
   luaL_newlib(L, functions);
-  luaL_newmetatable(L, BL_MESH);
-  luaL_setfuncs(L, metamethods, 0);
-  lua_pushvalue(L, -2);
-  lua_setfield(L, -2, "__index");
-  lua_pop(L, 1);
+  bl_newclass(L, BL_MESH, -1, metamethods, NULL);
   return 1;
 }

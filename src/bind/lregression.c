@@ -622,11 +622,6 @@ static const luaL_Reg metamethods[] = {
 
 int luaopen_bonelab_regression(lua_State *L) {
   luaL_newlib(L, functions);
-  luaL_newmetatable(L, BL_REGRESSION);
-  luaL_setfuncs(L, metamethods, 0);
-  lua_pushvalue(L, -2);
-  lua_pushcclosure(L, l_regression_index, 1);
-  lua_setfield(L, -2, "__index");
-  lua_pop(L, 1);
+  bl_newclass(L, BL_REGRESSION, -1, metamethods, l_regression_index);
   return 1;
 }

@@ -201,7 +201,12 @@ static int l_rng_tostring(lua_State *L) {
 
 static const luaL_Reg rng_methods[] = {
   {"uniform", l_rng_uniform}, {"normal", l_rng_normal}, {"integer", l_rng_integer},
-  {"seed", l_rng_seed},       {"__tostring", l_rng_tostring}, {NULL, NULL},
+  {"seed", l_rng_seed},       {NULL, NULL},
+};
+
+static const luaL_Reg rng_metamethods[] = {
+  {"__tostring", l_rng_tostring},
+  {NULL, NULL},
 };
 
 static const luaL_Reg synth_functions[] = {
@@ -211,7 +216,8 @@ static const luaL_Reg synth_functions[] = {
 };
 
 int luaopen_bonelab_synth_core(lua_State *L) {
-  bl_newclass(L, BL_RNG, rng_methods);
+  luaL_newlib(L, rng_methods);
+  bl_newclass(L, BL_RNG, -1, rng_metamethods, NULL);
   lua_pop(L, 1);
   luaL_newlib(L, synth_functions);
   lua_createtable(L, SYNTH_NPARAMS, 0);
