@@ -27,24 +27,48 @@ double bl_checkfinite(lua_State *L, int arg) {
   return x;
 }
 
-void bl_checkvec3(lua_State *L, int arg, double v[3]) {
-  luaL_checktype(L, arg, LUA_TTABLE);
+void bl_topoint(lua_State *L, int idx, int arg, const char *what, lua_Integer i, double out[3]) {
+  idx = lua_absindex(L, idx);
+  if (!lua_istable(L, idx)) {
+    const char *got = luaL_typename(L, idx);
+    luaL_argerror(L, arg, i ? lua_pushfstring(L, "%s %I: table of 3 numbers expected, got %s", what, i, got)
+                            : lua_pushfstring(L, "%s: table of 3 numbers expected, got %s", what, got));
+  }
   for (int k = 0; k < 3; k++) {
-    int t = lua_rawgeti(L, arg, k + 1);
     int isnum = 0;
-    v[k] = lua_tonumberx(L, -1, &isnum);
+    lua_geti(L, idx, k + 1);
+    out[k] = lua_tonumberx(L, -1, &isnum);
     lua_pop(L, 1);
-    if (t != LUA_TNUMBER || !isnum)
-      luaL_argerror(L, arg, lua_pushfstring(L, "{x, y, z} expected, item %d is %s", k + 1, lua_typename(L, t)));
-    if (!isfinite(v[k])) luaL_argerror(L, arg, lua_pushfstring(L, "item %d is not finite", k + 1));
+    if (!isnum || !isfinite(out[k]))
+      luaL_argerror(L, arg, i ? lua_pushfstring(L, "%s %I: item %d is not a finite number", what, i, k + 1)
+                              : lua_pushfstring(L, "%s: item %d is not a finite number", what, k + 1));
   }
 }
 
-void bl_pushvec3(lua_State *L, const double v[3]) {
+void bl_checkpoint(lua_State *L, int arg, double out[3]) { bl_topoint(L, arg, arg, "point", 0, out); }
+
+void bl_topoints(lua_State *L, int idx, int arg, size_t n, const char *item, double *out) {
+  idx = lua_absindex(L, idx);
+  for (size_t i = 0; i < n; i++) {
+    lua_geti(L, idx, (lua_Integer)i + 1);
+    bl_topoint(L, -1, arg, item, (lua_Integer)i + 1, out + 3 * i);
+    lua_pop(L, 1);
+  }
+}
+
+void bl_pushpoint(lua_State *L, const double p[3]) {
   lua_createtable(L, 3, 0);
   for (int k = 0; k < 3; k++) {
-    lua_pushnumber(L, v[k]);
+    lua_pushnumber(L, p[k]);
     lua_rawseti(L, -2, k + 1);
+  }
+}
+
+void bl_pushpoints(lua_State *L, const double *p, size_t n) {
+  lua_createtable(L, (int)n, 0);
+  for (size_t i = 0; i < n; i++) {
+    bl_pushpoint(L, p + 3 * i);
+    lua_rawseti(L, -2, (lua_Integer)i + 1);
   }
 }
 

@@ -20,9 +20,20 @@ int bl_fail(lua_State *L, const char *msg);
 
 /* Reads a finite number: raises "bad argument #arg to 'f' (finite number expected, got nan)". */
 double bl_checkfinite(lua_State *L, int arg);
-/* Reads a table {x, y, z} (or three numbers starting at arg when `loose`) into v. */
-void bl_checkvec3(lua_State *L, int arg, double v[3]);
-void bl_pushvec3(lua_State *L, const double v[3]);
+
+/* Points: tables {x, y, z} of 3 finite numbers (numeric strings are taken, as luaL_checknumber takes them;
+ * items past the third are not read). A bad point raises an error of argument `arg` that names it:
+ * "bad argument #2 to 'deform' (point 2: item 3 is not a finite number)". */
+/* The argument arg, named "point". */
+void bl_checkpoint(lua_State *L, int arg, double out[3]);
+/* The value at stack index idx (an item or a field of argument arg), named `what` i ("face 2"), or `what`
+ * alone when i is 0. */
+void bl_topoint(lua_State *L, int idx, int arg, const char *what, lua_Integer i, double out[3]);
+/* Items 1..n of the list at stack index idx into out (n by 3), named "<item> i"; the caller checks the
+ * list's type and length. */
+void bl_topoints(lua_State *L, int idx, int arg, size_t n, const char *item, double *out);
+void bl_pushpoint(lua_State *L, const double p[3]);          /* a new table {x, y, z} */
+void bl_pushpoints(lua_State *L, const double *p, size_t n); /* a new list of n points; p is n by 3 */
 
 /* Options tables. `arg` may be none or nil (then every getter returns its default). The getters raise
  * "bad argument #arg to 'f' (option 'name': number expected, got string)". */

@@ -67,14 +67,14 @@ static int l_align_pca(lua_State *L) {
   align_frame_matrix(&f, M);
   push_matrix(L, M);
   lua_createtable(L, 0, 6);
-  bl_pushvec3(L, f.centroid);
+  bl_pushpoint(L, f.centroid);
   lua_setfield(L, -2, "centroid");
   static const char *const names[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; a++) {
-    bl_pushvec3(L, f.axes[a]);
+    bl_pushpoint(L, f.axes[a]);
     lua_setfield(L, -2, names[a]);
   }
-  bl_pushvec3(L, f.variance);
+  bl_pushpoint(L, f.variance);
   lua_setfield(L, -2, "variance");
   if (rule == ALIGN_PROXIMAL_PLATEAU) {
     lua_pushnumber(L, f.plateau);

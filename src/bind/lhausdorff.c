@@ -237,9 +237,9 @@ static void push_argmax(lua_State *L, const view_t *v) {
   lua_createtable(L, 0, 6);
   lua_pushstring(L, side_names[side]);
   lua_setfield(L, -2, "side");
-  bl_pushvec3(L, fwd ? s->argmax_from : s->argmax_to);
+  bl_pushpoint(L, fwd ? s->argmax_from : s->argmax_to);
   lua_setfield(L, -2, "a");
-  bl_pushvec3(L, fwd ? s->argmax_to : s->argmax_from);
+  bl_pushpoint(L, fwd ? s->argmax_to : s->argmax_from);
   lua_setfield(L, -2, "b");
   lua_pushnumber(L, s->values[s->summary.argmax]);
   lua_setfield(L, -2, "distance");

@@ -36,37 +36,20 @@ static lattice_t *check_lattice_template(lua_State *L, int arg) {
   return lat;
 }
 
-/* Reads a table of n points {x, y, z} at arg into a new array (freed by the caller), or raises. The array
- * is a Lua userdata on the stack, so that an error does not leak it. */
-static double *check_points(lua_State *L, int arg, size_t n, const char *what) {
-  luaL_checktype(L, arg, LUA_TTABLE);
-  lua_Integer len = luaL_len(L, arg);
+/* Reads the list of n points at stack index idx (argument arg, called `what` in the messages) into a new
+ * array, a Lua userdata on the stack so that an error does not leak it; items are named "<item> i". */
+static double *check_points(lua_State *L, int idx, int arg, size_t n, const char *what, const char *item) {
+  idx = lua_absindex(L, idx);
+  lua_Integer len = lua_istable(L, idx) ? luaL_len(L, idx) : -1;
+  if (len < 0)
+    luaL_argerror(L, arg, lua_pushfstring(L, "%s expects %d points (one per control vertex), got %s", what, (int)n,
+                                          luaL_typename(L, idx)));
   if (len != (lua_Integer)n)
-    luaL_error(L, "%s expects %d points (one per control vertex), got %d", what, (int)n, (int)len);
+    luaL_argerror(L, arg, lua_pushfstring(L, "%s expects %d points (one per control vertex), got %d", what, (int)n,
+                                          (int)len));
   double *x = lua_newuserdatauv(L, 3 * n * sizeof *x + 1, 0);
-  for (size_t i = 0; i < n; i++) {
-    if (lua_geti(L, arg, (lua_Integer)i + 1) != LUA_TTABLE)
-      luaL_error(L, "%s: point %d must be a table {x, y, z}, got %s", what, (int)i + 1, luaL_typename(L, -1));
-    for (int k = 0; k < 3; k++) {
-      lua_geti(L, -1, k + 1);
-      int ok;
-      double v = lua_tonumberx(L, -1, &ok);
-      if (!ok || !isfinite(v))
-        luaL_error(L, "%s: point %d must be {x, y, z} of finite numbers", what, (int)i + 1);
-      x[3 * i + k] = v;
-      lua_pop(L, 1);
-    }
-    lua_pop(L, 1);
-  }
+  bl_topoints(L, idx, arg, n, item, x);
   return x;
-}
-
-static void push_points(lua_State *L, const double *x, size_t n) {
-  lua_createtable(L, (int)n, 0);
-  for (size_t i = 0; i < n; i++) {
-    bl_pushvec3(L, x + 3 * i);
-    lua_rawseti(L, -2, (lua_Integer)i + 1);
-  }
 }
 
 static const char *const new_options[] = {"vertices", "beta", "control", NULL};
@@ -130,7 +113,7 @@ static int l_lattice_nfacets(lua_State *L) {
 
 static int l_lattice_deform(lua_State *L) {
   lattice_t *lat = check_lattice_template(L, 1);
-  const double *x = check_points(L, 2, lat->control->nvertices, "deform");
+  const double *x = check_points(L, 2, 2, lat->control->nvertices, "deform", "point");
   char err[BL_ERRLEN];
   mesh_t *m = lattice_deform(lat, x, err);
   if (!m) return luaL_error(L, "%s", err);
@@ -229,7 +212,7 @@ static int l_lattice_fit(lua_State *L) {
   size_t nc = lat->control->nvertices;
   double *x;
   if (lua_istable(L, 3) && lua_getfield(L, 3, "start") != LUA_TNIL) {
-    x = check_points(L, lua_gettop(L), nc, "fit (option 'start')");
+    x = check_points(L, -1, 3, nc, "option 'start'", "option 'start': point");
   } else {
     x = lua_newuserdatauv(L, 3 * nc * sizeof *x, 0);
     memcpy(x, lat->control->vertices, 3 * nc * sizeof *x);
@@ -237,7 +220,7 @@ static int l_lattice_fit(lua_State *L) {
   lattice_fit_report_t r;
   char err[BL_ERRLEN];
   if (lattice_fit(lat, target, &o, x, &r, err) != 0) return luaL_error(L, "cannot fit the lattice: %s", err);
-  push_points(L, x, nc);
+  bl_pushpoints(L, x, nc);
   lua_createtable(L, 0, 12);
   setnum(L, "max", r.max);
   setnum(L, "p95", r.p95);

@@ -95,35 +95,16 @@ static size_t checklength(lua_State *L, int arg, const char *what) {
   return (size_t)n;
 }
 
-/* Reads item i of the table at arg, itself a table of three numbers, into v (doubles or indices). */
-static void checktriple(lua_State *L, int arg, size_t i, const char *what, double v[3]) {
-  if (lua_rawgeti(L, arg, (lua_Integer)i + 1) != LUA_TTABLE)
-    luaL_argerror(L, arg, lua_pushfstring(L, "%s %d: table of 3 numbers expected, got %s", what, (int)i + 1,
-                                          luaL_typename(L, -1)));
-  for (int k = 0; k < 3; k++) {
-    int isnum = 0;
-    lua_rawgeti(L, -1, k + 1);
-    v[k] = lua_tonumberx(L, -1, &isnum);
-    if (!isnum || !isfinite(v[k]))
-      luaL_argerror(L, arg, lua_pushfstring(L, "%s %d: item %d is not a finite number", what, (int)i + 1, k + 1));
-    lua_pop(L, 1);
-  }
-  lua_pop(L, 1);
-}
-
-/* Fills dst (n by 3) from a Lua table of {x, y, z}. */
-static void checkpoints(lua_State *L, int arg, size_t n, double *dst) {
-  for (size_t i = 0; i < n; i++) checktriple(L, arg, i, "vertex", dst + 3 * i);
-}
-
 static int l_mesh_from(lua_State *L) {
   size_t nv = checklength(L, 1, "vertices"), nf = checklength(L, 2, "faces");
   mesh_t *m = mesh_new(nv, nf);
   lmesh_push(L, m); /* owned by Lua from here, so errors below free it */
-  checkpoints(L, 1, nv, m->vertices);
+  bl_topoints(L, 1, 1, nv, "vertex", m->vertices);
   for (size_t f = 0; f < nf; f++) {
     double t[3];
-    checktriple(L, 2, f, "face", t);
+    lua_geti(L, 2, (lua_Integer)f + 1);
+    bl_topoint(L, -1, 2, "face", (lua_Integer)f + 1, t);
+    lua_pop(L, 1);
     for (int k = 0; k < 3; k++) {
       if (t[k] != floor(t[k]) || t[k] < 1 || t[k] > (double)nv)
         luaL_argerror(L, 2, t[k] == floor(t[k]) && fabs(t[k]) < 1e15
@@ -233,17 +214,9 @@ static int l_mesh_vertex(lua_State *L) {
   return 3;
 }
 
-static void pushpoints(lua_State *L, const double *p, size_t n) {
-  lua_createtable(L, (int)n, 0);
-  for (size_t i = 0; i < n; i++) {
-    bl_pushvec3(L, p + 3 * i);
-    lua_rawseti(L, -2, (lua_Integer)i + 1);
-  }
-}
-
 static int l_mesh_vertices(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
-  pushpoints(L, m->vertices, m->nvertices);
+  bl_pushpoints(L, m->vertices, m->nvertices);
   return 1;
 }
 
@@ -264,15 +237,15 @@ static int l_mesh_faces(lua_State *L) {
 static int l_mesh_bbox(lua_State *L) {
   double lo[3], hi[3];
   mesh_bbox(lmesh_check(L, 1), lo, hi);
-  bl_pushvec3(L, lo);
-  bl_pushvec3(L, hi);
+  bl_pushpoint(L, lo);
+  bl_pushpoint(L, hi);
   return 2;
 }
 
 static int l_mesh_centroid(lua_State *L) {
   double c[3];
   mesh_centroid(lmesh_check(L, 1), c);
-  bl_pushvec3(L, c);
+  bl_pushpoint(L, c);
   return 1;
 }
 
@@ -291,7 +264,7 @@ static int l_mesh_normals(lua_State *L) {
   /* a userdata buffer, so that an error while building the table leaks nothing */
   double *n = (double *)lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * 3 * sizeof *n, 0);
   mesh_vertex_normals(m, n);
-  pushpoints(L, n, m->nvertices);
+  bl_pushpoints(L, n, m->nvertices);
   return 1;
 }
 
@@ -325,7 +298,7 @@ static int l_mesh_set_vertices(lua_State *L) {
                                         (lua_Integer)n));
   /* read everything before changing anything, so a bad item leaves the mesh as it was */
   double *p = (double *)lua_newuserdatauv(L, (n ? n : 1) * 3 * sizeof *p, 0);
-  checkpoints(L, 2, n, p);
+  bl_topoints(L, 2, 2, n, "vertex", p);
   memcpy(m->vertices, p, n * 3 * sizeof *p);
   mesh_touch(m);
   lua_settop(L, 1);
@@ -336,7 +309,7 @@ static int l_mesh_set_vertices(lua_State *L) {
  * `uniform`. Returns the index of the next argument. */
 static int checkvector(lua_State *L, int arg, double v[3], int uniform) {
   if (lua_istable(L, arg)) {
-    bl_checkvec3(L, arg, v);
+    bl_checkpoint(L, arg, v);
     return arg + 1;
   }
   v[0] = bl_checkfinite(L, arg);
@@ -379,11 +352,11 @@ static int l_mesh_rotate(lua_State *L) {
   if (lua_type(L, 2) == LUA_TSTRING)
     axis[checkaxis(L, 2)] = 1;
   else
-    bl_checkvec3(L, 2, axis);
+    bl_topoint(L, 2, 2, "axis", 0, axis);
   luaL_argcheck(L, axis[0] != 0 || axis[1] != 0 || axis[2] != 0, 2, "axis must not be zero");
   double degrees = bl_checkfinite(L, 3);
   int has_centre = !lua_isnoneornil(L, 4);
-  if (has_centre) bl_checkvec3(L, 4, centre);
+  if (has_centre) bl_topoint(L, 4, 4, "centre", 0, centre);
   mesh_rotate(m, axis, degrees, has_centre ? centre : NULL);
   lua_settop(L, 1);
   return 1;

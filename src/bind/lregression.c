@@ -117,20 +117,15 @@ static void read_params(lua_State *L, int arg, int row, int names, size_t k, siz
 static size_t read_outputs(lua_State *L, int arg, int row, size_t i, double *y) {
   row = lua_absindex(L, row);
   size_t len = (size_t)lua_rawlen(L, row), d = 0;
+  char what[48];
+  snprintf(what, sizeof what, "sample %d: output point", (int)i + 1);
   for (size_t a = 1; a <= len; a++) {
     int t = lua_geti(L, row, (lua_Integer)a);
     if (t == LUA_TTABLE) {
-      for (int c = 1; c <= 3; c++) {
-        lua_geti(L, -1, c);
-        int ok;
-        double v = lua_tonumberx(L, -1, &ok);
-        if (!ok || !isfinite(v))
-          luaL_argerror(L, arg, lua_pushfstring(L, "sample %d: output point %d must be {x, y, z} of finite numbers",
-                                                (int)i + 1, (int)a));
-        if (y) y[d] = v;
-        d++;
-        lua_pop(L, 1);
-      }
+      double p[3];
+      bl_topoint(L, -1, arg, what, (lua_Integer)a, p);
+      if (y) memcpy(y + d, p, sizeof p);
+      d += 3;
     } else {
       int ok;
       double v = lua_tonumberx(L, -1, &ok);

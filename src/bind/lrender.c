@@ -2,6 +2,7 @@
 #include <lauxlib.h>
 #include <lua.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -58,10 +59,13 @@ static void check_views(lua_State *L, int opts, render_options_t *o) {
     lua_rawgeti(L, -1, i + 1);
     int view = lua_gettop(L);
     if (!lua_istable(L, view)) luaL_argerror(L, opts, lua_pushfstring(L, "option 'views': view %d is not a table", i + 1));
+    char what[64];
     lua_getfield(L, view, "right");
-    bl_checkvec3(L, lua_gettop(L), o->views[i].right);
+    snprintf(what, sizeof what, "option 'views': view %d: right", i + 1);
+    bl_topoint(L, -1, opts, what, 0, o->views[i].right);
     lua_getfield(L, view, "up");
-    bl_checkvec3(L, lua_gettop(L), o->views[i].up);
+    snprintf(what, sizeof what, "option 'views': view %d: up", i + 1);
+    bl_topoint(L, -1, opts, what, 0, o->views[i].up);
     lua_getfield(L, view, "label");
     o->views[i].label = lua_tostring(L, -1); /* anchored by the options table */
     lua_pop(L, 4);

@@ -88,6 +88,26 @@ do
   local lat = lattice.new(t, {vertices = 9})
   checkerr("deform expects 9 points (one per control vertex), got 8", lat.deform, lat,
            {table.unpack(lat:control():vertices(), 1, 8)})
+  -- the points of deform and of fit's start were raised with luaL_error, without "bad argument #n"; start's
+  -- list was checked as argument #5, its place on the stack
+  local x = lat:control():vertices()
+  checkerr("bad argument #1 to 'deform' (deform expects 9 points (one per control vertex), got 8)",
+           function() return lat:deform({table.unpack(x, 1, 8)}) end)
+  checkerr("bad argument #1 to 'deform' (deform expects 9 points (one per control vertex), got string)",
+           function() return lat:deform("x") end)
+  x[2] = {0, 0 / 0, 0}
+  checkerr("bad argument #1 to 'deform' (point 2: item 2 is not a finite number)", function() return lat:deform(x) end)
+  x[2] = {1, 2}
+  checkerr("bad argument #1 to 'deform' (point 2: item 3 is not a finite number)", function() return lat:deform(x) end)
+  x[2] = true
+  checkerr("bad argument #1 to 'deform' (point 2: table of 3 numbers expected, got boolean)",
+           function() return lat:deform(x) end)
+  checkerr("bad argument #2 to 'fit' (option 'start': point 2: table of 3 numbers expected, got boolean)",
+           function() return lat:fit(t, {start = x}) end)
+  checkerr("bad argument #2 to 'fit' (option 'start' expects 9 points (one per control vertex), got 1)",
+           function() return lat:fit(t, {start = {x[1]}}) end)
+  checkerr("bad argument #2 to 'fit' (option 'start' expects 9 points (one per control vertex), got number)",
+           function() return lat:fit(t, {start = 9}) end)
   checkerr("point 2 must be {x, y, z} of finite numbers", lat.deform, lat, {{0, 0, 0}, {0, 0 / 0, 0},
            table.unpack(lat:control():vertices(), 3)})
   checkerr("not aligned", lat.fit, lat, t:copy():translate(500, 0, 0))

@@ -135,6 +135,18 @@ near(b:volume(), 6) -- the failed set_vertices changed nothing
 checkerr("face 1: vertex index 4 out of range 1..3", mesh.from, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{1, 2, 4}})
 checkerr("face 1: vertex index 1.5 out of range", mesh.from, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{1, 2, 1.5}})
 checkerr("vertex 1: item 2 is not a finite number", mesh.from, {{0, 1 / 0, 0}}, {})
+checkerr("bad argument #2 to 'bonelab.mesh.from' (face 1: item 3 is not a finite number)", mesh.from,
+         {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{1, 2}})
+checkerr("bad argument #1 to 'set_vertices' (vertex 1: table of 3 numbers expected, got number)",
+         function() return b:set_vertices({1, 2, 3, 4, 5, 6, 7, 8}) end)
+-- points given as tables are read by one helper, which names them
+checkerr("bad argument #1 to 'translate' (point: item 3 is not a finite number)",
+         function() return b:translate({1, 2}) end)
+checkerr("bad argument #1 to 'scale' (point: item 1 is not a finite number)", function() return b:scale({"x", 1, 1}) end)
+checkerr("bad argument #1 to 'rotate' (axis: item 2 is not a finite number)",
+         function() return b:rotate({1, 0 / 0, 0}, 5) end)
+checkerr("bad argument #3 to 'rotate' (centre: table of 3 numbers expected, got number)",
+         function() return b:rotate("x", 5, 1) end)
 checkerr("level must be in 0..9", mesh.icosphere, 1, 12)
 checkerr("radius must be positive", mesh.cylinder, -1, 2)
 checkerr("unknown option 'welding'", b.repair, b, {welding = true})

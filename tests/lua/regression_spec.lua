@@ -145,6 +145,8 @@ do -- misuse
   checkerr("2 rows of outputs for 3 samples", regression.fit, {P[1], P[2], P[3]}, {Y[1], Y[2]})
   checkerr("sample 2 has 2 outputs, sample 1 has 4", regression.fit, {P[1], P[2]}, {Y[1], {1, 2}})
   checkerr("sample 2: output 1 must be a finite number", regression.fit, {{1}, {2}, {3}}, {{1}, {0 / 0}, {3}})
+  checkerr("bad argument #2 to 'bonelab.regression.fit' (sample 2: output point 1: item 3 is not a finite number)",
+           regression.fit, {{1}, {2}, {3}}, {{{1, 2, 3}}, {{1, 2, 0 / 0}}, {{1, 2, 3}}})
   checkerr("unknown option 'lamda'", regression.fit, P, Y, {lamda = 1})
   checkerr("option 'lambda' is for kind = \"ridge\"", regression.fit, P, Y, {lambda = 1})
   checkerr("option 'kind': invalid value 'cubic'", regression.fit, P, Y, {kind = "cubic"})
