@@ -72,6 +72,49 @@ void bl_pushpoints(lua_State *L, const double *p, size_t n) {
   }
 }
 
+/* The matrix at stack index idx, for argument arg; prefix begins every message. */
+static void tomatrix4(lua_State *L, int idx, int arg, const char *prefix, double M[16]) {
+  static const char expected[] = "4x4 matrix expected (4 rows of 4, or 16 numbers)";
+  if (!lua_istable(L, idx))
+    luaL_argerror(L, arg, lua_pushfstring(L, "%s%s, got %s", prefix, expected, luaL_typename(L, idx)));
+  int nested = lua_geti(L, idx, 1) == LUA_TTABLE;
+  lua_pop(L, 1);
+  if (luaL_len(L, idx) != (nested ? 4 : 16)) luaL_argerror(L, arg, lua_pushfstring(L, "%s%s", prefix, expected));
+  for (int i = 0; i < 16; i++) {
+    int isnum = 0;
+    if (nested) {
+      if (lua_geti(L, idx, i / 4 + 1) != LUA_TTABLE || luaL_len(L, -1) != 4)
+        luaL_argerror(L, arg, lua_pushfstring(L, "%srow %d: 4 numbers expected", prefix, i / 4 + 1));
+      lua_geti(L, -1, i % 4 + 1);
+      M[i] = lua_tonumberx(L, -1, &isnum);
+      lua_pop(L, 2);
+    } else {
+      lua_geti(L, idx, i + 1);
+      M[i] = lua_tonumberx(L, -1, &isnum);
+      lua_pop(L, 1);
+    }
+    if (!isnum || !isfinite(M[i]))
+      luaL_argerror(L, arg, lua_pushfstring(L, "%sentry (%d, %d) is not a finite number", prefix, i / 4 + 1,
+                                            i % 4 + 1));
+  }
+  if (M[12] != 0 || M[13] != 0 || M[14] != 0 || M[15] != 1)
+    luaL_argerror(L, arg, lua_pushfstring(L, "%slast row must be 0 0 0 1 (affine transforms only)", prefix));
+}
+
+void bl_checkmatrix4(lua_State *L, int arg, double out[16]) { tomatrix4(L, arg, arg, "", out); }
+
+void bl_pushmatrix4(lua_State *L, const double M[16]) {
+  lua_createtable(L, 4, 0);
+  for (int r = 0; r < 4; r++) {
+    lua_createtable(L, 4, 0);
+    for (int c = 0; c < 4; c++) {
+      lua_pushnumber(L, M[4 * r + c]);
+      lua_rawseti(L, -2, c + 1);
+    }
+    lua_rawseti(L, -2, r + 1);
+  }
+}
+
 void bl_checkoptions(lua_State *L, int arg, const char *const known[]) {
   if (lua_isnoneornil(L, arg)) return;
   luaL_checktype(L, arg, LUA_TTABLE);
@@ -109,6 +152,17 @@ static int getopt(lua_State *L, int arg, const char *name) {
 static int opterror(lua_State *L, int arg, const char *name, const char *expected) {
   return luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': %s expected, got %s", name, expected,
                                                luaL_typename(L, -1)));
+}
+
+int bl_optmatrix4(lua_State *L, int arg, const char *name, double out[16]) {
+  if (getopt(L, arg, name) == LUA_TNIL) {
+    lua_pop(L, 1);
+    return 0;
+  }
+  int idx = lua_gettop(L);
+  tomatrix4(L, idx, arg, lua_pushfstring(L, "option '%s': ", name), out);
+  lua_pop(L, 2);
+  return 1;
 }
 
 double bl_optnumber(lua_State *L, int arg, const char *name, double def) {

@@ -35,6 +35,14 @@ void bl_topoints(lua_State *L, int idx, int arg, size_t n, const char *item, dou
 void bl_pushpoint(lua_State *L, const double p[3]);          /* a new table {x, y, z} */
 void bl_pushpoints(lua_State *L, const double *p, size_t n); /* a new list of n points; p is n by 3 */
 
+/* 4x4 affine transforms: 4 rows of 4 finite numbers, or 16 row by row, into out (row-major); the last row
+ * must be 0 0 0 1. Raises "bad argument #2 to 'transform' (4x4 matrix expected (4 rows of 4, or 16 numbers))". */
+void bl_checkmatrix4(lua_State *L, int arg, double out[16]);
+/* opts[name] of the options table at arg as such a matrix: returns 0, and leaves out as it was, when the option
+ * is absent; the messages begin "option 'name': ". */
+int bl_optmatrix4(lua_State *L, int arg, const char *name, double out[16]);
+void bl_pushmatrix4(lua_State *L, const double M[16]); /* a new table of 4 rows of 4 */
+
 /* Options tables. `arg` may be none or nil (then every getter returns its default). The getters raise
  * "bad argument #arg to 'f' (option 'name': number expected, got string)". */
 void bl_checkoptions(lua_State *L, int arg, const char *const known[]); /* raises on an unknown option */

@@ -2,53 +2,12 @@
  * align_icp.h). The dataset step (align.dataset) is Lua, in lua/bonelab/align.lua. */
 #include <lauxlib.h>
 #include <lua.h>
-#include <math.h>
 
 #include "align_icp.h"
 #include "align_pca.h"
 #include "bind_util.h"
 #include "lalign.h"
 #include "lmesh.h"
-
-/* A 4x4 as 4 rows of 4, the shape mesh:transform takes. */
-static void push_matrix(lua_State *L, const double M[16]) {
-  lua_createtable(L, 4, 0);
-  for (int r = 0; r < 4; r++) {
-    lua_createtable(L, 4, 0);
-    for (int c = 0; c < 4; c++) {
-      lua_pushnumber(L, M[4 * r + c]);
-      lua_rawseti(L, -2, c + 1);
-    }
-    lua_rawseti(L, -2, r + 1);
-  }
-}
-
-/* Reads 4 rows of 4 (or 16 numbers) from the value at idx; the last row must be 0 0 0 1. */
-static void check_matrix(lua_State *L, int idx, int arg, const char *what, double M[16]) {
-  int ok = lua_type(L, idx) == LUA_TTABLE;
-  if (ok) {
-    int nested = lua_rawgeti(L, idx, 1) == LUA_TTABLE;
-    lua_pop(L, 1);
-    for (int k = 0; k < 16 && ok; k++) {
-      if (nested) {
-        ok = lua_rawgeti(L, idx, k / 4 + 1) == LUA_TTABLE;
-        if (ok) {
-          ok = lua_rawgeti(L, -1, k % 4 + 1) == LUA_TNUMBER;
-          M[k] = lua_tonumber(L, -1);
-          lua_pop(L, 1);
-        }
-      } else {
-        ok = lua_rawgeti(L, idx, k + 1) == LUA_TNUMBER;
-        M[k] = lua_tonumber(L, -1);
-      }
-      lua_pop(L, 1);
-      ok = ok && isfinite(M[k]);
-    }
-  }
-  if (!ok) luaL_argerror(L, arg, lua_pushfstring(L, "%s: 4x4 matrix expected (4 rows of 4 finite numbers)", what));
-  if (M[12] != 0 || M[13] != 0 || M[14] != 0 || M[15] != 1)
-    luaL_argerror(L, arg, lua_pushfstring(L, "%s: the last row of a transform must be 0 0 0 1", what));
-}
 
 /* align.pca(m [, {proximal = "moment" | "plateau"}]) -> M, frame */
 static int l_align_pca(lua_State *L) {
@@ -65,7 +24,7 @@ static int l_align_pca(lua_State *L) {
   if (align_pca_frame_rule(m, (align_proximal_t)rule, &f, err) != 0) return luaL_error(L, "align.pca: %s", err);
   double M[16];
   align_frame_matrix(&f, M);
-  push_matrix(L, M);
+  bl_pushmatrix4(L, M);
   lua_createtable(L, 0, 6);
   bl_pushpoint(L, f.centroid);
   lua_setfield(L, -2, "centroid");
@@ -118,14 +77,11 @@ static int l_align_icp(lua_State *L) {
   o.tolerance = bl_optnumber(L, 3, "tolerance", o.tolerance);
   luaL_argcheck(L, o.tolerance > 0, 3, "option 'tolerance' must be positive");
   double init[16];
-  if (lua_istable(L, 3) && lua_getfield(L, 3, "init") != LUA_TNIL) {
-    check_matrix(L, lua_gettop(L), 3, "option 'init'", init);
-    o.init = init;
-  }
+  if (bl_optmatrix4(L, 3, "init", init)) o.init = init;
   align_icp_result_t r;
   char err[BL_ERRLEN];
   if (align_icp(moving, fixed, &o, &r, err) != 0) return luaL_error(L, "align.icp: %s", err);
-  push_matrix(L, r.transform);
+  bl_pushmatrix4(L, r.transform);
   lua_pushnumber(L, r.rms);
   lua_pushinteger(L, r.iterations);
   lua_createtable(L, 0, 6);

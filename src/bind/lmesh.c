@@ -369,37 +369,10 @@ static int l_mesh_mirror(lua_State *L) {
   return 1;
 }
 
-/* Reads a 4x4 matrix given as 4 rows of 4 numbers, or as 16 numbers row by row. */
-static void checkmatrix(lua_State *L, int arg, double M[16]) {
-  luaL_checktype(L, arg, LUA_TTABLE);
-  int nested = lua_rawgeti(L, arg, 1) == LUA_TTABLE;
-  lua_pop(L, 1);
-  lua_Integer n = luaL_len(L, arg);
-  if (n != (nested ? 4 : 16)) luaL_argerror(L, arg, "4x4 matrix expected (4 rows of 4, or 16 numbers)");
-  for (int i = 0; i < 16; i++) {
-    int isnum = 0;
-    if (nested) {
-      if (lua_rawgeti(L, arg, i / 4 + 1) != LUA_TTABLE || luaL_len(L, -1) != 4)
-        luaL_argerror(L, arg, lua_pushfstring(L, "row %d: 4 numbers expected", i / 4 + 1));
-      lua_rawgeti(L, -1, i % 4 + 1);
-      M[i] = lua_tonumberx(L, -1, &isnum);
-      lua_pop(L, 2);
-    } else {
-      lua_rawgeti(L, arg, i + 1);
-      M[i] = lua_tonumberx(L, -1, &isnum);
-      lua_pop(L, 1);
-    }
-    if (!isnum || !isfinite(M[i]))
-      luaL_argerror(L, arg, lua_pushfstring(L, "entry (%d, %d) is not a finite number", i / 4 + 1, i % 4 + 1));
-  }
-  if (M[12] != 0 || M[13] != 0 || M[14] != 0 || M[15] != 1)
-    luaL_argerror(L, arg, "last row must be 0 0 0 1 (affine transforms only)");
-}
-
 static int l_mesh_transform(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
   double M[16];
-  checkmatrix(L, 2, M);
+  bl_checkmatrix4(L, 2, M);
   mesh_transform(m, M);
   lua_settop(L, 1);
   return 1;

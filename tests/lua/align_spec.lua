@@ -110,6 +110,10 @@ do
   h.checkerr("unknown option 'bogus'", align.icp, m, m, {bogus = 1})
   h.checkerr("option 'trim' must be between 0 and 0.9", align.icp, m, m, {trim = 1})
   h.checkerr("option 'init': 4x4 matrix expected", align.icp, m, m, {init = {1, 2}})
+  h.checkerr("bad argument #3 to 'icp' (option 'init': 4x4 matrix expected (4 rows of 4, or 16 numbers), got string)",
+             function() return align.icp(m, m, {init = "identity"}) end)
+  h.checkerr("bad argument #3 to 'icp' (option 'init': last row must be 0 0 0 1 (affine transforms only))",
+             function() return align.icp(m, m, {init = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 1, 1}}}) end)
   h.checkerr("align.pca: the mesh's principal axes are not defined", align.pca, mesh.icosphere(5, 2))
   h.checkerr("moving mesh: the mesh has no area", align.icp, mesh.from({{0, 0, 0}}, {}), m)
   local ds = synth.population("chicken-metatarsus", {n = 2, vertices = 3000})

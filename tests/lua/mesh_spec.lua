@@ -125,6 +125,13 @@ checkerr("vertex 9 out of range 1..8", b.vertex, b, 9)
 checkerr("finite number expected", b.set_vertex, b, 1, 0 / 0, 0, 0)
 checkerr("4x4 matrix expected", b.transform, b, {1, 2, 3})
 checkerr("last row must be 0 0 0 1", b.transform, b, {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 1, 1}})
+-- matrices are read by one helper, also align.icp's option 'init'
+checkerr("bad argument #1 to 'transform' (4x4 matrix expected (4 rows of 4, or 16 numbers), got number)",
+         function() return b:transform(5) end)
+checkerr("bad argument #1 to 'transform' (row 2: 4 numbers expected)",
+         function() return b:transform({{1, 0, 0, 0}, {0, 1, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}) end)
+checkerr("bad argument #1 to 'transform' (entry (1, 4) is not a finite number)",
+         function() return b:transform({1, 0, 0, 0 / 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}) end)
 checkerr("invalid option 'w'", b.mirror, b, "w")
 checkerr("axis must not be zero", b.rotate, b, {0, 0, 0}, 10)
 checkerr("scale factors must not be zero", b.scale, b, 0)
