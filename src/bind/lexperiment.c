@@ -28,7 +28,7 @@
 
 /* experiment_core.sha256(s, ...) -> hex: the hash of the strings concatenated, each preceded by its length
  * (so that ("ab", "c") and ("a", "bc") differ) */
-static int l_sha256(lua_State *L) {
+static int l_experiment_sha256(lua_State *L) {
   sha256_t h;
   sha256_init(&h);
   int n = lua_gettop(L);
@@ -45,7 +45,7 @@ static int l_sha256(lua_State *L) {
 }
 
 /* experiment_core.hash_mesh(m) -> hex: the mesh's content key (mesh_hash.h), as model_core.hash(m) */
-static int l_hash_mesh(lua_State *L) {
+static int l_experiment_hash_mesh(lua_State *L) {
   char hex[65];
   mesh_hash(lmesh_check(L, 1), hex);
   lua_pushstring(L, hex);
@@ -96,7 +96,7 @@ static int fail_write(lua_State *L, const char *path, const char *problem) {
 }
 
 /* experiment_core.write_atomic(path, data) -> true | nil, message */
-static int l_write_atomic(lua_State *L) {
+static int l_experiment_write_atomic(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
   size_t len;
   const char *data = luaL_checklstring(L, 2, &len);
@@ -108,7 +108,7 @@ static int l_write_atomic(lua_State *L) {
 }
 
 /* experiment_core.save_mesh(path, m) -> true | nil, message: a .blm file (mesh_blm.h), atomically */
-static int l_save_mesh(lua_State *L) {
+static int l_experiment_save_mesh(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
   mesh_t *m = lmesh_check(L, 2);
   mesh_save_options_t o = {.binary = 1, .blm = 1};
@@ -119,7 +119,7 @@ static int l_save_mesh(lua_State *L) {
 }
 
 /* experiment_core.load_mesh(path) -> m | nil, message: a .blm file, whatever its name */
-static int l_load_mesh(lua_State *L) {
+static int l_experiment_load_mesh(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
   mesh_load_options_t o = {.scale = 1, .blm = 1};
   char err[BL_ERRLEN];
@@ -130,14 +130,14 @@ static int l_load_mesh(lua_State *L) {
 }
 
 /* experiment_core.exists(path) -> boolean */
-static int l_exists(lua_State *L) {
+static int l_experiment_exists(lua_State *L) {
   struct stat st;
   lua_pushboolean(L, stat(luaL_checkstring(L, 1), &st) == 0);
   return 1;
 }
 
 /* experiment_core.mkdir(path) -> true | nil, message: makes the folder and its parents (like mkdir -p) */
-static int l_mkdir(lua_State *L) {
+static int l_experiment_mkdir(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
   char buf[4096];
   size_t n = strlen(path);
@@ -158,7 +158,7 @@ static int l_mkdir(lua_State *L) {
 }
 
 /* experiment_core.claim(path) -> true when this call made the file (O_EXCL), false when it existed */
-static int l_claim(lua_State *L) {
+static int l_experiment_claim(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
   int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
   if (fd < 0) {
@@ -178,7 +178,7 @@ static int l_claim(lua_State *L) {
 }
 
 /* experiment_core.now() -> seconds of a monotonic clock */
-static int l_now(lua_State *L) {
+static int l_experiment_now(lua_State *L) {
   struct timespec t;
   clock_gettime(CLOCK_MONOTONIC, &t);
   lua_pushnumber(L, (double)t.tv_sec + t.tv_nsec * 1e-9);
@@ -190,7 +190,7 @@ static int l_now(lua_State *L) {
 #define SLEEP_MAX 1e9
 
 /* experiment_core.sleep(seconds): returns early on a signal (so that Ctrl-C is seen at once) */
-static int l_sleep(lua_State *L) {
+static int l_experiment_sleep(lua_State *L) {
   double s = luaL_checknumber(L, 1);
   luaL_argcheck(L, !isnan(s), 1, "a number of seconds expected, got nan");
   if (s > SLEEP_MAX) s = SLEEP_MAX;
@@ -202,19 +202,19 @@ static int l_sleep(lua_State *L) {
 }
 
 /* experiment_core.isatty(file) -> boolean, for io.stdout and the like */
-static int l_isatty(lua_State *L) {
+static int l_experiment_isatty(lua_State *L) {
   luaL_Stream *p = (luaL_Stream *)luaL_checkudata(L, 1, LUA_FILEHANDLE);
   lua_pushboolean(L, p->f != NULL && isatty(fileno(p->f)));
   return 1;
 }
 
-static int l_getpid(lua_State *L) {
+static int l_experiment_getpid(lua_State *L) {
   lua_pushinteger(L, (lua_Integer)getpid());
   return 1;
 }
 
 /* experiment_core.kill(pid [, "term" | "kill" | 0]) -> true | false: signal 0 asks whether pid lives */
-static int l_kill(lua_State *L) {
+static int l_experiment_kill(lua_State *L) {
   lua_Integer pid = luaL_checkinteger(L, 1);
   if (pid <= 1) luaL_argerror(L, 1, "a process id above 1 expected");
   static const char *const names[] = {"term", "kill", "int", "alive", NULL};
@@ -225,7 +225,7 @@ static int l_kill(lua_State *L) {
 }
 
 /* experiment_core.executable() -> path of the running program, or nil */
-static int l_executable(lua_State *L) {
+static int l_experiment_executable(lua_State *L) {
   char buf[4096];
   ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
   if (n <= 0) return 0;
@@ -238,20 +238,20 @@ static int l_executable(lua_State *L) {
 }
 
 static const luaL_Reg functions[] = {
-  {"sha256", l_sha256},
-  {"hash_mesh", l_hash_mesh},
-  {"write_atomic", l_write_atomic},
-  {"save_mesh", l_save_mesh},
-  {"load_mesh", l_load_mesh},
-  {"exists", l_exists},
-  {"mkdir", l_mkdir},
-  {"claim", l_claim},
-  {"now", l_now},
-  {"sleep", l_sleep},
-  {"isatty", l_isatty},
-  {"getpid", l_getpid},
-  {"kill", l_kill},
-  {"executable", l_executable},
+  {"sha256", l_experiment_sha256},
+  {"hash_mesh", l_experiment_hash_mesh},
+  {"write_atomic", l_experiment_write_atomic},
+  {"save_mesh", l_experiment_save_mesh},
+  {"load_mesh", l_experiment_load_mesh},
+  {"exists", l_experiment_exists},
+  {"mkdir", l_experiment_mkdir},
+  {"claim", l_experiment_claim},
+  {"now", l_experiment_now},
+  {"sleep", l_experiment_sleep},
+  {"isatty", l_experiment_isatty},
+  {"getpid", l_experiment_getpid},
+  {"kill", l_experiment_kill},
+  {"executable", l_experiment_executable},
   {NULL, NULL},
 };
 

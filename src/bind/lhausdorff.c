@@ -192,7 +192,7 @@ static size_t read_weights(lua_State *L, int arg, int has_regions, const mesh_la
 }
 
 /* hausdorff.compute(a, b [, opts]) -> r */
-static int l_compute(lua_State *L) {
+static int l_hausdorff_compute(lua_State *L) {
   mesh_t *a = lmesh_check(L, 1), *b = lmesh_check(L, 2);
   hd_options_t o;
   read_options(L, 3, a, b, &o);
@@ -280,7 +280,7 @@ static int push_number_or_nil(lua_State *L, double x, size_t n) {
   return 1;
 }
 
-static int l_index(lua_State *L) {
+static int l_hausdorff_index(lua_State *L) {
   view_t *v = checkview(L, 1);
   const char *key = lua_tostring(L, 2);
   if (lua_type(L, 2) != LUA_TSTRING) return 0;
@@ -350,7 +350,7 @@ static int l_index(lua_State *L) {
 
 /* ---- methods ---- */
 
-static int l_percentile(lua_State *L) {
+static int l_hausdorff_percentile(lua_State *L) {
   view_t *v = checkview(L, 1);
   double q = luaL_checknumber(L, 2);
   if (!(q >= 0 && q <= 100)) luaL_argerror(L, 2, lua_pushfstring(L, "percentile in [0, 100] expected, got %f", q));
@@ -361,7 +361,7 @@ static int l_percentile(lua_State *L) {
   return push_number_or_nil(L, x, s->n);
 }
 
-static int l_values(lua_State *L) {
+static int l_hausdorff_values(lua_State *L) {
   view_t *v = checkview(L, 1);
   static const char *const sides[] = {"forward", "backward", NULL};
   hd_which_t which = v->which;
@@ -384,7 +384,7 @@ static int l_values(lua_State *L) {
 }
 
 /* r:histogram(bins [, lo, hi]) -> counts, edges */
-static int l_histogram(lua_State *L) {
+static int l_hausdorff_histogram(lua_State *L) {
   view_t *v = checkview(L, 1);
   lua_Integer bins = luaL_checkinteger(L, 2);
   if (bins < 1 || bins > 100000000)
@@ -409,7 +409,7 @@ static int l_histogram(lua_State *L) {
   return 2;
 }
 
-static int l_tostring(lua_State *L) {
+static int l_hausdorff_tostring(lua_State *L) {
   view_t *v = luaL_checkudata(L, 1, BL_HAUSDORFF);
   if (!v->node) {
     lua_pushliteral(L, "hausdorff result (incomplete)");
@@ -430,7 +430,7 @@ static int l_tostring(lua_State *L) {
   return 1;
 }
 
-static int l_gc(lua_State *L) {
+static int l_hausdorff_gc(lua_State *L) {
   view_t *v = luaL_checkudata(L, 1, BL_HAUSDORFF);
   hd_result_free(v->owned);
   v->owned = NULL;
@@ -438,31 +438,31 @@ static int l_gc(lua_State *L) {
   return 0;
 }
 
-static int l_call(lua_State *L) {
+static int l_hausdorff_call(lua_State *L) {
   lua_remove(L, 1); /* the module table */
-  return l_compute(L);
+  return l_hausdorff_compute(L);
 }
 
 int luaopen_bonelab_hausdorff(lua_State *L) {
   static const luaL_Reg methods[] = {
-    {"percentile", l_percentile},
-    {"values", l_values},
-    {"histogram", l_histogram},
+    {"percentile", l_hausdorff_percentile},
+    {"values", l_hausdorff_values},
+    {"histogram", l_hausdorff_histogram},
     {NULL, NULL},
   };
   static const luaL_Reg meta[] = {
-    {"__tostring", l_tostring},
-    {"__gc", l_gc},
+    {"__tostring", l_hausdorff_tostring},
+    {"__gc", l_hausdorff_gc},
     {NULL, NULL},
   };
   luaL_newlib(L, methods);
-  bl_newclass(L, BL_HAUSDORFF, -1, meta, l_index);
+  bl_newclass(L, BL_HAUSDORFF, -1, meta, l_hausdorff_index);
   lua_pop(L, 1);
   lua_createtable(L, 0, 1);
-  lua_pushcfunction(L, l_compute);
+  lua_pushcfunction(L, l_hausdorff_compute);
   lua_setfield(L, -2, "compute");
   lua_createtable(L, 0, 1);
-  lua_pushcfunction(L, l_call);
+  lua_pushcfunction(L, l_hausdorff_call);
   lua_setfield(L, -2, "__call");
   lua_setmetatable(L, -2);
   return 1;

@@ -10,7 +10,7 @@
 #include "sha256.h"
 
 /* hash(mesh | string) -> 64 hexadecimal digits */
-static int l_hash(lua_State *L) {
+static int l_model_hash(lua_State *L) {
   char out[65];
   if (lua_type(L, 1) == LUA_TSTRING) {
     size_t n;
@@ -28,7 +28,7 @@ static int l_hash(lua_State *L) {
 }
 
 static const luaL_Reg functions[] = {
-  {"hash", l_hash},
+  {"hash", l_model_hash},
   {NULL, NULL},
 };
 
