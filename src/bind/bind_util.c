@@ -3,6 +3,7 @@
 
 #include <limits.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 void bl_newclass(lua_State *L, const char *tname, int methods, const luaL_Reg *meta, lua_CFunction index) {
@@ -19,6 +20,12 @@ int bl_fail(lua_State *L, const char *msg) {
   lua_pushnil(L);
   lua_pushstring(L, msg);
   return 2;
+}
+
+void *bl_scratch(lua_State *L, size_t n, size_t size) {
+  if (n == 0) n = 1;
+  if (size != 0 && n > SIZE_MAX / size) luaL_error(L, "not enough memory");
+  return lua_newuserdatauv(L, n * size, 0);
 }
 
 double bl_checkfinite(lua_State *L, int arg) {

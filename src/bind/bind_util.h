@@ -18,6 +18,11 @@ void bl_newclass(lua_State *L, const char *tname, int methods, const luaL_Reg *m
 /* Returns the usual outside-world failure: pushes nil and msg, returns 2. */
 int bl_fail(lua_State *L, const char *msg);
 
+/* Scratch space for n items of `size` bytes (room for one at least, so that n = 0 is no special case),
+ * owned by a userdata that it pushes: a raised error frees it, and it lives until the C function returns
+ * or the caller pops it. Raises "not enough memory" when n * size overflows. */
+void *bl_scratch(lua_State *L, size_t n, size_t size);
+
 /* Reads a finite number: raises "bad argument #arg to 'f' (finite number expected, got nan)". */
 double bl_checkfinite(lua_State *L, int arg);
 

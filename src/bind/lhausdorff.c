@@ -69,7 +69,7 @@ static int64_t *read_labels(lua_State *L, int arg, int t, int item, const mesh_t
   if ((size_t)n != m->nvertices)
     luaL_argerror(L, arg, lua_pushfstring(L, "option 'regions': %s has %I labels, mesh %s has %I vertices",
                                           name, n, name + strlen(name) - 1, (lua_Integer)m->nvertices));
-  int64_t *labels = lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * sizeof *labels, 0);
+  int64_t *labels = bl_scratch(L, m->nvertices, sizeof *labels);
   for (lua_Integer i = 1; i <= n; i++) {
     lua_rawgeti(L, lt, i);
     int isint = 0;
@@ -169,8 +169,8 @@ static size_t read_weights(lua_State *L, int arg, int has_regions, const mesh_la
   if (!has_regions) luaL_argerror(L, arg, "option 'weights' needs option 'regions'");
   size_t n = 0;
   for (lua_pushnil(L); lua_next(L, t); lua_pop(L, 1)) n++;
-  *labels = lua_newuserdatauv(L, (n ? n : 1) * sizeof **labels, 0);
-  *weights = lua_newuserdatauv(L, (n ? n : 1) * sizeof **weights, 0);
+  *labels = bl_scratch(L, n, sizeof **labels);
+  *weights = bl_scratch(L, n, sizeof **weights);
   size_t i = 0;
   for (lua_pushnil(L); lua_next(L, t); lua_pop(L, 1), i++) {
     int isnum = 0;
@@ -394,7 +394,7 @@ static int l_hausdorff_histogram(lua_State *L) {
   double hi = lua_isnoneornil(L, 4) ? (s->n ? s->max : 0) : bl_checkfinite(L, 4);
   if (lua_isnoneornil(L, 4) && !(hi > lo)) hi = lo + 1;
   if (!(hi > lo)) return luaL_argerror(L, 4, "upper bound must exceed the lower bound");
-  double *counts = lua_newuserdatauv(L, (size_t)bins * sizeof *counts, 0);
+  double *counts = bl_scratch(L, (size_t)bins, sizeof *counts);
   hd_histogram(v->node, v->which, lo, hi, (size_t)bins, counts);
   lua_createtable(L, (int)bins, 0);
   for (lua_Integer i = 0; i < bins; i++) {

@@ -37,7 +37,7 @@ static lattice_t *check_lattice_template(lua_State *L, int arg) {
 }
 
 /* Reads the list of n points at stack index idx (argument arg, called `what` in the messages) into a new
- * array, a Lua userdata on the stack so that an error does not leak it; items are named "<item> i". */
+ * scratch array (bl_scratch); items are named "<item> i". */
 static double *check_points(lua_State *L, int idx, int arg, size_t n, const char *what, const char *item) {
   idx = lua_absindex(L, idx);
   lua_Integer len = lua_istable(L, idx) ? luaL_len(L, idx) : -1;
@@ -47,7 +47,7 @@ static double *check_points(lua_State *L, int idx, int arg, size_t n, const char
   if (len != (lua_Integer)n)
     luaL_argerror(L, arg, lua_pushfstring(L, "%s expects %d points (one per control vertex), got %d", what, (int)n,
                                           (int)len));
-  double *x = lua_newuserdatauv(L, 3 * n * sizeof *x + 1, 0);
+  double *x = bl_scratch(L, 3 * n, sizeof *x);
   bl_topoints(L, idx, arg, n, item, x);
   return x;
 }
@@ -214,7 +214,7 @@ static int l_lattice_fit(lua_State *L) {
   if (lua_istable(L, 3) && lua_getfield(L, 3, "start") != LUA_TNIL) {
     x = check_points(L, -1, 3, nc, "option 'start'", "option 'start': point");
   } else {
-    x = lua_newuserdatauv(L, 3 * nc * sizeof *x, 0);
+    x = bl_scratch(L, 3 * nc, sizeof *x);
     memcpy(x, lat->control->vertices, 3 * nc * sizeof *x);
   }
   lattice_fit_report_t r;

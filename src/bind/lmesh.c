@@ -261,8 +261,7 @@ static int l_mesh_volume(lua_State *L) {
 
 static int l_mesh_normals(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
-  /* a userdata buffer, so that an error while building the table leaks nothing */
-  double *n = (double *)lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * 3 * sizeof *n, 0);
+  double *n = bl_scratch(L, 3 * m->nvertices, sizeof *n); /* an error while building the table leaks nothing */
   mesh_vertex_normals(m, n);
   bl_pushpoints(L, n, m->nvertices);
   return 1;
@@ -297,7 +296,7 @@ static int l_mesh_set_vertices(lua_State *L) {
     luaL_argerror(L, 2, lua_pushfstring(L, "%I vertices expected, got %I", (lua_Integer)m->nvertices,
                                         (lua_Integer)n));
   /* read everything before changing anything, so a bad item leaves the mesh as it was */
-  double *p = (double *)lua_newuserdatauv(L, (n ? n : 1) * 3 * sizeof *p, 0);
+  double *p = bl_scratch(L, 3 * n, sizeof *p);
   bl_topoints(L, 2, 2, n, "vertex", p);
   memcpy(m->vertices, p, n * 3 * sizeof *p);
   mesh_touch(m);
@@ -453,7 +452,7 @@ static int l_mesh_set_field(lua_State *L) {
   if (n != m->nvertices)
     luaL_argerror(L, 3, lua_pushfstring(L, "%I values expected (one per vertex), got %I",
                                         (lua_Integer)m->nvertices, (lua_Integer)n));
-  double *v = (double *)lua_newuserdatauv(L, (n ? n : 1) * sizeof *v, 0);
+  double *v = bl_scratch(L, n, sizeof *v);
   for (size_t i = 0; i < n; i++) {
     int isnum = 0;
     lua_rawgeti(L, 3, (lua_Integer)i + 1);

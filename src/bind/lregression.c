@@ -49,11 +49,6 @@ static lregression_t *new_userdata(lua_State *L, int names) {
   return u;
 }
 
-/* Scratch doubles owned by a userdata on the stack, so that a raised error frees them. */
-static double *scratch(lua_State *L, size_t n) {
-  return lua_newuserdatauv(L, (n ? n : 1) * sizeof(double), 0);
-}
-
 /* Reads the value on top (popping it) as parameter `what` of sample i: a finite number, or raises. */
 static double take_value(lua_State *L, int arg, size_t i, const char *what) {
   int t = lua_type(L, -1);
@@ -218,7 +213,7 @@ static int l_regression_fit(lua_State *L) {
   size_t d = read_outputs(L, 2, -1, 0, NULL);
   lua_pop(L, 1);
   if (d == 0) luaL_argerror(L, 2, "sample 1: no outputs");
-  double *P = scratch(L, n * k), *Y = scratch(L, n * d);
+  double *P = bl_scratch(L, n * k, sizeof(double)), *Y = bl_scratch(L, n * d, sizeof(double));
   for (size_t i = 0; i < n; i++) {
     if (lua_geti(L, 1, (lua_Integer)i + 1) != LUA_TTABLE)
       luaL_argerror(L, 1, lua_pushfstring(L, "sample %d: a table of parameters expected, got %s", (int)i + 1,
@@ -237,7 +232,7 @@ static int l_regression_fit(lua_State *L) {
     read_outputs(L, 2, -1, i, Y + i * d);
     lua_pop(L, 1);
   }
-  double *center = scratch(L, k), *scale = scratch(L, k);
+  double *center = bl_scratch(L, k, sizeof(double)), *scale = bl_scratch(L, k, sizeof(double));
   o.center = opt_vector(L, 3, "center", k, center);
   o.scale = opt_vector(L, 3, "scale", k, scale);
   if (n < k + 1)
@@ -333,7 +328,7 @@ static void push_rows(lua_State *L, const double *v, size_t n, size_t d) {
 /* reg:predict(p) -> {y_1, ..., y_d} */
 static int l_regression_predict(lua_State *L) {
   const regression_t *r = check_regression(L, 1);
-  double *p = scratch(L, r->k), *y = scratch(L, r->d);
+  double *p = bl_scratch(L, r->k, sizeof(double)), *y = bl_scratch(L, r->d, sizeof(double));
   check_point(L, 1, 2, r, p);
   regression_predict(r, p, y);
   push_row(L, y, r->d);
@@ -382,7 +377,7 @@ static int l_regression_coefficients(lua_State *L) {
   bl_checkoptions(L, 2, known);
   int standardised = bl_optboolean(L, 2, "standardised", r->degree > 1) || r->degree > 1;
   size_t rows = standardised ? r->m + 1 : r->k + 1;
-  double *c = scratch(L, rows * r->d);
+  double *c = bl_scratch(L, rows * r->d, sizeof(double));
   if (standardised) regression_polynomial(r, c);
   else regression_linear_coefficients(r, c);
   lua_createtable(L, 0, 5);
@@ -463,7 +458,7 @@ static int l_regression_info(lua_State *L) {
 /* reg:state() -> a table of plain numbers and strings from which regression.restore rebuilds the map */
 static int l_regression_state(lua_State *L) {
   const regression_t *r = check_regression(L, 1);
-  double *c = scratch(L, (r->m + 1) * r->d);
+  double *c = bl_scratch(L, (r->m + 1) * r->d, sizeof(double));
   regression_polynomial(r, c);
   lua_createtable(L, 0, 10);
   lua_pushinteger(L, STATE_VERSION);
@@ -524,7 +519,7 @@ static int l_regression_restore(lua_State *L) {
   size_t k = (size_t)lua_rawlen(L, -1);
   lua_pop(L, 1);
   if (k == 0) luaL_argerror(L, 1, "field 'center': a list of numbers expected");
-  double *center = scratch(L, k), *scale = scratch(L, k);
+  double *center = bl_scratch(L, k, sizeof(double)), *scale = bl_scratch(L, k, sizeof(double));
   opt_vector(L, 1, "center", k, center);
   opt_vector(L, 1, "scale", k, scale) ? (void)0 : (void)luaL_argerror(L, 1, "field 'scale' missing");
   size_t m = regression_nterms(k, degree, interactions);
@@ -536,7 +531,7 @@ static int l_regression_restore(lua_State *L) {
   size_t d = lua_istable(L, -1) ? (size_t)lua_rawlen(L, -1) : 0;
   lua_pop(L, 1);
   if (d == 0) luaL_argerror(L, 1, "field 'polynomial': rows of numbers expected");
-  double *c = scratch(L, (m + 1) * d);
+  double *c = bl_scratch(L, (m + 1) * d, sizeof(double));
   for (size_t l = 0; l <= m; l++) {
     lua_geti(L, poly, (lua_Integer)l + 1);
     read_polynomial_row(L, l, d, c + l * d);

@@ -24,13 +24,13 @@ static double *check_values(lua_State *L, int opts, const mesh_t *m) {
   if (lua_isstring(L, -1)) {
     const mesh_field_t *f = mesh_get_field(m, lua_tostring(L, -1));
     if (!f) luaL_argerror(L, opts, lua_pushfstring(L, "the mesh has no field '%s'", lua_tostring(L, -1)));
-    v = lua_newuserdatauv(L, m->nvertices * sizeof *v, 0);
+    v = bl_scratch(L, m->nvertices, sizeof *v);
     memcpy(v, f->values, m->nvertices * sizeof *v);
   } else if (lua_istable(L, -2)) {
     if ((size_t)lua_rawlen(L, -2) != m->nvertices)
       luaL_argerror(L, opts, lua_pushfstring(L, "option 'values': %d values for a mesh of %d vertices",
                                              (int)lua_rawlen(L, -2), (int)m->nvertices));
-    v = lua_newuserdatauv(L, m->nvertices * sizeof *v, 0);
+    v = bl_scratch(L, m->nvertices, sizeof *v);
     for (size_t i = 0; i < m->nvertices; i++) {
       lua_rawgeti(L, -3, (lua_Integer)i + 1);
       int isnum;
