@@ -22,6 +22,31 @@ int bl_fail(lua_State *L, const char *msg) {
   return 2;
 }
 
+void **bl_newbox(lua_State *L, const char *tname, int nuvalue) {
+  void **box = lua_newuserdatauv(L, sizeof *box, nuvalue);
+  *box = NULL;
+  luaL_setmetatable(L, tname);
+  return box;
+}
+
+void *bl_tobox(lua_State *L, int arg, const char *tname) { return *(void **)luaL_checkudata(L, arg, tname); }
+
+void *bl_checkbox(lua_State *L, int arg, const char *tname) {
+  void *p = bl_tobox(L, arg, tname);
+  if (!p) {
+    const char *dot = strrchr(tname, '.');
+    luaL_error(L, "attempt to use a closed %s", dot ? dot + 1 : tname);
+  }
+  return p;
+}
+
+void *bl_closebox(lua_State *L, int arg, const char *tname) {
+  void **box = luaL_checkudata(L, arg, tname);
+  void *p = *box;
+  *box = NULL;
+  return p;
+}
+
 void *bl_scratch(lua_State *L, size_t n, size_t size) {
   if (n == 0) n = 1;
   if (size != 0 && n > SIZE_MAX / size) luaL_error(L, "not enough memory");

@@ -18,6 +18,18 @@ void bl_newclass(lua_State *L, const char *tname, int methods, const luaL_Reg *m
 /* Returns the usual outside-world failure: pushes nil and msg, returns 2. */
 int bl_fail(lua_State *L, const char *msg);
 
+/* Boxes: the userdata of a bound object holds one pointer to its core object, NULL once closed (liolib's
+ * luaL_Stream). bl_newbox pushes a closed box of type tname with nuvalue user values, for the caller to fill:
+ * nothing is half-made if a later step fails. */
+void **bl_newbox(lua_State *L, const char *tname, int nuvalue);
+/* The object in the box at arg; raises like luaL_checkudata for another type, and "attempt to use a closed
+ * mesh" (tname's last part) once the box is closed. */
+void *bl_checkbox(lua_State *L, int arg, const char *tname);
+void *bl_tobox(lua_State *L, int arg, const char *tname); /* the same, but NULL once closed */
+/* Takes the object out of the box at arg, which stays closed (NULL when it was already): the type's __gc
+ * and __close free what this returns, and so are one idempotent function. */
+void *bl_closebox(lua_State *L, int arg, const char *tname);
+
 /* Scratch space for n items of `size` bytes (room for one at least, so that n = 0 is no special case),
  * owned by a userdata that it pushes: a raised error frees it, and it lives until the C function returns
  * or the caller pops it. Raises "not enough memory" when n * size overflows. */

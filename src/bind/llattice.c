@@ -16,15 +16,7 @@
 
 
 
-typedef struct llattice {
-  lattice_t *lat;
-} llattice_t;
-
-static lattice_t *check_lattice(lua_State *L, int arg) {
-  llattice_t *u = luaL_checkudata(L, arg, BL_LATTICE);
-  if (!u->lat) luaL_error(L, "attempt to use a closed lattice");
-  return u->lat;
-}
+static lattice_t *check_lattice(lua_State *L, int arg) { return bl_checkbox(L, arg, BL_LATTICE); }
 
 /* The lattice at arg, for a method that reads its template: the core keeps a pointer to the template's
  * mesh_t, which m:close() frees while the userdata (the lattice's user value) lives on. */
@@ -71,21 +63,17 @@ static int l_lattice_new(lua_State *L) {
   if (!control && n == 0) luaL_argerror(L, 2, "give the control mesh's size {vertices = N} or {control = mesh}");
   if (control && n != 0) luaL_argerror(L, 2, "give either 'vertices' or 'control', not both");
   if (n < 0) luaL_argerror(L, 2, lua_pushfstring(L, "a control mesh needs at least 4 vertices (got %I)", n));
-  llattice_t *u = lua_newuserdatauv(L, sizeof *u, 1); /* closed until the lattice is made */
-  u->lat = NULL;
-  luaL_setmetatable(L, BL_LATTICE);
+  void **box = bl_newbox(L, BL_LATTICE, 1); /* closed until the lattice is made */
   lua_pushvalue(L, 1);
   lua_setiuservalue(L, -2, 1);
   char err[BL_ERRLEN];
-  u->lat = control ? lattice_from_control(tmpl, control, beta, err) : lattice_new(tmpl, (size_t)n, beta, err);
-  if (!u->lat) return luaL_error(L, "cannot make a lattice: %s", err);
+  *box = control ? lattice_from_control(tmpl, control, beta, err) : lattice_new(tmpl, (size_t)n, beta, err);
+  if (!*box) return luaL_error(L, "cannot make a lattice: %s", err);
   return 1;
 }
 
 static int l_lattice_close(lua_State *L) {
-  llattice_t *u = luaL_checkudata(L, 1, BL_LATTICE);
-  lattice_free(u->lat);
-  u->lat = NULL;
+  lattice_free(bl_closebox(L, 1, BL_LATTICE));
   return 0;
 }
 
@@ -238,12 +226,12 @@ static int l_lattice_fit(lua_State *L) {
 }
 
 static int l_lattice_tostring(lua_State *L) {
-  llattice_t *u = luaL_checkudata(L, 1, BL_LATTICE);
-  if (!u->lat) {
+  const lattice_t *lat = bl_tobox(L, 1, BL_LATTICE);
+  if (!lat) {
     lua_pushliteral(L, "lattice (closed)");
   } else {
     lua_pushfstring(L, "lattice (%d control vertices, %d facets, template of %d vertices)",
-                    (int)u->lat->control->nvertices, (int)u->lat->control->nfaces, (int)u->lat->tmpl_nvertices);
+                    (int)lat->control->nvertices, (int)lat->control->nfaces, (int)lat->tmpl_nvertices);
   }
   return 1;
 }

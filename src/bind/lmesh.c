@@ -19,23 +19,15 @@
 
 /* ---- the object ---- */
 
-static mesh_t **tobox(lua_State *L, int arg) { return (mesh_t **)luaL_checkudata(L, arg, BL_MESH); }
-
-mesh_t *lmesh_check(lua_State *L, int arg) {
-  mesh_t **box = tobox(L, arg);
-  if (!*box) luaL_error(L, "attempt to use a closed mesh");
-  return *box;
-}
+mesh_t *lmesh_check(lua_State *L, int arg) { return bl_checkbox(L, arg, BL_MESH); }
 
 mesh_t *lmesh_test(lua_State *L, int arg) {
-  mesh_t **box = (mesh_t **)luaL_testudata(L, arg, BL_MESH);
+  void **box = luaL_testudata(L, arg, BL_MESH);
   return box ? *box : NULL;
 }
 
 static int newbox(lua_State *L) {
-  mesh_t **box = (mesh_t **)lua_newuserdatauv(L, sizeof *box, 1);
-  *box = NULL; /* closed until filled: nothing half-made if the metatable step fails */
-  luaL_setmetatable(L, BL_MESH);
+  bl_newbox(L, BL_MESH, 1);
   return 1;
 }
 
@@ -47,27 +39,25 @@ void lmesh_push(lua_State *L, mesh_t *m) {
     mesh_free(m);
     lua_error(L);
   }
-  *(mesh_t **)lua_touserdata(L, -1) = m;
+  *(void **)lua_touserdata(L, -1) = m;
 }
 
 static int l_mesh_close(lua_State *L) {
-  mesh_t **box = tobox(L, 1);
-  mesh_free(*box);
-  *box = NULL;
+  mesh_free(bl_closebox(L, 1, BL_MESH));
   return 0;
 }
 
 static int l_mesh_tostring(lua_State *L) {
-  mesh_t **box = tobox(L, 1);
-  if (!*box) {
+  const mesh_t *m = bl_tobox(L, 1, BL_MESH);
+  if (!m) {
     lua_pushliteral(L, "mesh (closed)");
     return 1;
   }
   double lo[3], hi[3];
-  mesh_bbox(*box, lo, hi);
+  mesh_bbox(m, lo, hi);
   char buf[160];
-  snprintf(buf, sizeof buf, "mesh: %zu vertices, %zu faces, %.1f x %.1f x %.1f mm", (*box)->nvertices,
-           (*box)->nfaces, hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  snprintf(buf, sizeof buf, "mesh: %zu vertices, %zu faces, %.1f x %.1f x %.1f mm", m->nvertices, m->nfaces,
+           hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
   lua_pushstring(L, buf);
   return 1;
 }

@@ -14,25 +14,15 @@
 #define BL_REGRESSION "bonelab.regression"
 #define STATE_VERSION 1
 
-typedef struct lregression {
-  regression_t *r;
-} lregression_t;
-
 static const char *const kinds[] = {"linear", "poly", "ridge", NULL};
 
-static regression_t *check_regression(lua_State *L, int arg) {
-  lregression_t *u = luaL_checkudata(L, arg, BL_REGRESSION);
-  if (!u->r) luaL_error(L, "attempt to use a closed regression");
-  return u->r;
-}
+static regression_t *check_regression(lua_State *L, int arg) { return bl_checkbox(L, arg, BL_REGRESSION); }
 
-/* The closed userdata, on the stack, with a copy of the names (or nil) at index `names` as user value 1: the
+/* The closed box, on the stack, with a copy of the names (or nil) at index `names` as user value 1: the
  * caller's table stays the caller's, so that changing it later does not rename the parameters. */
-static lregression_t *new_userdata(lua_State *L, int names) {
+static void **new_box(lua_State *L, int names) {
   names = lua_absindex(L, names);
-  lregression_t *u = lua_newuserdatauv(L, sizeof *u, 2);
-  u->r = NULL;
-  luaL_setmetatable(L, BL_REGRESSION);
+  void **box = bl_newbox(L, BL_REGRESSION, 2);
   if (lua_istable(L, names)) {
     lua_Integer k = luaL_len(L, names);
     lua_createtable(L, (int)k, 0);
@@ -46,7 +36,7 @@ static lregression_t *new_userdata(lua_State *L, int names) {
   lua_setiuservalue(L, -2, 1);
   lua_newtable(L);
   lua_setiuservalue(L, -2, 2);
-  return u;
+  return box;
 }
 
 /* Reads the value on top (popping it) as parameter `what` of sample i: a finite number, or raises. */
@@ -238,12 +228,12 @@ static int l_regression_fit(lua_State *L) {
   if (n < k + 1)
     luaL_argerror(L, 1, lua_pushfstring(L, "%d samples for %d parameters: a regression needs at least "
                                         "parameters + 1 = %d samples", (int)n, (int)k, (int)k + 1));
-  lregression_t *u = new_userdata(L, names);
+  void **box = new_box(L, names);
   int ud = lua_gettop(L);
   char err[BL_ERRLEN];
-  u->r = regression_fit(P, n, k, Y, d, &o, err);
-  if (!u->r) return luaL_error(L, "cannot fit the regression: %s", err);
-  push_warnings(L, ud, u->r, quiet);
+  *box = regression_fit(P, n, k, Y, d, &o, err);
+  if (!*box) return luaL_error(L, "cannot fit the regression: %s", err);
+  push_warnings(L, ud, *box, quiet);
   return 1;
 }
 
@@ -540,23 +530,20 @@ static int l_regression_restore(lua_State *L) {
   if (lua_getfield(L, 1, "names") != LUA_TNIL && check_names(L, lua_gettop(L), 1) != k)
     luaL_argerror(L, 1, "field 'names': one name per parameter expected");
   int names = lua_gettop(L);
-  lregression_t *u = new_userdata(L, names);
+  void **box = new_box(L, names);
   char err[BL_ERRLEN];
-  u->r = regression_restore(kind, degree, interactions, k, d, center, scale, lambda, c, err);
-  if (!u->r) return luaL_error(L, "cannot restore the regression: %s", err);
+  *box = regression_restore(kind, degree, interactions, k, d, center, scale, lambda, c, err);
+  if (!*box) return luaL_error(L, "cannot restore the regression: %s", err);
   return 1;
 }
 
 static int l_regression_close(lua_State *L) {
-  lregression_t *u = luaL_checkudata(L, 1, BL_REGRESSION);
-  regression_free(u->r);
-  u->r = NULL;
+  regression_free(bl_closebox(L, 1, BL_REGRESSION));
   return 0;
 }
 
 static int l_regression_tostring(lua_State *L) {
-  lregression_t *u = luaL_checkudata(L, 1, BL_REGRESSION);
-  const regression_t *r = u->r;
+  const regression_t *r = bl_tobox(L, 1, BL_REGRESSION);
   if (!r) {
     lua_pushliteral(L, "regression (closed)");
     return 1;

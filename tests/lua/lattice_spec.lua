@@ -108,6 +108,14 @@ do
            function() return lat:fit(t, {start = {x[1]}}) end)
   checkerr("bad argument #2 to 'fit' (option 'start' expects 9 points (one per control vertex), got number)",
            function() return lat:fit(t, {start = 9}) end)
+  -- the box: closed twice is fine, a closed lattice prints as such, another type is refused
+  local gone = lattice.new(t, {vertices = 9})
+  gone:close()
+  gone:close()
+  assert(tostring(gone) == "lattice (closed)")
+  checkerr("attempt to use a closed lattice", function() return gone:info() end)
+  checkerr("bad argument #1 to 'nvertices' (bonelab.lattice expected, got bonelab.mesh)",
+           function() return lattice.nvertices(t) end)
   checkerr("point 2 must be {x, y, z} of finite numbers", lat.deform, lat, {{0, 0, 0}, {0, 0 / 0, 0},
            table.unpack(lat:control():vertices(), 3)})
   checkerr("not aligned", lat.fit, lat, t:copy():translate(500, 0, 0))
