@@ -88,6 +88,14 @@ void bl_topoints(lua_State *L, int idx, int arg, size_t n, const char *item, dou
   }
 }
 
+void bl_pushnumbers(lua_State *L, const double *v, size_t n) {
+  lua_createtable(L, (int)n, 0);
+  for (size_t i = 0; i < n; i++) {
+    lua_pushnumber(L, v[i]);
+    lua_rawseti(L, -2, (lua_Integer)i + 1);
+  }
+}
+
 void bl_pushpoint(lua_State *L, const double p[3]) {
   lua_createtable(L, 3, 0);
   for (int k = 0; k < 3; k++) {

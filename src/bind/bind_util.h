@@ -49,6 +49,7 @@ void bl_topoint(lua_State *L, int idx, int arg, const char *what, lua_Integer i,
 /* Items 1..n of the list at stack index idx into out (n by 3), named "<item> i"; the caller checks the
  * list's type and length. */
 void bl_topoints(lua_State *L, int idx, int arg, size_t n, const char *item, double *out);
+void bl_pushnumbers(lua_State *L, const double *v, size_t n); /* a new list of n numbers */
 void bl_pushpoint(lua_State *L, const double p[3]);          /* a new table {x, y, z} */
 void bl_pushpoints(lua_State *L, const double *p, size_t n); /* a new list of n points; p is n by 3 */
 

@@ -375,11 +375,7 @@ static int l_hausdorff_values(lua_State *L) {
   if (which == HD_BACKWARD && !v->node->symmetric)
     return luaL_argerror(L, 2, "no backward side: the result was computed with symmetric = false");
   const hd_side_t *s = which == HD_FORWARD ? &v->node->forward : &v->node->backward;
-  lua_createtable(L, (int)s->n, 0);
-  for (size_t i = 0; i < s->n; i++) {
-    lua_pushnumber(L, s->values[i]);
-    lua_rawseti(L, -2, (lua_Integer)i + 1);
-  }
+  bl_pushnumbers(L, s->values, s->n);
   return 1;
 }
 
@@ -396,11 +392,7 @@ static int l_hausdorff_histogram(lua_State *L) {
   if (!(hi > lo)) return luaL_argerror(L, 4, "upper bound must exceed the lower bound");
   double *counts = bl_scratch(L, (size_t)bins, sizeof *counts);
   hd_histogram(v->node, v->which, lo, hi, (size_t)bins, counts);
-  lua_createtable(L, (int)bins, 0);
-  for (lua_Integer i = 0; i < bins; i++) {
-    lua_pushnumber(L, counts[i]);
-    lua_rawseti(L, -2, i + 1);
-  }
+  bl_pushnumbers(L, counts, (size_t)bins);
   lua_createtable(L, (int)bins + 1, 0);
   for (lua_Integer i = 0; i <= bins; i++) {
     lua_pushnumber(L, i == bins ? hi : lo + (hi - lo) * (double)i / (double)bins);

@@ -460,11 +460,7 @@ static int l_mesh_field(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
   const mesh_field_t *f = mesh_get_field(m, luaL_checkstring(L, 2));
   if (!f) return bl_fail(L, lua_pushfstring(L, "the mesh has no field '%s'", lua_tostring(L, 2)));
-  lua_createtable(L, (int)m->nvertices, 0);
-  for (size_t i = 0; i < m->nvertices; i++) {
-    lua_pushnumber(L, f->values[i]);
-    lua_rawseti(L, -2, (lua_Integer)i + 1);
-  }
+  bl_pushnumbers(L, f->values, m->nvertices);
   return 1;
 }
 

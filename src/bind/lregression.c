@@ -299,18 +299,10 @@ static void check_point(lua_State *L, int ud, int arg, const regression_t *r, do
   else lua_pop(L, 1);
 }
 
-static void push_row(lua_State *L, const double *v, size_t d) {
-  lua_createtable(L, (int)d, 0);
-  for (size_t c = 0; c < d; c++) {
-    lua_pushnumber(L, v[c]);
-    lua_rawseti(L, -2, (lua_Integer)c + 1);
-  }
-}
-
 static void push_rows(lua_State *L, const double *v, size_t n, size_t d) {
   lua_createtable(L, (int)n, 0);
   for (size_t i = 0; i < n; i++) {
-    push_row(L, v + i * d, d);
+    bl_pushnumbers(L, v + i * d, d);
     lua_rawseti(L, -2, (lua_Integer)i + 1);
   }
 }
@@ -321,7 +313,7 @@ static int l_regression_predict(lua_State *L) {
   double *p = bl_scratch(L, r->k, sizeof(double)), *y = bl_scratch(L, r->d, sizeof(double));
   check_point(L, 1, 2, r, p);
   regression_predict(r, p, y);
-  push_row(L, y, r->d);
+  bl_pushnumbers(L, y, r->d);
   return 1;
 }
 
@@ -377,9 +369,9 @@ static int l_regression_coefficients(lua_State *L) {
   lua_setfield(L, -2, "values");
   lua_pushboolean(L, standardised);
   lua_setfield(L, -2, "standardised");
-  push_row(L, r->center, r->k);
+  bl_pushnumbers(L, r->center, r->k);
   lua_setfield(L, -2, "center");
-  push_row(L, r->scale, r->k);
+  bl_pushnumbers(L, r->scale, r->k);
   lua_setfield(L, -2, "scale");
   return 1;
 }
@@ -402,7 +394,7 @@ static int l_regression_loo(lua_State *L) {
     lua_rawseti(L, -2, (lua_Integer)i + 1);
   }
   lua_setfield(L, -2, "errors");
-  push_row(L, r->hat, n);
+  bl_pushnumbers(L, r->hat, n);
   lua_setfield(L, -2, "hat");
   lua_pushnumber(L, r->loo_mse);
   lua_setfield(L, -2, "mse");
@@ -466,9 +458,9 @@ static int l_regression_state(lua_State *L) {
   else lua_pushnil(L);
   lua_setfield(L, -3, "names");
   lua_pop(L, 1);
-  push_row(L, r->center, r->k);
+  bl_pushnumbers(L, r->center, r->k);
   lua_setfield(L, -2, "center");
-  push_row(L, r->scale, r->k);
+  bl_pushnumbers(L, r->scale, r->k);
   lua_setfield(L, -2, "scale");
   push_rows(L, c, r->m + 1, r->d);
   lua_setfield(L, -2, "polynomial");

@@ -118,11 +118,7 @@ static int l_render_png(lua_State *L) {
 static int l_render_ticks(lua_State *L) {
   double lo = bl_checkfinite(L, 1), hi = bl_checkfinite(L, 2), t[32];
   int decimals, n = render_ticks(lo, hi, t, 32, &decimals);
-  lua_createtable(L, n, 0);
-  for (int i = 0; i < n; i++) {
-    lua_pushnumber(L, t[i]);
-    lua_rawseti(L, -2, i + 1);
-  }
+  bl_pushnumbers(L, t, (size_t)n);
   lua_pushinteger(L, decimals);
   return 2;
 }
