@@ -205,6 +205,26 @@ int bl_optmatrix4(lua_State *L, int arg, const char *name, double out[16]) {
   return 1;
 }
 
+int bl_optrange(lua_State *L, int arg, const char *name, double out[2]) {
+  if (getopt(L, arg, name) == LUA_TNIL) {
+    lua_pop(L, 1);
+    return 0;
+  }
+  if (!lua_istable(L, -1) || luaL_len(L, -1) != 2)
+    luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': {min, max} expected", name));
+  for (int k = 0; k < 2; k++) {
+    int isnum = 0;
+    lua_geti(L, -1, k + 1);
+    out[k] = lua_tonumberx(L, -1, &isnum);
+    lua_pop(L, 1);
+    if (!isnum || !isfinite(out[k]))
+      luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': item %d is not a finite number", name, k + 1));
+  }
+  if (!(out[0] < out[1])) luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': min must be below max", name));
+  lua_pop(L, 1);
+  return 1;
+}
+
 double bl_optnumber(lua_State *L, int arg, const char *name, double def) {
   if (getopt(L, arg, name) == LUA_TNIL) {
     lua_pop(L, 1);

@@ -53,6 +53,10 @@ void bl_pushnumbers(lua_State *L, const double *v, size_t n); /* a new list of n
 void bl_pushpoint(lua_State *L, const double p[3]);          /* a new table {x, y, z} */
 void bl_pushpoints(lua_State *L, const double *p, size_t n); /* a new list of n points; p is n by 3 */
 
+/* opts[name] as a range {min, max} of finite numbers, min < max, into out: returns 0, and leaves out as it
+ * was, when the option is absent. Raises "bad argument #3 to 'save' (option 'range': min must be below max)". */
+int bl_optrange(lua_State *L, int arg, const char *name, double out[2]);
+
 /* 4x4 affine transforms: 4 rows of 4 finite numbers, or 16 row by row, into out (row-major); the last row
  * must be 0 0 0 1. Raises "bad argument #2 to 'transform' (4x4 matrix expected (4 rows of 4, or 16 numbers))". */
 void bl_checkmatrix4(lua_State *L, int arg, double out[16]);

@@ -160,17 +160,10 @@ static int l_mesh_save(lua_State *L) {
     luaL_argerror(L, 3, lua_pushfstring(L, "option 'labels': the mesh has no label set '%s'", o.labels));
   luaL_argcheck(L, !(o.field && o.labels), 3, "options 'field' and 'labels' exclude each other");
   luaL_argcheck(L, !o.colors || o.labels, 3, "option 'colors' needs option 'labels'");
-  if (!lua_isnoneornil(L, 3) && lua_getfield(L, 3, "range") != LUA_TNIL) {
-    double r[3] = {0, 0, 0};
-    luaL_argcheck(L, lua_istable(L, -1) && luaL_len(L, -1) == 2, 3, "option 'range': {min, max} expected");
-    for (int k = 0; k < 2; k++) {
-      lua_rawgeti(L, -1, k + 1);
-      r[k] = luaL_checknumber(L, -1);
-      lua_pop(L, 1);
-    }
-    luaL_argcheck(L, r[0] < r[1], 3, "option 'range': min must be below max");
-    o.range_min = r[0];
-    o.range_max = r[1];
+  double range[2];
+  if (bl_optrange(L, 3, "range", range)) {
+    o.range_min = range[0];
+    o.range_max = range[1];
   }
   char err[BL_ERRLEN];
   if (mesh_save(m, path, &o, err) != 0) return bl_fail(L, err);

@@ -1,7 +1,6 @@
 /* lrender: the bonelab.render C module (see lrender.h). */
 #include <lauxlib.h>
 #include <lua.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -88,21 +87,12 @@ static int l_render_png(lua_State *L) {
   const char *map = bl_optstring(L, 3, "map", "diverging");
   if (colormap_parse(map, &o.map) != 0)
     luaL_argerror(L, 3, lua_pushfstring(L, "option 'map': unknown colour map '%s' (diverging, sequential)", map));
-  if (lua_istable(L, 3)) {
-    if (lua_getfield(L, 3, "range") != LUA_TNIL) {
-      if (!lua_istable(L, -1) || lua_rawlen(L, -1) != 2) luaL_argerror(L, 3, "option 'range' must be {min, max}");
-      lua_rawgeti(L, -1, 1);
-      lua_rawgeti(L, -2, 2);
-      int ok1, ok2;
-      o.lo = lua_tonumberx(L, -2, &ok1);
-      o.hi = lua_tonumberx(L, -1, &ok2);
-      if (!ok1 || !ok2 || !(o.lo < o.hi) || !isfinite(o.lo) || !isfinite(o.hi))
-        luaL_argerror(L, 3, "option 'range' must be {min, max} with min < max");
-      lua_pop(L, 2);
-    }
-    lua_pop(L, 1);
-    check_views(L, 3, &o);
+  double range[2];
+  if (bl_optrange(L, 3, "range", range)) {
+    o.lo = range[0];
+    o.hi = range[1];
   }
+  if (lua_istable(L, 3)) check_views(L, 3, &o);
   double *values = check_values(L, 3, m);
   char err[BL_ERRLEN];
   render_image_t *img = render_mesh(m, values, &o, err);

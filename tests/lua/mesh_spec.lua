@@ -79,6 +79,11 @@ assert(#assert(mesh.load(dir .. "/s.ply")) == #s)
 checkerr("option 'colormap': invalid value 'rainbow'", s.save, s, dir .. "/s.ply", {colormap = "rainbow"})
 checkerr("the mesh has no field 'labels'", s.save, s, dir .. "/s.ply", {field = "labels"})
 checkerr("option 'range': min must be below max", s.save, s, dir .. "/s.ply", {field = "deviation", range = {1, 0}})
+-- an item of the range was checked as argument #-1, its place on the stack
+checkerr("bad argument #2 to 'save' (option 'range': item 1 is not a finite number)",
+         function() return s:save(dir .. "/s.ply", {field = "deviation", range = {"low", 1}}) end)
+checkerr("bad argument #2 to 'save' (option 'range': {min, max} expected)",
+         function() return s:save(dir .. "/s.ply", {field = "deviation", range = 1}) end)
 os.execute("rm -rf '" .. dir .. "'")
 
 -- label sets: integers per vertex with names of their values, kept by copy, dropped by a repair

@@ -21,6 +21,11 @@ checkerr("bad argument #3 to 'png' (option 'views': view 1: up: item 3 is not a 
          function() return render.png(m, path, {views = {{right = {1, 0, 0}, up = {0, 1}}}}) end)
 checkerr("bad argument #3 to 'png' (option 'views': view 2: right: table of 3 numbers expected, got nil)",
          function() return render.png(m, path, {views = {{right = {1, 0, 0}, up = {0, 0, 1}}, {up = {0, 0, 1}}}}) end)
+-- the range is read as mesh:save reads it
+checkerr("bad argument #3 to 'png' (option 'range': min must be below max)",
+         function() return render.png(m, path, {range = {1, 1}}) end)
+checkerr("bad argument #3 to 'png' (option 'range': item 2 is not a finite number)",
+         function() return render.png(m, path, {range = {0, 1 / 0}}) end)
 checkerr("option 'values': 2 values for a mesh of 8 vertices", render.png, m, path, {values = {1, 2}})
 checkerr("unknown option 'colour'", render.png, m, path, {colour = true})
 
