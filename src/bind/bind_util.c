@@ -96,6 +96,27 @@ void bl_pushnumbers(lua_State *L, const double *v, size_t n) {
   }
 }
 
+void bl_pushstrings(lua_State *L, const char *const lst[]) {
+  lua_newtable(L);
+  for (int i = 0; lst[i]; i++) {
+    lua_pushstring(L, lst[i]);
+    lua_rawseti(L, -2, i + 1);
+  }
+}
+
+const char *bl_pushjoined(lua_State *L, const char *const lst[], char quote) {
+  luaL_Buffer b;
+  luaL_buffinit(L, &b);
+  for (int i = 0; lst[i]; i++) {
+    if (i) luaL_addstring(&b, ", ");
+    if (quote) luaL_addchar(&b, quote);
+    luaL_addstring(&b, lst[i]);
+    if (quote) luaL_addchar(&b, quote);
+  }
+  luaL_pushresult(&b);
+  return lua_tostring(L, -1);
+}
+
 void bl_pushpoint(lua_State *L, const double p[3]) {
   lua_createtable(L, 3, 0);
   for (int k = 0; k < 3; k++) {
@@ -166,16 +187,8 @@ void bl_checkoptions(lua_State *L, int arg, const char *const known[]) {
     const char *name = lua_tostring(L, -1);
     int found = 0;
     for (const char *const *k = known; *k && !found; k++) found = strcmp(*k, name) == 0;
-    if (!found) {
-      luaL_Buffer b;
-      luaL_buffinit(L, &b);
-      for (const char *const *k = known; *k; k++) {
-        if (k != known) luaL_addstring(&b, ", ");
-        luaL_addstring(&b, *k);
-      }
-      luaL_pushresult(&b);
-      luaL_argerror(L, arg, lua_pushfstring(L, "unknown option '%s' (known: %s)", name, lua_tostring(L, -1)));
-    }
+    if (!found)
+      luaL_argerror(L, arg, lua_pushfstring(L, "unknown option '%s' (known: %s)", name, bl_pushjoined(L, known, 0)));
   }
 }
 
@@ -286,15 +299,6 @@ int bl_optchoice(lua_State *L, int arg, const char *name, const char *def, const
   const char *s = bl_optstring(L, arg, name, def);
   for (int i = 0; lst[i]; i++)
     if (strcmp(lst[i], s) == 0) return i;
-  luaL_Buffer b;
-  luaL_buffinit(L, &b);
-  for (int i = 0; lst[i]; i++) {
-    if (i) luaL_addstring(&b, ", ");
-    luaL_addchar(&b, '"');
-    luaL_addstring(&b, lst[i]);
-    luaL_addchar(&b, '"');
-  }
-  luaL_pushresult(&b);
   return luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': invalid value '%s' (expected one of %s)", name, s,
-                                               lua_tostring(L, -1)));
+                                               bl_pushjoined(L, lst, '"')));
 }

@@ -50,6 +50,10 @@ void bl_topoint(lua_State *L, int idx, int arg, const char *what, lua_Integer i,
  * list's type and length. */
 void bl_topoints(lua_State *L, int idx, int arg, size_t n, const char *item, double *out);
 void bl_pushnumbers(lua_State *L, const double *v, size_t n); /* a new list of n numbers */
+void bl_pushstrings(lua_State *L, const char *const lst[]);  /* a new list of the strings of lst, NULL-ended */
+/* Pushes and returns the strings of lst (NULL-ended) joined by ", ", each between two `quote` characters
+ * unless quote is 0: the "(known: a, b)" of a message. */
+const char *bl_pushjoined(lua_State *L, const char *const lst[], char quote);
 void bl_pushpoint(lua_State *L, const double p[3]);          /* a new table {x, y, z} */
 void bl_pushpoints(lua_State *L, const double *p, size_t n); /* a new list of n points; p is n by 3 */
 

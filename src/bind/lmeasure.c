@@ -16,16 +16,6 @@ static int param_index(const char *name) {
   return -1;
 }
 
-static void push_known(lua_State *L) {
-  luaL_Buffer b;
-  luaL_buffinit(L, &b);
-  for (int k = 0; synth_param_names[k]; k++) {
-    if (k) luaL_addstring(&b, ", ");
-    luaL_addstring(&b, synth_param_names[k]);
-  }
-  luaL_pushresult(&b);
-}
-
 /* Reads the names argument (nil: all; a string; a list of strings) into want[]. */
 static void check_names(lua_State *L, int arg, int want[SYNTH_NPARAMS]) {
   if (lua_isnoneornil(L, arg)) {
@@ -43,10 +33,9 @@ static void check_names(lua_State *L, int arg, int want[SYNTH_NPARAMS]) {
       luaL_argerror(L, arg, lua_pushfstring(L, "parameter names must be strings, got %s", luaL_typename(L, -1)));
     const char *name = lua_tostring(L, -1);
     int k = param_index(name);
-    if (k < 0) {
-      push_known(L);
-      luaL_argerror(L, arg, lua_pushfstring(L, "unknown parameter '%s' (known: %s)", name, lua_tostring(L, -1)));
-    }
+    if (k < 0)
+      luaL_argerror(L, arg, lua_pushfstring(L, "unknown parameter '%s' (known: %s)", name,
+                                            bl_pushjoined(L, synth_param_names, 0)));
     want[k] = 1;
     lua_pop(L, 1);
   }
@@ -85,11 +74,7 @@ static const luaL_Reg functions[] = {
 
 int luaopen_bonelab_measure_core(lua_State *L) {
   luaL_newlib(L, functions);
-  lua_createtable(L, SYNTH_NPARAMS, 0);
-  for (int k = 0; k < SYNTH_NPARAMS; k++) {
-    lua_pushstring(L, synth_param_names[k]);
-    lua_rawseti(L, -2, k + 1);
-  }
+  bl_pushstrings(L, synth_param_names);
   lua_setfield(L, -2, "names");
   return 1;
 }

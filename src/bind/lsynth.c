@@ -27,16 +27,9 @@ static void check_params(lua_State *L, int arg, double P[SYNTH_NPARAMS]) {
     const char *name = lua_tostring(L, -2);
     int k = 0;
     while (synth_param_names[k] && strcmp(synth_param_names[k], name) != 0) k++;
-    if (!synth_param_names[k]) {
-      luaL_Buffer b;
-      luaL_buffinit(L, &b);
-      for (int i = 0; synth_param_names[i]; i++) {
-        if (i) luaL_addstring(&b, ", ");
-        luaL_addstring(&b, synth_param_names[i]);
-      }
-      luaL_pushresult(&b);
-      luaL_argerror(L, arg, lua_pushfstring(L, "unknown parameter '%s' (known: %s)", name, lua_tostring(L, -1)));
-    }
+    if (!synth_param_names[k])
+      luaL_argerror(L, arg, lua_pushfstring(L, "unknown parameter '%s' (known: %s)", name,
+                                            bl_pushjoined(L, synth_param_names, 0)));
     if (lua_type(L, -1) != LUA_TNUMBER)
       luaL_argerror(L, arg, lua_pushfstring(L, "parameter '%s': number expected, got %s", name,
                                             luaL_typename(L, -1)));
@@ -220,11 +213,7 @@ int luaopen_bonelab_synth_core(lua_State *L) {
   bl_newclass(L, BL_RNG, -1, rng_metamethods, NULL);
   lua_pop(L, 1);
   luaL_newlib(L, synth_functions);
-  lua_createtable(L, SYNTH_NPARAMS, 0);
-  for (int k = 0; k < SYNTH_NPARAMS; k++) {
-    lua_pushstring(L, synth_param_names[k]);
-    lua_rawseti(L, -2, k + 1);
-  }
+  bl_pushstrings(L, synth_param_names);
   lua_setfield(L, -2, "param_names");
   return 1;
 }
