@@ -88,6 +88,26 @@ void bl_topoints(lua_State *L, int idx, int arg, size_t n, const char *item, dou
   }
 }
 
+void bl_setnumber(lua_State *L, const char *name, double v) {
+  lua_pushnumber(L, v);
+  lua_setfield(L, -2, name);
+}
+
+void bl_setinteger(lua_State *L, const char *name, lua_Integer v) {
+  lua_pushinteger(L, v);
+  lua_setfield(L, -2, name);
+}
+
+void bl_setboolean(lua_State *L, const char *name, int v) {
+  lua_pushboolean(L, v);
+  lua_setfield(L, -2, name);
+}
+
+void bl_setstring(lua_State *L, const char *name, const char *v) {
+  lua_pushstring(L, v);
+  lua_setfield(L, -2, name);
+}
+
 void bl_pushnumbers(lua_State *L, const double *v, size_t n) {
   lua_createtable(L, (int)n, 0);
   for (size_t i = 0; i < n; i++) {

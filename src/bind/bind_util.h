@@ -49,6 +49,12 @@ void bl_topoint(lua_State *L, int idx, int arg, const char *what, lua_Integer i,
 /* Items 1..n of the list at stack index idx into out (n by 3), named "<item> i"; the caller checks the
  * list's type and length. */
 void bl_topoints(lua_State *L, int idx, int arg, size_t n, const char *item, double *out);
+/* Fields of the table on top of the stack: t[name] = v. */
+void bl_setnumber(lua_State *L, const char *name, double v);
+void bl_setinteger(lua_State *L, const char *name, lua_Integer v);
+void bl_setboolean(lua_State *L, const char *name, int v);
+void bl_setstring(lua_State *L, const char *name, const char *v);
+
 void bl_pushnumbers(lua_State *L, const double *v, size_t n); /* a new list of n numbers */
 void bl_pushstrings(lua_State *L, const char *const lst[]);  /* a new list of the strings of lst, NULL-ended */
 /* Pushes and returns the strings of lst (NULL-ended) joined by ", ", each between two `quote` characters

@@ -36,14 +36,11 @@ static int l_align_pca(lua_State *L) {
   bl_pushpoint(L, f.variance);
   lua_setfield(L, -2, "variance");
   if (rule == ALIGN_PROXIMAL_PLATEAU) {
-    lua_pushnumber(L, f.plateau);
-    lua_setfield(L, -2, "plateau");
+    bl_setnumber(L, "plateau", f.plateau);
   }
   lua_createtable(L, 0, 2);
-  lua_pushboolean(L, f.ambiguous & 1);
-  lua_setfield(L, -2, "x");
-  lua_pushboolean(L, f.ambiguous & 4);
-  lua_setfield(L, -2, "z");
+  bl_setboolean(L, "x", f.ambiguous & 1);
+  bl_setboolean(L, "z", f.ambiguous & 4);
   lua_setfield(L, -2, "ambiguous");
   return 2;
 }
@@ -85,14 +82,10 @@ static int l_align_icp(lua_State *L) {
   lua_pushnumber(L, r.rms);
   lua_pushinteger(L, r.iterations);
   lua_createtable(L, 0, 6);
-  lua_pushnumber(L, r.rms_all);
-  lua_setfield(L, -2, "rms_all");
-  lua_pushnumber(L, r.scale);
-  lua_setfield(L, -2, "scale");
-  lua_pushboolean(L, r.mirrored);
-  lua_setfield(L, -2, "mirrored");
-  lua_pushinteger(L, r.start + 1);
-  lua_setfield(L, -2, "start");
+  bl_setnumber(L, "rms_all", r.rms_all);
+  bl_setnumber(L, "scale", r.scale);
+  bl_setboolean(L, "mirrored", r.mirrored);
+  bl_setinteger(L, "start", r.start + 1);
   lua_createtable(L, 8, 0);
   for (int k = 0; k < 8; k++) {
     if (!r.tried[k]) continue;

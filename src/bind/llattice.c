@@ -119,52 +119,36 @@ static int l_lattice_weights(lua_State *L) {
   for (size_t e = t->offsets[p]; e < t->offsets[p + 1]; e++) {
     const double *c = t->entry_uvwk + 4 * e;
     lua_createtable(L, 0, 6);
-    lua_pushinteger(L, (lua_Integer)t->entry_facet[e] + 1);
-    lua_setfield(L, -2, "facet");
-    lua_pushnumber(L, c[3] * t->ksum[p]);
-    lua_setfield(L, -2, "k");
-    lua_pushnumber(L, c[3]);
-    lua_setfield(L, -2, "weight");
-    lua_pushnumber(L, c[0]);
-    lua_setfield(L, -2, "u");
-    lua_pushnumber(L, c[1]);
-    lua_setfield(L, -2, "v");
-    lua_pushnumber(L, c[2]);
-    lua_setfield(L, -2, "w");
+    bl_setinteger(L, "facet", (lua_Integer)t->entry_facet[e] + 1);
+    bl_setnumber(L, "k", c[3] * t->ksum[p]);
+    bl_setnumber(L, "weight", c[3]);
+    bl_setnumber(L, "u", c[0]);
+    bl_setnumber(L, "v", c[1]);
+    bl_setnumber(L, "w", c[2]);
     lua_rawseti(L, -2, (lua_Integer)(e - t->offsets[p]) + 1);
   }
   lua_pushboolean(L, t->ksum[p] == 0); /* bound by the fallback: no facet reaches it */
   return 2;
 }
 
-static void setnum(lua_State *L, const char *k, double v) {
-  lua_pushnumber(L, v);
-  lua_setfield(L, -2, k);
-}
-static void setint(lua_State *L, const char *k, lua_Integer v) {
-  lua_pushinteger(L, v);
-  lua_setfield(L, -2, k);
-}
-
 static int l_lattice_info(lua_State *L) {
   lattice_t *lat = check_lattice(L, 1);
   const lattice_build_report_t *b = &lat->build;
   lua_createtable(L, 0, 16);
-  lua_pushboolean(L, b->decimated);
-  lua_setfield(L, -2, "decimated");
-  setint(L, "stages", b->stages);
-  setnum(L, "normal_bound", b->normal_bound);
-  setint(L, "outside_before", (lua_Integer)b->outside_before);
-  setnum(L, "max_outside_before", b->max_outside_before);
-  setint(L, "outside", (lua_Integer)b->outside_after);
-  setnum(L, "max_outside", b->max_outside_after);
-  setint(L, "push_rounds", b->push_rounds);
-  setint(L, "folded", (lua_Integer)b->folded);
-  setint(L, "intersecting", b->intersecting);
-  setnum(L, "beta", lat->map->beta);
-  setint(L, "entries", (lua_Integer)tffd_nnz(lat->map));
-  setint(L, "bytes", (lua_Integer)tffd_bytes(lat->map));
-  setint(L, "unreached", (lua_Integer)lat->map->nunreached);
+  bl_setboolean(L, "decimated", b->decimated);
+  bl_setinteger(L, "stages", b->stages);
+  bl_setnumber(L, "normal_bound", b->normal_bound);
+  bl_setinteger(L, "outside_before", (lua_Integer)b->outside_before);
+  bl_setnumber(L, "max_outside_before", b->max_outside_before);
+  bl_setinteger(L, "outside", (lua_Integer)b->outside_after);
+  bl_setnumber(L, "max_outside", b->max_outside_after);
+  bl_setinteger(L, "push_rounds", b->push_rounds);
+  bl_setinteger(L, "folded", (lua_Integer)b->folded);
+  bl_setinteger(L, "intersecting", b->intersecting);
+  bl_setnumber(L, "beta", lat->map->beta);
+  bl_setinteger(L, "entries", (lua_Integer)tffd_nnz(lat->map));
+  bl_setinteger(L, "bytes", (lua_Integer)tffd_bytes(lat->map));
+  bl_setinteger(L, "unreached", (lua_Integer)lat->map->nunreached);
   return 1;
 }
 
@@ -210,18 +194,17 @@ static int l_lattice_fit(lua_State *L) {
   if (lattice_fit(lat, target, &o, x, &r, err) != 0) return luaL_error(L, "cannot fit the lattice: %s", err);
   bl_pushpoints(L, x, nc);
   lua_createtable(L, 0, 12);
-  setnum(L, "max", r.max);
-  setnum(L, "p95", r.p95);
-  setnum(L, "mean", r.mean);
-  setnum(L, "start_mean", r.start_mean);
-  setint(L, "rounds", r.rounds);
-  setint(L, "iterations", r.iterations);
-  setnum(L, "time", r.seconds);
-  setnum(L, "closest_time", r.correspond_seconds);
-  setnum(L, "solve_time", r.solve_seconds);
-  setnum(L, "energy", r.energy);
-  lua_pushstring(L, methods[o.method]);
-  lua_setfield(L, -2, "method");
+  bl_setnumber(L, "max", r.max);
+  bl_setnumber(L, "p95", r.p95);
+  bl_setnumber(L, "mean", r.mean);
+  bl_setnumber(L, "start_mean", r.start_mean);
+  bl_setinteger(L, "rounds", r.rounds);
+  bl_setinteger(L, "iterations", r.iterations);
+  bl_setnumber(L, "time", r.seconds);
+  bl_setnumber(L, "closest_time", r.correspond_seconds);
+  bl_setnumber(L, "solve_time", r.solve_seconds);
+  bl_setnumber(L, "energy", r.energy);
+  bl_setstring(L, "method", methods[o.method]);
   return 2;
 }
 

@@ -362,11 +362,7 @@ static int l_mesh_transform(lua_State *L) {
 
 /* ---- checks and repairs ---- */
 
-#define SETINT(field)                                   \
-  do {                                                  \
-    lua_pushinteger(L, (lua_Integer)r.field);           \
-    lua_setfield(L, -2, #field);                        \
-  } while (0)
+#define SETINT(field) bl_setinteger(L, #field, (lua_Integer)r.field)
 
 static int l_mesh_check(lua_State *L) {
   mesh_report_t r;
@@ -385,12 +381,9 @@ static int l_mesh_check(lua_State *L) {
   SETINT(unreferenced_vertices);
   SETINT(components);
   SETINT(nonfinite);
-  lua_pushboolean(L, r.closed);
-  lua_setfield(L, -2, "closed");
-  lua_pushboolean(L, r.oriented);
-  lua_setfield(L, -2, "oriented");
-  lua_pushboolean(L, r.outward);
-  lua_setfield(L, -2, "outward");
+  bl_setboolean(L, "closed", r.closed);
+  bl_setboolean(L, "oriented", r.oriented);
+  bl_setboolean(L, "outward", r.outward);
   return 1;
 }
 

@@ -367,8 +367,7 @@ static int l_regression_coefficients(lua_State *L) {
   lua_setfield(L, -2, "terms");
   push_rows(L, c, rows, r->d);
   lua_setfield(L, -2, "values");
-  lua_pushboolean(L, standardised);
-  lua_setfield(L, -2, "standardised");
+  bl_setboolean(L, "standardised", standardised);
   bl_pushnumbers(L, r->center, r->k);
   lua_setfield(L, -2, "center");
   bl_pushnumbers(L, r->scale, r->k);
@@ -396,41 +395,32 @@ static int l_regression_loo(lua_State *L) {
   lua_setfield(L, -2, "errors");
   bl_pushnumbers(L, r->hat, n);
   lua_setfield(L, -2, "hat");
-  lua_pushnumber(L, r->loo_mse);
-  lua_setfield(L, -2, "mse");
-  lua_pushnumber(L, r->fit_mse);
-  lua_setfield(L, -2, "fit_mse");
-  lua_pushinteger(L, (lua_Integer)r->loo_refits);
-  lua_setfield(L, -2, "refits");
+  bl_setnumber(L, "mse", r->loo_mse);
+  bl_setnumber(L, "fit_mse", r->fit_mse);
+  bl_setinteger(L, "refits", (lua_Integer)r->loo_refits);
   return 1;
+}
+
+/* The fields that say which map r is, in the table on top (info and state have them). */
+static void set_kind(lua_State *L, const regression_t *r) {
+  bl_setstring(L, "kind", kinds[r->kind]);
+  bl_setinteger(L, "degree", r->degree);
+  bl_setboolean(L, "interactions", r->interactions);
+  bl_setnumber(L, "lambda", r->lambda);
 }
 
 static int l_regression_info(lua_State *L) {
   const regression_t *r = check_regression(L, 1);
   lua_createtable(L, 0, 12);
-  lua_pushstring(L, kinds[r->kind]);
-  lua_setfield(L, -2, "kind");
-  lua_pushinteger(L, r->degree);
-  lua_setfield(L, -2, "degree");
-  lua_pushboolean(L, r->interactions);
-  lua_setfield(L, -2, "interactions");
-  lua_pushnumber(L, r->lambda);
-  lua_setfield(L, -2, "lambda");
-  lua_pushinteger(L, (lua_Integer)r->rank);
-  lua_setfield(L, -2, "rank");
-  lua_pushinteger(L, (lua_Integer)r->n);
-  lua_setfield(L, -2, "samples");
-  lua_pushinteger(L, (lua_Integer)r->k);
-  lua_setfield(L, -2, "parameters");
-  lua_pushinteger(L, (lua_Integer)r->d);
-  lua_setfield(L, -2, "outputs");
-  lua_pushinteger(L, (lua_Integer)r->m);
-  lua_setfield(L, -2, "terms");
+  set_kind(L, r);
+  bl_setinteger(L, "rank", (lua_Integer)r->rank);
+  bl_setinteger(L, "samples", (lua_Integer)r->n);
+  bl_setinteger(L, "parameters", (lua_Integer)r->k);
+  bl_setinteger(L, "outputs", (lua_Integer)r->d);
+  bl_setinteger(L, "terms", (lua_Integer)r->m);
   if (r->n) {
-    lua_pushnumber(L, r->fit_mse);
-    lua_setfield(L, -2, "fit_mse");
-    lua_pushnumber(L, r->loo_mse);
-    lua_setfield(L, -2, "loo_mse");
+    bl_setnumber(L, "fit_mse", r->fit_mse);
+    bl_setnumber(L, "loo_mse", r->loo_mse);
   }
   push_names(L, 1, r->k);
   lua_setfield(L, -2, "names");
@@ -443,16 +433,8 @@ static int l_regression_state(lua_State *L) {
   double *c = bl_scratch(L, (r->m + 1) * r->d, sizeof(double));
   regression_polynomial(r, c);
   lua_createtable(L, 0, 10);
-  lua_pushinteger(L, STATE_VERSION);
-  lua_setfield(L, -2, "version");
-  lua_pushstring(L, kinds[r->kind]);
-  lua_setfield(L, -2, "kind");
-  lua_pushinteger(L, r->degree);
-  lua_setfield(L, -2, "degree");
-  lua_pushboolean(L, r->interactions);
-  lua_setfield(L, -2, "interactions");
-  lua_pushnumber(L, r->lambda);
-  lua_setfield(L, -2, "lambda");
+  bl_setinteger(L, "version", STATE_VERSION);
+  set_kind(L, r);
   lua_getiuservalue(L, 1, 1);
   if (lua_istable(L, -1)) push_names(L, 1, r->k);
   else lua_pushnil(L);
