@@ -59,6 +59,17 @@ double bl_checkfinite(lua_State *L, int arg) {
   return x;
 }
 
+void bl_tonumbers(lua_State *L, int idx, int arg, size_t n, const char *item, double *out) {
+  idx = lua_absindex(L, idx);
+  for (size_t i = 0; i < n; i++) {
+    int isnum = 0;
+    lua_geti(L, idx, (lua_Integer)i + 1);
+    out[i] = lua_tonumberx(L, -1, &isnum);
+    lua_pop(L, 1);
+    if (!isnum) luaL_argerror(L, arg, lua_pushfstring(L, "%s %I is not a number", item, (lua_Integer)i + 1));
+  }
+}
+
 void bl_topoint(lua_State *L, int idx, int arg, const char *what, lua_Integer i, double out[3]) {
   idx = lua_absindex(L, idx);
   if (!lua_istable(L, idx)) {

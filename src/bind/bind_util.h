@@ -38,6 +38,11 @@ void *bl_scratch(lua_State *L, size_t n, size_t size);
 /* Reads a finite number: raises "bad argument #arg to 'f' (finite number expected, got nan)". */
 double bl_checkfinite(lua_State *L, int arg);
 
+/* Items 1..n of the list at stack index idx (argument arg) into out, numbers (or numeric strings), or
+ * raises "bad argument #3 to 'set_field' (value 2 is not a number)" (`item` is "value"); the caller checks
+ * the list's type and length. */
+void bl_tonumbers(lua_State *L, int idx, int arg, size_t n, const char *item, double *out);
+
 /* Points: tables {x, y, z} of 3 finite numbers (numeric strings are taken, as luaL_checknumber takes them;
  * items past the third are not read). A bad point raises an error of argument `arg` that names it:
  * "bad argument #2 to 'deform' (point 2: item 3 is not a finite number)". */

@@ -429,13 +429,7 @@ static int l_mesh_set_field(lua_State *L) {
     luaL_argerror(L, 3, lua_pushfstring(L, "%I values expected (one per vertex), got %I",
                                         (lua_Integer)m->nvertices, (lua_Integer)n));
   double *v = bl_scratch(L, n, sizeof *v);
-  for (size_t i = 0; i < n; i++) {
-    int isnum = 0;
-    lua_rawgeti(L, 3, (lua_Integer)i + 1);
-    v[i] = lua_tonumberx(L, -1, &isnum);
-    if (!isnum) luaL_argerror(L, 3, lua_pushfstring(L, "value %I is not a number", (lua_Integer)i + 1));
-    lua_pop(L, 1);
-  }
+  bl_tonumbers(L, 3, 3, n, "value", v);
   char err[BL_ERRLEN];
   if (mesh_set_field(m, name, v, err) != 0) return luaL_error(L, "%s", err);
   lua_settop(L, 1);

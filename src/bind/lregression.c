@@ -133,13 +133,9 @@ static const double *opt_vector(lua_State *L, int arg, const char *name, size_t 
   }
   if (!lua_istable(L, -1) || lua_rawlen(L, -1) != k)
     luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': a list of %d numbers expected", name, (int)k));
-  for (size_t j = 0; j < k; j++) {
-    lua_geti(L, -1, (lua_Integer)j + 1);
-    int ok;
-    v[j] = lua_tonumberx(L, -1, &ok);
-    if (!ok) luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': item %d is not a number", name, (int)j + 1));
-    lua_pop(L, 1);
-  }
+  char item[64];
+  snprintf(item, sizeof item, "option '%s': item", name);
+  bl_tonumbers(L, -1, arg, k, item, v);
   lua_pop(L, 1);
   return v;
 }

@@ -30,13 +30,7 @@ static double *check_values(lua_State *L, int opts, const mesh_t *m) {
       luaL_argerror(L, opts, lua_pushfstring(L, "option 'values': %d values for a mesh of %d vertices",
                                              (int)lua_rawlen(L, -2), (int)m->nvertices));
     v = bl_scratch(L, m->nvertices, sizeof *v);
-    for (size_t i = 0; i < m->nvertices; i++) {
-      lua_rawgeti(L, -3, (lua_Integer)i + 1);
-      int isnum;
-      v[i] = lua_tonumberx(L, -1, &isnum);
-      if (!isnum) luaL_argerror(L, opts, lua_pushfstring(L, "option 'values': item %d is not a number", (int)i + 1));
-      lua_pop(L, 1);
-    }
+    bl_tonumbers(L, -3, opts, m->nvertices, "option 'values': item", v);
   } else if (!lua_isnil(L, -1) || !lua_isnil(L, -2)) {
     luaL_argerror(L, opts, "option 'values' must be a table, option 'field' a string");
   }

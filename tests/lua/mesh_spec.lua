@@ -166,6 +166,8 @@ checkerr("option 'weld': boolean expected, got string", b.repair, b, {weld = "ye
 -- a non-finite number option names its value, not its type ("got number")
 checkerr("option 'tolerance': finite number expected, got inf", b.repair, b, {tolerance = math.huge})
 checkerr("12 values expected (one per vertex), got 1", s.set_field, s, "x", {1})
+checkerr("bad argument #2 to 'set_field' (value 2 is not a number)",
+         function() return s:set_field("x", {1, {}, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}) end)
 checkerr("invalid value 'inch'", mesh.load, "x.stl", {units = "inch"})
 
 -- close: idempotent, and use after close is an error

@@ -27,6 +27,8 @@ checkerr("bad argument #3 to 'png' (option 'range': min must be below max)",
 checkerr("bad argument #3 to 'png' (option 'range': item 2 is not a finite number)",
          function() return render.png(m, path, {range = {0, 1 / 0}}) end)
 checkerr("option 'values': 2 values for a mesh of 8 vertices", render.png, m, path, {values = {1, 2}})
+checkerr("bad argument #3 to 'png' (option 'values': item 3 is not a number)",
+         function() return render.png(m, path, {values = {1, 2, "x", 4, 5, 6, 7, 8}}) end)
 checkerr("unknown option 'colour'", render.png, m, path, {colour = true})
 
 os.execute("rm -rf '" .. dir .. "'")
