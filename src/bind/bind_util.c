@@ -223,8 +223,7 @@ void bl_checkoptions(lua_State *L, int arg, const char *const known[]) {
   }
 }
 
-/* Pushes opts[name] and returns its type; LUA_TNIL when arg is absent. */
-static int getopt(lua_State *L, int arg, const char *name) {
+int bl_getoption(lua_State *L, int arg, const char *name) {
   if (lua_isnoneornil(L, arg)) {
     lua_pushnil(L);
     return LUA_TNIL;
@@ -239,7 +238,7 @@ static int opterror(lua_State *L, int arg, const char *name, const char *expecte
 }
 
 int bl_optmatrix4(lua_State *L, int arg, const char *name, double out[16]) {
-  if (getopt(L, arg, name) == LUA_TNIL) {
+  if (bl_getoption(L, arg, name) == LUA_TNIL) {
     lua_pop(L, 1);
     return 0;
   }
@@ -250,7 +249,7 @@ int bl_optmatrix4(lua_State *L, int arg, const char *name, double out[16]) {
 }
 
 int bl_optrange(lua_State *L, int arg, const char *name, double out[2]) {
-  if (getopt(L, arg, name) == LUA_TNIL) {
+  if (bl_getoption(L, arg, name) == LUA_TNIL) {
     lua_pop(L, 1);
     return 0;
   }
@@ -270,7 +269,7 @@ int bl_optrange(lua_State *L, int arg, const char *name, double out[2]) {
 }
 
 double bl_optnumber(lua_State *L, int arg, const char *name, double def) {
-  if (getopt(L, arg, name) == LUA_TNIL) {
+  if (bl_getoption(L, arg, name) == LUA_TNIL) {
     lua_pop(L, 1);
     return def;
   }
@@ -284,7 +283,7 @@ double bl_optnumber(lua_State *L, int arg, const char *name, double def) {
 }
 
 lua_Integer bl_optinteger(lua_State *L, int arg, const char *name, lua_Integer def) {
-  if (getopt(L, arg, name) == LUA_TNIL) {
+  if (bl_getoption(L, arg, name) == LUA_TNIL) {
     lua_pop(L, 1);
     return def;
   }
@@ -303,7 +302,7 @@ int bl_optint(lua_State *L, int arg, const char *name, int def) {
 }
 
 int bl_optboolean(lua_State *L, int arg, const char *name, int def) {
-  int t = getopt(L, arg, name);
+  int t = bl_getoption(L, arg, name);
   if (t == LUA_TNIL) {
     lua_pop(L, 1);
     return def;
@@ -315,7 +314,7 @@ int bl_optboolean(lua_State *L, int arg, const char *name, int def) {
 }
 
 const char *bl_optstring(lua_State *L, int arg, const char *name, const char *def) {
-  int t = getopt(L, arg, name);
+  int t = bl_getoption(L, arg, name);
   if (t == LUA_TNIL) {
     lua_pop(L, 1);
     return def;

@@ -83,6 +83,8 @@ void bl_pushmatrix4(lua_State *L, const double M[16]); /* a new table of 4 rows 
 /* Options tables. `arg` may be none or nil (then every getter returns its default). The getters raise
  * "bad argument #arg to 'f' (option 'name': number expected, got string)". */
 void bl_checkoptions(lua_State *L, int arg, const char *const known[]); /* raises on an unknown option */
+/* Pushes opts[name] (nil when arg is none or nil) and returns its type, for an option no getter reads. */
+int bl_getoption(lua_State *L, int arg, const char *name);
 double bl_optnumber(lua_State *L, int arg, const char *name, double def);
 lua_Integer bl_optinteger(lua_State *L, int arg, const char *name, lua_Integer def);
 /* bl_optinteger for a C int: a value outside int's range raises (a cast would turn 2^32 + 1 into 1). */

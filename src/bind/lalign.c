@@ -57,9 +57,8 @@ static int l_align_icp(lua_State *L) {
   o.scale = bl_optboolean(L, 3, "scale", 0);
   o.mirror = bl_optboolean(L, 3, "mirror", 0);
   o.flips = bl_optboolean(L, 3, "flips", 1);
-  int has_proximal = lua_istable(L, 3) && lua_getfield(L, 3, "proximal") != LUA_TNIL;
-  if (lua_istable(L, 3)) lua_pop(L, 1);
-  if (has_proximal) o.proximal = bl_optchoice(L, 3, "proximal", "moment", rules);
+  if (bl_getoption(L, 3, "proximal") != LUA_TNIL) o.proximal = bl_optchoice(L, 3, "proximal", "moment", rules);
+  lua_pop(L, 1);
   o.mirror_margin = bl_optnumber(L, 3, "margin", o.mirror_margin);
   luaL_argcheck(L, o.mirror_margin >= 0 && o.mirror_margin < 1, 3, "option 'margin' must be in [0, 1)");
   o.trim = bl_optnumber(L, 3, "trim", o.trim);

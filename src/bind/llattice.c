@@ -51,14 +51,11 @@ static int l_lattice_new(lua_State *L) {
   bl_checkoptions(L, 2, new_options);
   double beta = bl_optnumber(L, 2, "beta", 2.0);
   const mesh_t *control = NULL;
-  if (lua_istable(L, 2)) {
-    lua_getfield(L, 2, "control");
-    if (!lua_isnil(L, -1)) {
-      if (!luaL_testudata(L, -1, BL_MESH)) luaL_argerror(L, 2, "option 'control': mesh expected");
-      control = lmesh_check(L, -1); /* a closed mesh: "attempt to use a closed mesh" */
-    }
-    lua_pop(L, 1);
+  if (bl_getoption(L, 2, "control") != LUA_TNIL) {
+    if (!luaL_testudata(L, -1, BL_MESH)) luaL_argerror(L, 2, "option 'control': mesh expected");
+    control = lmesh_check(L, -1); /* a closed mesh: "attempt to use a closed mesh" */
   }
+  lua_pop(L, 1);
   lua_Integer n = bl_optinteger(L, 2, "vertices", 0);
   if (!control && n == 0) luaL_argerror(L, 2, "give the control mesh's size {vertices = N} or {control = mesh}");
   if (control && n != 0) luaL_argerror(L, 2, "give either 'vertices' or 'control', not both");
@@ -183,7 +180,7 @@ static int l_lattice_fit(lua_State *L) {
   luaL_argcheck(L, o.threads >= 1, 3, "option 'threads' must be at least 1");
   size_t nc = lat->control->nvertices;
   double *x;
-  if (lua_istable(L, 3) && lua_getfield(L, 3, "start") != LUA_TNIL) {
+  if (bl_getoption(L, 3, "start") != LUA_TNIL) {
     x = check_points(L, -1, 3, nc, "option 'start'", "option 'start': point");
   } else {
     x = bl_scratch(L, 3 * nc, sizeof *x);

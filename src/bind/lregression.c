@@ -127,8 +127,8 @@ static size_t read_outputs(lua_State *L, int arg, int row, size_t i, double *y) 
 
 /* Optional k numbers at opts[name] into v; returns v or NULL. */
 static const double *opt_vector(lua_State *L, int arg, const char *name, size_t k, double *v) {
-  if (lua_isnoneornil(L, arg) || lua_getfield(L, arg, name) == LUA_TNIL) {
-    if (!lua_isnoneornil(L, arg)) lua_pop(L, 1);
+  if (bl_getoption(L, arg, name) == LUA_TNIL) {
+    lua_pop(L, 1);
     return NULL;
   }
   if (!lua_istable(L, -1) || lua_rawlen(L, -1) != k)
@@ -164,21 +164,18 @@ static int l_regression_fit(lua_State *L) {
   o.interactions = bl_optboolean(L, 3, "interactions", 1);
   o.rcond = bl_optnumber(L, 3, "rcond", o.rcond);
   int quiet = bl_optboolean(L, 3, "quiet", 0);
-  if (lua_istable(L, 3)) {
-    int t = lua_getfield(L, 3, "lambda");
-    if (t == LUA_TSTRING && strcmp(lua_tostring(L, -1), "loo") == 0)
-      o.lambda = REGRESSION_LAMBDA_LOO;
-    else if (t == LUA_TNUMBER)
-      o.lambda = lua_tonumber(L, -1);
-    else if (t != LUA_TNIL)
-      luaL_argerror(L, 3, "option 'lambda': a number >= 0 or \"loo\" expected");
-    lua_pop(L, 1);
-    if (t != LUA_TNIL && o.kind != REGRESSION_RIDGE) luaL_argerror(L, 3, "option 'lambda' is for kind = \"ridge\"");
-    if (t == LUA_TNUMBER && !(o.lambda >= 0 && isfinite(o.lambda)))
-      luaL_argerror(L, 3, "option 'lambda': a number >= 0 or \"loo\" expected");
-  }
-  if (lua_istable(L, 3)) lua_getfield(L, 3, "names");
-  else lua_pushnil(L);
+  int t = bl_getoption(L, 3, "lambda");
+  if (t == LUA_TSTRING && strcmp(lua_tostring(L, -1), "loo") == 0)
+    o.lambda = REGRESSION_LAMBDA_LOO;
+  else if (t == LUA_TNUMBER)
+    o.lambda = lua_tonumber(L, -1);
+  else if (t != LUA_TNIL)
+    luaL_argerror(L, 3, "option 'lambda': a number >= 0 or \"loo\" expected");
+  lua_pop(L, 1);
+  if (t != LUA_TNIL && o.kind != REGRESSION_RIDGE) luaL_argerror(L, 3, "option 'lambda' is for kind = \"ridge\"");
+  if (t == LUA_TNUMBER && !(o.lambda >= 0 && isfinite(o.lambda)))
+    luaL_argerror(L, 3, "option 'lambda': a number >= 0 or \"loo\" expected");
+  bl_getoption(L, 3, "names");
   int names = lua_gettop(L);
   int has_names = !lua_isnil(L, names);
   size_t n = (size_t)luaL_len(L, 1);

@@ -15,9 +15,8 @@ static const char *const png_options[] = {"values", "field", "range", "map", "wi
 
 /* Reads opts.values (a table of #m numbers) or opts.field (a field of m) into a new array, or NULL. */
 static double *check_values(lua_State *L, int opts, const mesh_t *m) {
-  if (!lua_istable(L, opts)) return NULL;
-  lua_getfield(L, opts, "values");
-  lua_getfield(L, opts, "field");
+  bl_getoption(L, opts, "values");
+  bl_getoption(L, opts, "field");
   if (!lua_isnil(L, -2) && !lua_isnil(L, -1)) luaL_argerror(L, opts, "give either option 'values' or 'field'");
   double *v = NULL;
   if (lua_isstring(L, -1)) {
@@ -39,7 +38,7 @@ static double *check_values(lua_State *L, int opts, const mesh_t *m) {
 }
 
 static void check_views(lua_State *L, int opts, render_options_t *o) {
-  if (lua_getfield(L, opts, "views") == LUA_TNIL) {
+  if (bl_getoption(L, opts, "views") == LUA_TNIL) {
     lua_pop(L, 1);
     return;
   }
@@ -86,7 +85,7 @@ static int l_render_png(lua_State *L) {
     o.lo = range[0];
     o.hi = range[1];
   }
-  if (lua_istable(L, 3)) check_views(L, 3, &o);
+  check_views(L, 3, &o);
   double *values = check_values(L, 3, m);
   char err[BL_ERRLEN];
   render_image_t *img = render_mesh(m, values, &o, err);
