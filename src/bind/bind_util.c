@@ -1,4 +1,4 @@
-/* bind_util: argument checks and conversions shared by every binding. */
+/* bind_util: what every binding shares (see bind_util.h). */
 #include "bind_util.h"
 
 #include <limits.h>
@@ -14,12 +14,6 @@ void bl_newclass(lua_State *L, const char *tname, int methods, const luaL_Reg *m
   if (index) lua_pushcclosure(L, index, 1);
   lua_setfield(L, -2, "__index");
   lua_pop(L, 1);
-}
-
-int bl_fail(lua_State *L, const char *msg) {
-  lua_pushnil(L);
-  lua_pushstring(L, msg);
-  return 2;
 }
 
 void **bl_newbox(lua_State *L, const char *tname, int nuvalue) {
@@ -51,6 +45,12 @@ void *bl_scratch(lua_State *L, size_t n, size_t size) {
   if (n == 0) n = 1;
   if (size != 0 && n > SIZE_MAX / size) luaL_error(L, "not enough memory");
   return lua_newuserdatauv(L, n * size, 0);
+}
+
+int bl_fail(lua_State *L, const char *msg) {
+  lua_pushnil(L);
+  lua_pushstring(L, msg);
+  return 2;
 }
 
 double bl_checkfinite(lua_State *L, int arg) {
@@ -99,71 +99,6 @@ void bl_topoints(lua_State *L, int idx, int arg, size_t n, const char *item, dou
   }
 }
 
-void bl_setnumber(lua_State *L, const char *name, double v) {
-  lua_pushnumber(L, v);
-  lua_setfield(L, -2, name);
-}
-
-void bl_setinteger(lua_State *L, const char *name, lua_Integer v) {
-  lua_pushinteger(L, v);
-  lua_setfield(L, -2, name);
-}
-
-void bl_setboolean(lua_State *L, const char *name, int v) {
-  lua_pushboolean(L, v);
-  lua_setfield(L, -2, name);
-}
-
-void bl_setstring(lua_State *L, const char *name, const char *v) {
-  lua_pushstring(L, v);
-  lua_setfield(L, -2, name);
-}
-
-void bl_pushnumbers(lua_State *L, const double *v, size_t n) {
-  lua_createtable(L, (int)n, 0);
-  for (size_t i = 0; i < n; i++) {
-    lua_pushnumber(L, v[i]);
-    lua_rawseti(L, -2, (lua_Integer)i + 1);
-  }
-}
-
-void bl_pushstrings(lua_State *L, const char *const lst[]) {
-  lua_newtable(L);
-  for (int i = 0; lst[i]; i++) {
-    lua_pushstring(L, lst[i]);
-    lua_rawseti(L, -2, i + 1);
-  }
-}
-
-const char *bl_pushjoined(lua_State *L, const char *const lst[], char quote) {
-  luaL_Buffer b;
-  luaL_buffinit(L, &b);
-  for (int i = 0; lst[i]; i++) {
-    if (i) luaL_addstring(&b, ", ");
-    if (quote) luaL_addchar(&b, quote);
-    luaL_addstring(&b, lst[i]);
-    if (quote) luaL_addchar(&b, quote);
-  }
-  luaL_pushresult(&b);
-  return lua_tostring(L, -1);
-}
-
-void bl_pushpoint(lua_State *L, const double p[3]) {
-  lua_createtable(L, 3, 0);
-  for (int k = 0; k < 3; k++) {
-    lua_pushnumber(L, p[k]);
-    lua_rawseti(L, -2, k + 1);
-  }
-}
-
-void bl_pushpoints(lua_State *L, const double *p, size_t n) {
-  lua_createtable(L, (int)n, 0);
-  for (size_t i = 0; i < n; i++) {
-    bl_pushpoint(L, p + 3 * i);
-    lua_rawseti(L, -2, (lua_Integer)i + 1);
-  }
-}
-
 /* The matrix at stack index idx, for argument arg; prefix begins every message. */
 static void tomatrix4(lua_State *L, int idx, int arg, const char *prefix, double M[16]) {
   static const char expected[] = "4x4 matrix expected (4 rows of 4, or 16 numbers)";
@@ -195,6 +130,30 @@ static void tomatrix4(lua_State *L, int idx, int arg, const char *prefix, double
 
 void bl_checkmatrix4(lua_State *L, int arg, double out[16]) { tomatrix4(L, arg, arg, "", out); }
 
+void bl_pushnumbers(lua_State *L, const double *v, size_t n) {
+  lua_createtable(L, (int)n, 0);
+  for (size_t i = 0; i < n; i++) {
+    lua_pushnumber(L, v[i]);
+    lua_rawseti(L, -2, (lua_Integer)i + 1);
+  }
+}
+
+void bl_pushpoint(lua_State *L, const double p[3]) {
+  lua_createtable(L, 3, 0);
+  for (int k = 0; k < 3; k++) {
+    lua_pushnumber(L, p[k]);
+    lua_rawseti(L, -2, k + 1);
+  }
+}
+
+void bl_pushpoints(lua_State *L, const double *p, size_t n) {
+  lua_createtable(L, (int)n, 0);
+  for (size_t i = 0; i < n; i++) {
+    bl_pushpoint(L, p + 3 * i);
+    lua_rawseti(L, -2, (lua_Integer)i + 1);
+  }
+}
+
 void bl_pushmatrix4(lua_State *L, const double M[16]) {
   lua_createtable(L, 4, 0);
   for (int r = 0; r < 4; r++) {
@@ -205,6 +164,47 @@ void bl_pushmatrix4(lua_State *L, const double M[16]) {
     }
     lua_rawseti(L, -2, r + 1);
   }
+}
+
+void bl_pushstrings(lua_State *L, const char *const lst[]) {
+  lua_newtable(L);
+  for (int i = 0; lst[i]; i++) {
+    lua_pushstring(L, lst[i]);
+    lua_rawseti(L, -2, i + 1);
+  }
+}
+
+const char *bl_pushjoined(lua_State *L, const char *const lst[], char quote) {
+  luaL_Buffer b;
+  luaL_buffinit(L, &b);
+  for (int i = 0; lst[i]; i++) {
+    if (i) luaL_addstring(&b, ", ");
+    if (quote) luaL_addchar(&b, quote);
+    luaL_addstring(&b, lst[i]);
+    if (quote) luaL_addchar(&b, quote);
+  }
+  luaL_pushresult(&b);
+  return lua_tostring(L, -1);
+}
+
+void bl_setnumber(lua_State *L, const char *name, double v) {
+  lua_pushnumber(L, v);
+  lua_setfield(L, -2, name);
+}
+
+void bl_setinteger(lua_State *L, const char *name, lua_Integer v) {
+  lua_pushinteger(L, v);
+  lua_setfield(L, -2, name);
+}
+
+void bl_setboolean(lua_State *L, const char *name, int v) {
+  lua_pushboolean(L, v);
+  lua_setfield(L, -2, name);
+}
+
+void bl_setstring(lua_State *L, const char *name, const char *v) {
+  lua_pushstring(L, v);
+  lua_setfield(L, -2, name);
 }
 
 void bl_checkoptions(lua_State *L, int arg, const char *const known[]) {
@@ -235,37 +235,6 @@ int bl_getoption(lua_State *L, int arg, const char *name) {
 static int opterror(lua_State *L, int arg, const char *name, const char *expected) {
   return luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': %s expected, got %s", name, expected,
                                                luaL_typename(L, -1)));
-}
-
-int bl_optmatrix4(lua_State *L, int arg, const char *name, double out[16]) {
-  if (bl_getoption(L, arg, name) == LUA_TNIL) {
-    lua_pop(L, 1);
-    return 0;
-  }
-  int idx = lua_gettop(L);
-  tomatrix4(L, idx, arg, lua_pushfstring(L, "option '%s': ", name), out);
-  lua_pop(L, 2);
-  return 1;
-}
-
-int bl_optrange(lua_State *L, int arg, const char *name, double out[2]) {
-  if (bl_getoption(L, arg, name) == LUA_TNIL) {
-    lua_pop(L, 1);
-    return 0;
-  }
-  if (!lua_istable(L, -1) || luaL_len(L, -1) != 2)
-    luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': {min, max} expected", name));
-  for (int k = 0; k < 2; k++) {
-    int isnum = 0;
-    lua_geti(L, -1, k + 1);
-    out[k] = lua_tonumberx(L, -1, &isnum);
-    lua_pop(L, 1);
-    if (!isnum || !isfinite(out[k]))
-      luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': item %d is not a finite number", name, k + 1));
-  }
-  if (!(out[0] < out[1])) luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': min must be below max", name));
-  lua_pop(L, 1);
-  return 1;
 }
 
 double bl_optnumber(lua_State *L, int arg, const char *name, double def) {
@@ -331,4 +300,35 @@ int bl_optchoice(lua_State *L, int arg, const char *name, const char *def, const
     if (strcmp(lst[i], s) == 0) return i;
   return luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': invalid value '%s' (expected one of %s)", name, s,
                                                bl_pushjoined(L, lst, '"')));
+}
+
+int bl_optrange(lua_State *L, int arg, const char *name, double out[2]) {
+  if (bl_getoption(L, arg, name) == LUA_TNIL) {
+    lua_pop(L, 1);
+    return 0;
+  }
+  if (!lua_istable(L, -1) || luaL_len(L, -1) != 2)
+    luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': {min, max} expected", name));
+  for (int k = 0; k < 2; k++) {
+    int isnum = 0;
+    lua_geti(L, -1, k + 1);
+    out[k] = lua_tonumberx(L, -1, &isnum);
+    lua_pop(L, 1);
+    if (!isnum || !isfinite(out[k]))
+      luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': item %d is not a finite number", name, k + 1));
+  }
+  if (!(out[0] < out[1])) luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': min must be below max", name));
+  lua_pop(L, 1);
+  return 1;
+}
+
+int bl_optmatrix4(lua_State *L, int arg, const char *name, double out[16]) {
+  if (bl_getoption(L, arg, name) == LUA_TNIL) {
+    lua_pop(L, 1);
+    return 0;
+  }
+  int idx = lua_gettop(L);
+  tomatrix4(L, idx, arg, lua_pushfstring(L, "option '%s': ", name), out);
+  lua_pop(L, 2);
+  return 1;
 }
