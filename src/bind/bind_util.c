@@ -47,6 +47,12 @@ void *bl_scratch(lua_State *L, size_t n, size_t size) {
   return lua_newuserdatauv(L, n * size, 0);
 }
 
+int bl_indexof(const char *const lst[], const char *s) {
+  for (int i = 0; lst[i]; i++)
+    if (strcmp(lst[i], s) == 0) return i;
+  return -1;
+}
+
 int bl_fail(lua_State *L, const char *msg) {
   lua_pushnil(L);
   lua_pushstring(L, msg);
@@ -216,9 +222,7 @@ void bl_checkoptions(lua_State *L, int arg, const char *const known[]) {
     if (lua_type(L, -1) != LUA_TSTRING)
       luaL_argerror(L, arg, lua_pushfstring(L, "option names must be strings, got %s", luaL_typename(L, -1)));
     const char *name = lua_tostring(L, -1);
-    int found = 0;
-    for (const char *const *k = known; *k && !found; k++) found = strcmp(*k, name) == 0;
-    if (!found)
+    if (bl_indexof(known, name) < 0)
       luaL_argerror(L, arg, lua_pushfstring(L, "unknown option '%s' (known: %s)", name, bl_pushjoined(L, known, 0)));
   }
 }
@@ -296,8 +300,8 @@ const char *bl_optstring(lua_State *L, int arg, const char *name, const char *de
 
 int bl_optchoice(lua_State *L, int arg, const char *name, const char *def, const char *const lst[]) {
   const char *s = bl_optstring(L, arg, name, def);
-  for (int i = 0; lst[i]; i++)
-    if (strcmp(lst[i], s) == 0) return i;
+  int i = bl_indexof(lst, s);
+  if (i >= 0) return i;
   return luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': invalid value '%s' (expected one of %s)", name, s,
                                                bl_pushjoined(L, lst, '"')));
 }

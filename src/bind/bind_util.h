@@ -38,6 +38,9 @@ void *bl_closebox(lua_State *L, int arg, const char *tname);
  * or the caller pops it. Raises "not enough memory" when n * size overflows. */
 void *bl_scratch(lua_State *L, size_t n, size_t size);
 
+/* The index of the string s in lst (NULL-ended), or -1. */
+int bl_indexof(const char *const lst[], const char *s);
+
 /* Pushes nil and msg and returns 2: the outside-world failure (return bl_fail(L, err)). */
 int bl_fail(lua_State *L, const char *msg);
 

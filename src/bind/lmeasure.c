@@ -10,12 +10,6 @@
 #include "measure.h"
 #include "synth_long_bone.h"
 
-static int param_index(const char *name) {
-  for (int k = 0; synth_param_names[k]; k++)
-    if (strcmp(synth_param_names[k], name) == 0) return k;
-  return -1;
-}
-
 /* Reads the names argument (nil: all; a string; a list of strings) into want[]. */
 static void check_names(lua_State *L, int arg, int want[SYNTH_NPARAMS]) {
   if (lua_isnoneornil(L, arg)) {
@@ -32,7 +26,7 @@ static void check_names(lua_State *L, int arg, int want[SYNTH_NPARAMS]) {
     if (lua_type(L, -1) != LUA_TSTRING)
       luaL_argerror(L, arg, lua_pushfstring(L, "parameter names must be strings, got %s", luaL_typename(L, -1)));
     const char *name = lua_tostring(L, -1);
-    int k = param_index(name);
+    int k = bl_indexof(synth_param_names, name);
     if (k < 0)
       luaL_argerror(L, arg, lua_pushfstring(L, "unknown parameter '%s' (known: %s)", name,
                                             bl_pushjoined(L, synth_param_names, 0)));

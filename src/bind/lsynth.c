@@ -25,9 +25,8 @@ static void check_params(lua_State *L, int arg, double P[SYNTH_NPARAMS]) {
     if (lua_type(L, -2) != LUA_TSTRING)
       luaL_argerror(L, arg, lua_pushfstring(L, "parameter names must be strings, got %s", luaL_typename(L, -2)));
     const char *name = lua_tostring(L, -2);
-    int k = 0;
-    while (synth_param_names[k] && strcmp(synth_param_names[k], name) != 0) k++;
-    if (!synth_param_names[k])
+    int k = bl_indexof(synth_param_names, name);
+    if (k < 0)
       luaL_argerror(L, arg, lua_pushfstring(L, "unknown parameter '%s' (known: %s)", name,
                                             bl_pushjoined(L, synth_param_names, 0)));
     if (lua_type(L, -1) != LUA_TNUMBER)
