@@ -482,7 +482,7 @@ static size_t checklabelnames(lua_State *L, int arg, mesh_label_name_t **names) 
   luaL_checktype(L, arg, LUA_TTABLE);
   size_t n = 0;
   for (lua_pushnil(L); lua_next(L, arg); lua_pop(L, 1)) n++;
-  *names = (mesh_label_name_t *)lua_newuserdatauv(L, (n ? n : 1) * sizeof **names, 0);
+  *names = bl_scratch(L, n, sizeof **names);
   size_t i = 0;
   for (lua_pushnil(L); lua_next(L, arg); lua_pop(L, 1), i++) {
     int isint = 0;
@@ -513,7 +513,7 @@ static int l_mesh_set_labels(lua_State *L) {
   if (n != m->nvertices)
     luaL_argerror(L, 3, lua_pushfstring(L, "%I labels expected (one per vertex), got %I",
                                         (lua_Integer)m->nvertices, (lua_Integer)n));
-  int32_t *v = (int32_t *)lua_newuserdatauv(L, (n ? n : 1) * sizeof *v, 0);
+  int32_t *v = bl_scratch(L, n, sizeof *v);
   for (size_t i = 0; i < n; i++) v[i] = checklabel(L, 3, (lua_Integer)i + 1);
   mesh_label_name_t *names;
   size_t nnames = checklabelnames(L, 4, &names);
