@@ -47,16 +47,27 @@ void *bl_scratch(lua_State *L, size_t n, size_t size) {
   return lua_newuserdatauv(L, n * size, 0);
 }
 
+int bl_fail(lua_State *L, const char *msg) {
+  lua_pushnil(L);
+  lua_pushstring(L, msg);
+  return 2;
+}
+
 int bl_indexof(const char *const lst[], const char *s) {
   for (int i = 0; lst[i]; i++)
     if (strcmp(lst[i], s) == 0) return i;
   return -1;
 }
 
-int bl_fail(lua_State *L, const char *msg) {
-  lua_pushnil(L);
-  lua_pushstring(L, msg);
-  return 2;
+int bl_toname(lua_State *L, int idx, int arg, const char *const lst[], const char *what) {
+  idx = lua_absindex(L, idx);
+  if (lua_type(L, idx) != LUA_TSTRING)
+    luaL_argerror(L, arg, lua_pushfstring(L, "%s names must be strings, got %s", what, luaL_typename(L, idx)));
+  const char *name = lua_tostring(L, idx);
+  int i = bl_indexof(lst, name);
+  if (i < 0)
+    luaL_argerror(L, arg, lua_pushfstring(L, "unknown %s '%s' (known: %s)", what, name, bl_pushjoined(L, lst, 0)));
+  return i;
 }
 
 double bl_checkfinite(lua_State *L, int arg) {
@@ -219,11 +230,7 @@ void bl_checkoptions(lua_State *L, int arg, const char *const known[]) {
   lua_pushnil(L);
   while (lua_next(L, arg)) {
     lua_pop(L, 1);
-    if (lua_type(L, -1) != LUA_TSTRING)
-      luaL_argerror(L, arg, lua_pushfstring(L, "option names must be strings, got %s", luaL_typename(L, -1)));
-    const char *name = lua_tostring(L, -1);
-    if (bl_indexof(known, name) < 0)
-      luaL_argerror(L, arg, lua_pushfstring(L, "unknown option '%s' (known: %s)", name, bl_pushjoined(L, known, 0)));
+    bl_toname(L, -1, arg, known, "option");
   }
 }
 

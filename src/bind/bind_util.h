@@ -38,13 +38,16 @@ void *bl_closebox(lua_State *L, int arg, const char *tname);
  * or the caller pops it. Raises "not enough memory" when n * size overflows. */
 void *bl_scratch(lua_State *L, size_t n, size_t size);
 
-/* The index of the string s in lst (NULL-ended), or -1. */
-int bl_indexof(const char *const lst[], const char *s);
-
 /* Pushes nil and msg and returns 2: the outside-world failure (return bl_fail(L, err)). */
 int bl_fail(lua_State *L, const char *msg);
 
-/* ---- numbers, points and matrices ---- */
+/* ---- names, numbers, points and matrices ---- */
+
+/* The index of the string s in lst (NULL-ended), or -1. */
+int bl_indexof(const char *const lst[], const char *s);
+/* The value at stack index idx, a string of lst, as its index; else raises, for `what` "option", "(option
+ * names must be strings, got number)" or "(unknown option 'x' (known: a, b))". */
+int bl_toname(lua_State *L, int idx, int arg, const char *const lst[], const char *what);
 
 /* The number at arg, which must be finite: raises "bad argument #arg to 'f' (finite number expected, got
  * nan)". */

@@ -23,14 +23,7 @@ static void check_names(lua_State *L, int arg, int want[SYNTH_NPARAMS]) {
   for (lua_Integer i = 1; i <= n; i++) {
     if (single) lua_pushvalue(L, arg);
     else lua_geti(L, arg, i);
-    if (lua_type(L, -1) != LUA_TSTRING)
-      luaL_argerror(L, arg, lua_pushfstring(L, "parameter names must be strings, got %s", luaL_typename(L, -1)));
-    const char *name = lua_tostring(L, -1);
-    int k = bl_indexof(synth_param_names, name);
-    if (k < 0)
-      luaL_argerror(L, arg, lua_pushfstring(L, "unknown parameter '%s' (known: %s)", name,
-                                            bl_pushjoined(L, synth_param_names, 0)));
-    want[k] = 1;
+    want[bl_toname(L, -1, arg, synth_param_names, "parameter")] = 1;
     lua_pop(L, 1);
   }
 }

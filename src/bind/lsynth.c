@@ -22,13 +22,8 @@ static void check_params(lua_State *L, int arg, double P[SYNTH_NPARAMS]) {
   luaL_checktype(L, arg, LUA_TTABLE);
   lua_pushnil(L);
   while (lua_next(L, arg)) {
-    if (lua_type(L, -2) != LUA_TSTRING)
-      luaL_argerror(L, arg, lua_pushfstring(L, "parameter names must be strings, got %s", luaL_typename(L, -2)));
-    const char *name = lua_tostring(L, -2);
-    int k = bl_indexof(synth_param_names, name);
-    if (k < 0)
-      luaL_argerror(L, arg, lua_pushfstring(L, "unknown parameter '%s' (known: %s)", name,
-                                            bl_pushjoined(L, synth_param_names, 0)));
+    int k = bl_toname(L, -2, arg, synth_param_names, "parameter");
+    const char *name = synth_param_names[k];
     if (lua_type(L, -1) != LUA_TNUMBER)
       luaL_argerror(L, arg, lua_pushfstring(L, "parameter '%s': number expected, got %s", name,
                                             luaL_typename(L, -1)));
