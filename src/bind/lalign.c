@@ -2,53 +2,12 @@
  * align_icp.h). The dataset step (align.dataset) is Lua, in lua/bonelab/align.lua. */
 #include <lauxlib.h>
 #include <lua.h>
-#include <math.h>
 
 #include "align_icp.h"
 #include "align_pca.h"
 #include "bind_util.h"
 #include "lalign.h"
 #include "lmesh.h"
-
-/* A 4x4 as 4 rows of 4, the shape mesh:transform takes. */
-static void push_matrix(lua_State *L, const double M[16]) {
-  lua_createtable(L, 4, 0);
-  for (int r = 0; r < 4; r++) {
-    lua_createtable(L, 4, 0);
-    for (int c = 0; c < 4; c++) {
-      lua_pushnumber(L, M[4 * r + c]);
-      lua_rawseti(L, -2, c + 1);
-    }
-    lua_rawseti(L, -2, r + 1);
-  }
-}
-
-/* Reads 4 rows of 4 (or 16 numbers) from the value at idx; the last row must be 0 0 0 1. */
-static void check_matrix(lua_State *L, int idx, int arg, const char *what, double M[16]) {
-  int ok = lua_type(L, idx) == LUA_TTABLE;
-  if (ok) {
-    int nested = lua_rawgeti(L, idx, 1) == LUA_TTABLE;
-    lua_pop(L, 1);
-    for (int k = 0; k < 16 && ok; k++) {
-      if (nested) {
-        ok = lua_rawgeti(L, idx, k / 4 + 1) == LUA_TTABLE;
-        if (ok) {
-          ok = lua_rawgeti(L, -1, k % 4 + 1) == LUA_TNUMBER;
-          M[k] = lua_tonumber(L, -1);
-          lua_pop(L, 1);
-        }
-      } else {
-        ok = lua_rawgeti(L, idx, k + 1) == LUA_TNUMBER;
-        M[k] = lua_tonumber(L, -1);
-      }
-      lua_pop(L, 1);
-      ok = ok && isfinite(M[k]);
-    }
-  }
-  if (!ok) luaL_argerror(L, arg, lua_pushfstring(L, "%s: 4x4 matrix expected (4 rows of 4 finite numbers)", what));
-  if (M[12] != 0 || M[13] != 0 || M[14] != 0 || M[15] != 1)
-    luaL_argerror(L, arg, lua_pushfstring(L, "%s: the last row of a transform must be 0 0 0 1", what));
-}
 
 /* align.pca(m [, {proximal = "moment" | "plateau"}]) -> M, frame */
 static int l_align_pca(lua_State *L) {
@@ -65,26 +24,23 @@ static int l_align_pca(lua_State *L) {
   if (align_pca_frame_rule(m, (align_proximal_t)rule, &f, err) != 0) return luaL_error(L, "align.pca: %s", err);
   double M[16];
   align_frame_matrix(&f, M);
-  push_matrix(L, M);
+  bl_pushmatrix4(L, M);
   lua_createtable(L, 0, 6);
-  bl_pushvec3(L, f.centroid);
+  bl_pushpoint(L, f.centroid);
   lua_setfield(L, -2, "centroid");
   static const char *const names[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; a++) {
-    bl_pushvec3(L, f.axes[a]);
+    bl_pushpoint(L, f.axes[a]);
     lua_setfield(L, -2, names[a]);
   }
-  bl_pushvec3(L, f.variance);
+  bl_pushpoint(L, f.variance);
   lua_setfield(L, -2, "variance");
   if (rule == ALIGN_PROXIMAL_PLATEAU) {
-    lua_pushnumber(L, f.plateau);
-    lua_setfield(L, -2, "plateau");
+    bl_setnumber(L, "plateau", f.plateau);
   }
   lua_createtable(L, 0, 2);
-  lua_pushboolean(L, f.ambiguous & 1);
-  lua_setfield(L, -2, "x");
-  lua_pushboolean(L, f.ambiguous & 4);
-  lua_setfield(L, -2, "z");
+  bl_setboolean(L, "x", f.ambiguous & 1);
+  bl_setboolean(L, "z", f.ambiguous & 4);
   lua_setfield(L, -2, "ambiguous");
   return 2;
 }
@@ -101,9 +57,8 @@ static int l_align_icp(lua_State *L) {
   o.scale = bl_optboolean(L, 3, "scale", 0);
   o.mirror = bl_optboolean(L, 3, "mirror", 0);
   o.flips = bl_optboolean(L, 3, "flips", 1);
-  int has_proximal = lua_istable(L, 3) && lua_getfield(L, 3, "proximal") != LUA_TNIL;
-  if (lua_istable(L, 3)) lua_pop(L, 1);
-  if (has_proximal) o.proximal = bl_optchoice(L, 3, "proximal", "moment", rules);
+  if (bl_getoption(L, 3, "proximal") != LUA_TNIL) o.proximal = bl_optchoice(L, 3, "proximal", "moment", rules);
+  lua_pop(L, 1);
   o.mirror_margin = bl_optnumber(L, 3, "margin", o.mirror_margin);
   luaL_argcheck(L, o.mirror_margin >= 0 && o.mirror_margin < 1, 3, "option 'margin' must be in [0, 1)");
   o.trim = bl_optnumber(L, 3, "trim", o.trim);
@@ -118,25 +73,18 @@ static int l_align_icp(lua_State *L) {
   o.tolerance = bl_optnumber(L, 3, "tolerance", o.tolerance);
   luaL_argcheck(L, o.tolerance > 0, 3, "option 'tolerance' must be positive");
   double init[16];
-  if (lua_istable(L, 3) && lua_getfield(L, 3, "init") != LUA_TNIL) {
-    check_matrix(L, lua_gettop(L), 3, "option 'init'", init);
-    o.init = init;
-  }
+  if (bl_optmatrix4(L, 3, "init", init)) o.init = init;
   align_icp_result_t r;
   char err[BL_ERRLEN];
   if (align_icp(moving, fixed, &o, &r, err) != 0) return luaL_error(L, "align.icp: %s", err);
-  push_matrix(L, r.transform);
+  bl_pushmatrix4(L, r.transform);
   lua_pushnumber(L, r.rms);
   lua_pushinteger(L, r.iterations);
   lua_createtable(L, 0, 6);
-  lua_pushnumber(L, r.rms_all);
-  lua_setfield(L, -2, "rms_all");
-  lua_pushnumber(L, r.scale);
-  lua_setfield(L, -2, "scale");
-  lua_pushboolean(L, r.mirrored);
-  lua_setfield(L, -2, "mirrored");
-  lua_pushinteger(L, r.start + 1);
-  lua_setfield(L, -2, "start");
+  bl_setnumber(L, "rms_all", r.rms_all);
+  bl_setnumber(L, "scale", r.scale);
+  bl_setboolean(L, "mirrored", r.mirrored);
+  bl_setinteger(L, "start", r.start + 1);
   lua_createtable(L, 8, 0);
   for (int k = 0; k < 8; k++) {
     if (!r.tried[k]) continue;

@@ -30,7 +30,7 @@
 
 /* experiment_core.sha256(s, ...) -> hex: the hash of the strings concatenated, each preceded by its length
  * (so that ("ab", "c") and ("a", "bc") differ) */
-static int l_sha256(lua_State *L) {
+static int l_experiment_sha256(lua_State *L) {
   sha256_t h;
   sha256_init(&h);
   int n = lua_gettop(L);
@@ -47,7 +47,7 @@ static int l_sha256(lua_State *L) {
 }
 
 /* experiment_core.hash_mesh(m) -> hex: the mesh's content key (mesh_hash.h), as model_core.hash(m) */
-static int l_hash_mesh(lua_State *L) {
+static int l_experiment_hash_mesh(lua_State *L) {
   char hex[65];
   mesh_hash(lmesh_check(L, 1), hex);
   lua_pushstring(L, hex);
@@ -98,7 +98,7 @@ static int fail_write(lua_State *L, const char *path, const char *problem) {
 }
 
 /* experiment_core.write_atomic(path, data) -> true | nil, message */
-static int l_write_atomic(lua_State *L) {
+static int l_experiment_write_atomic(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
   size_t len;
   const char *data = luaL_checklstring(L, 2, &len);
@@ -110,7 +110,7 @@ static int l_write_atomic(lua_State *L) {
 }
 
 /* experiment_core.save_mesh(path, m) -> true | nil, message: a .blm file (mesh_blm.h), atomically */
-static int l_save_mesh(lua_State *L) {
+static int l_experiment_save_mesh(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
   mesh_t *m = lmesh_check(L, 2);
   mesh_save_options_t o = {.binary = 1, .blm = 1};
@@ -121,7 +121,7 @@ static int l_save_mesh(lua_State *L) {
 }
 
 /* experiment_core.load_mesh(path) -> m | nil, message: a .blm file, whatever its name */
-static int l_load_mesh(lua_State *L) {
+static int l_experiment_load_mesh(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
   mesh_load_options_t o = {.scale = 1, .blm = 1};
   char err[BL_ERRLEN];
@@ -132,14 +132,14 @@ static int l_load_mesh(lua_State *L) {
 }
 
 /* experiment_core.exists(path) -> boolean */
-static int l_exists(lua_State *L) {
+static int l_experiment_exists(lua_State *L) {
   struct stat st;
   lua_pushboolean(L, stat(luaL_checkstring(L, 1), &st) == 0);
   return 1;
 }
 
 /* experiment_core.mkdir(path) -> true | nil, message: makes the folder and its parents (like mkdir -p) */
-static int l_mkdir(lua_State *L) {
+static int l_experiment_mkdir(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
   size_t failed;
   char problem[256];
@@ -153,7 +153,7 @@ static int l_mkdir(lua_State *L) {
 
 /* experiment_core.remove_tree(path) -> true | nil, message: removes a file, a link or a folder with its
  * contents (like rm -rf, never following a link: fs_tree.h); a missing path is no error */
-static int l_remove_tree(lua_State *L) {
+static int l_experiment_remove_tree(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
   char problem[256];
   if (fs_tree_remove(path, problem, sizeof problem) != 0)
@@ -163,7 +163,7 @@ static int l_remove_tree(lua_State *L) {
 }
 
 /* experiment_core.claim(path) -> true when this call made the file (O_EXCL), false when it existed */
-static int l_claim(lua_State *L) {
+static int l_experiment_claim(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
   int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
   if (fd < 0) {
@@ -183,7 +183,7 @@ static int l_claim(lua_State *L) {
 }
 
 /* experiment_core.now() -> seconds of a monotonic clock */
-static int l_now(lua_State *L) {
+static int l_experiment_now(lua_State *L) {
   struct timespec t;
   clock_gettime(CLOCK_MONOTONIC, &t);
   lua_pushnumber(L, (double)t.tv_sec + t.tv_nsec * 1e-9);
@@ -195,7 +195,7 @@ static int l_now(lua_State *L) {
 #define SLEEP_MAX 1e9
 
 /* experiment_core.sleep(seconds): returns early on a signal (so that Ctrl-C is seen at once) */
-static int l_sleep(lua_State *L) {
+static int l_experiment_sleep(lua_State *L) {
   double s = luaL_checknumber(L, 1);
   luaL_argcheck(L, !isnan(s), 1, "a number of seconds expected, got nan");
   if (s > SLEEP_MAX) s = SLEEP_MAX;
@@ -207,20 +207,20 @@ static int l_sleep(lua_State *L) {
 }
 
 /* experiment_core.isatty(file) -> boolean, for io.stdout and the like */
-static int l_isatty(lua_State *L) {
+static int l_experiment_isatty(lua_State *L) {
   luaL_Stream *p = (luaL_Stream *)luaL_checkudata(L, 1, LUA_FILEHANDLE);
   lua_pushboolean(L, p->f != NULL && isatty(fileno(p->f)));
   return 1;
 }
 
-static int l_getpid(lua_State *L) {
+static int l_experiment_getpid(lua_State *L) {
   lua_pushinteger(L, (lua_Integer)getpid());
   return 1;
 }
 
 /* experiment_core.kill(pid [, "term" | "kill" | "int" | "alive"]) -> true | false: "alive" (signal 0) asks
  * whether pid lives (a child that has ended lives on as a zombie until experiment_core.wait reaps it) */
-static int l_kill(lua_State *L) {
+static int l_experiment_kill(lua_State *L) {
   lua_Integer pid = luaL_checkinteger(L, 1);
   if (pid <= 1) luaL_argerror(L, 1, "a process id above 1 expected");
   static const char *const names[] = {"term", "kill", "int", "alive", NULL};
@@ -286,7 +286,7 @@ static const char **check_env(lua_State *L, int arg) {
  * file (looked for in PATH when it has no '/') with the arguments argv (argv[1] is the program's name),
  * standard input /dev/null, standard output and errors to log, the variables of env set (process.h). The
  * child must be waited for (experiment_core.wait). */
-static int l_spawn(lua_State *L) {
+static int l_experiment_spawn(lua_State *L) {
   const char *file = luaL_checkstring(L, 1);
   lua_settop(L, 3); /* the options stay argument 3 when the arrays are pushed */
   static const char *const known[] = {"env", "log", NULL};
@@ -305,7 +305,7 @@ static int l_spawn(lua_State *L) {
 /* experiment_core.wait(pid [, "block" | "poll"]) -> "exit", status | "signal", number | "running" | nil,
  * message: waits for the child pid to end (or, with "poll", asks whether it has: "running" when not) and
  * reaps it */
-static int l_wait(lua_State *L) {
+static int l_experiment_wait(lua_State *L) {
   lua_Integer pid = luaL_checkinteger(L, 1);
   luaL_argcheck(L, pid > 1, 1, "a process id above 1 expected");
   static const char *const modes[] = {"block", "poll", NULL};
@@ -327,13 +327,13 @@ static int l_wait(lua_State *L) {
 }
 
 /* experiment_core.cores() -> the number of online processors */
-static int l_cores(lua_State *L) {
+static int l_experiment_cores(lua_State *L) {
   lua_pushinteger(L, process_cores());
   return 1;
 }
 
 /* experiment_core.executable() -> path of the running program, or nil */
-static int l_executable(lua_State *L) {
+static int l_experiment_executable(lua_State *L) {
   char buf[4096];
   ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
   if (n <= 0) return 0;
@@ -346,24 +346,24 @@ static int l_executable(lua_State *L) {
 }
 
 static const luaL_Reg functions[] = {
-  {"sha256", l_sha256},
-  {"hash_mesh", l_hash_mesh},
-  {"write_atomic", l_write_atomic},
-  {"save_mesh", l_save_mesh},
-  {"load_mesh", l_load_mesh},
-  {"exists", l_exists},
-  {"mkdir", l_mkdir},
-  {"claim", l_claim},
-  {"now", l_now},
-  {"sleep", l_sleep},
-  {"isatty", l_isatty},
-  {"getpid", l_getpid},
-  {"kill", l_kill},
-  {"executable", l_executable},
-  {"remove_tree", l_remove_tree},
-  {"spawn", l_spawn},
-  {"wait", l_wait},
-  {"cores", l_cores},
+  {"sha256", l_experiment_sha256},
+  {"hash_mesh", l_experiment_hash_mesh},
+  {"write_atomic", l_experiment_write_atomic},
+  {"save_mesh", l_experiment_save_mesh},
+  {"load_mesh", l_experiment_load_mesh},
+  {"exists", l_experiment_exists},
+  {"mkdir", l_experiment_mkdir},
+  {"claim", l_experiment_claim},
+  {"now", l_experiment_now},
+  {"sleep", l_experiment_sleep},
+  {"isatty", l_experiment_isatty},
+  {"getpid", l_experiment_getpid},
+  {"kill", l_experiment_kill},
+  {"executable", l_experiment_executable},
+  {"remove_tree", l_experiment_remove_tree},
+  {"spawn", l_experiment_spawn},
+  {"wait", l_experiment_wait},
+  {"cores", l_experiment_cores},
   {NULL, NULL},
 };
 

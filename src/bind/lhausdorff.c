@@ -69,7 +69,7 @@ static int64_t *read_labels(lua_State *L, int arg, int t, int item, const mesh_t
   if ((size_t)n != m->nvertices)
     luaL_argerror(L, arg, lua_pushfstring(L, "option 'regions': %s has %I labels, mesh %s has %I vertices",
                                           name, n, name + strlen(name) - 1, (lua_Integer)m->nvertices));
-  int64_t *labels = lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * sizeof *labels, 0);
+  int64_t *labels = bl_scratch(L, m->nvertices, sizeof *labels);
   for (lua_Integer i = 1; i <= n; i++) {
     lua_rawgeti(L, lt, i);
     int isint = 0;
@@ -169,8 +169,8 @@ static size_t read_weights(lua_State *L, int arg, int has_regions, const mesh_la
   if (!has_regions) luaL_argerror(L, arg, "option 'weights' needs option 'regions'");
   size_t n = 0;
   for (lua_pushnil(L); lua_next(L, t); lua_pop(L, 1)) n++;
-  *labels = lua_newuserdatauv(L, (n ? n : 1) * sizeof **labels, 0);
-  *weights = lua_newuserdatauv(L, (n ? n : 1) * sizeof **weights, 0);
+  *labels = bl_scratch(L, n, sizeof **labels);
+  *weights = bl_scratch(L, n, sizeof **weights);
   size_t i = 0;
   for (lua_pushnil(L); lua_next(L, t); lua_pop(L, 1), i++) {
     int isnum = 0;
@@ -192,7 +192,7 @@ static size_t read_weights(lua_State *L, int arg, int has_regions, const mesh_la
 }
 
 /* hausdorff.compute(a, b [, opts]) -> r */
-static int l_compute(lua_State *L) {
+static int l_hausdorff_compute(lua_State *L) {
   mesh_t *a = lmesh_check(L, 1), *b = lmesh_check(L, 2);
   hd_options_t o;
   read_options(L, 3, a, b, &o);
@@ -237,9 +237,9 @@ static void push_argmax(lua_State *L, const view_t *v) {
   lua_createtable(L, 0, 6);
   lua_pushstring(L, side_names[side]);
   lua_setfield(L, -2, "side");
-  bl_pushvec3(L, fwd ? s->argmax_from : s->argmax_to);
+  bl_pushpoint(L, fwd ? s->argmax_from : s->argmax_to);
   lua_setfield(L, -2, "a");
-  bl_pushvec3(L, fwd ? s->argmax_to : s->argmax_from);
+  bl_pushpoint(L, fwd ? s->argmax_to : s->argmax_from);
   lua_setfield(L, -2, "b");
   lua_pushnumber(L, s->values[s->summary.argmax]);
   lua_setfield(L, -2, "distance");
@@ -280,11 +280,11 @@ static int push_number_or_nil(lua_State *L, double x, size_t n) {
   return 1;
 }
 
-static int l_index(lua_State *L) {
+static int l_hausdorff_index(lua_State *L) {
   view_t *v = checkview(L, 1);
   const char *key = lua_tostring(L, 2);
   if (lua_type(L, 2) != LUA_TSTRING) return 0;
-  if (luaL_getmetafield(L, 1, "methods") && lua_getfield(L, -1, key) != LUA_TNIL) return 1;
+  if (lua_getfield(L, lua_upvalueindex(1), key) != LUA_TNIL) return 1; /* a method */
   const hd_result_t *r = v->node;
   const stats_summary_t *s = hd_summary(r, v->which, 0), *ss = hd_summary(r, v->which, 1);
   if (strcmp(key, "max") == 0) return push_number_or_nil(L, s->max, s->n);
@@ -350,7 +350,7 @@ static int l_index(lua_State *L) {
 
 /* ---- methods ---- */
 
-static int l_percentile(lua_State *L) {
+static int l_hausdorff_percentile(lua_State *L) {
   view_t *v = checkview(L, 1);
   double q = luaL_checknumber(L, 2);
   if (!(q >= 0 && q <= 100)) luaL_argerror(L, 2, lua_pushfstring(L, "percentile in [0, 100] expected, got %f", q));
@@ -361,7 +361,7 @@ static int l_percentile(lua_State *L) {
   return push_number_or_nil(L, x, s->n);
 }
 
-static int l_values(lua_State *L) {
+static int l_hausdorff_values(lua_State *L) {
   view_t *v = checkview(L, 1);
   static const char *const sides[] = {"forward", "backward", NULL};
   hd_which_t which = v->which;
@@ -375,16 +375,12 @@ static int l_values(lua_State *L) {
   if (which == HD_BACKWARD && !v->node->symmetric)
     return luaL_argerror(L, 2, "no backward side: the result was computed with symmetric = false");
   const hd_side_t *s = which == HD_FORWARD ? &v->node->forward : &v->node->backward;
-  lua_createtable(L, (int)s->n, 0);
-  for (size_t i = 0; i < s->n; i++) {
-    lua_pushnumber(L, s->values[i]);
-    lua_rawseti(L, -2, (lua_Integer)i + 1);
-  }
+  bl_pushnumbers(L, s->values, s->n);
   return 1;
 }
 
 /* r:histogram(bins [, lo, hi]) -> counts, edges */
-static int l_histogram(lua_State *L) {
+static int l_hausdorff_histogram(lua_State *L) {
   view_t *v = checkview(L, 1);
   lua_Integer bins = luaL_checkinteger(L, 2);
   if (bins < 1 || bins > 100000000)
@@ -394,13 +390,9 @@ static int l_histogram(lua_State *L) {
   double hi = lua_isnoneornil(L, 4) ? (s->n ? s->max : 0) : bl_checkfinite(L, 4);
   if (lua_isnoneornil(L, 4) && !(hi > lo)) hi = lo + 1;
   if (!(hi > lo)) return luaL_argerror(L, 4, "upper bound must exceed the lower bound");
-  double *counts = lua_newuserdatauv(L, (size_t)bins * sizeof *counts, 0);
+  double *counts = bl_scratch(L, (size_t)bins, sizeof *counts);
   hd_histogram(v->node, v->which, lo, hi, (size_t)bins, counts);
-  lua_createtable(L, (int)bins, 0);
-  for (lua_Integer i = 0; i < bins; i++) {
-    lua_pushnumber(L, counts[i]);
-    lua_rawseti(L, -2, i + 1);
-  }
+  bl_pushnumbers(L, counts, (size_t)bins);
   lua_createtable(L, (int)bins + 1, 0);
   for (lua_Integer i = 0; i <= bins; i++) {
     lua_pushnumber(L, i == bins ? hi : lo + (hi - lo) * (double)i / (double)bins);
@@ -409,7 +401,7 @@ static int l_histogram(lua_State *L) {
   return 2;
 }
 
-static int l_tostring(lua_State *L) {
+static int l_hausdorff_tostring(lua_State *L) {
   view_t *v = luaL_checkudata(L, 1, BL_HAUSDORFF);
   if (!v->node) {
     lua_pushliteral(L, "hausdorff result (incomplete)");
@@ -430,7 +422,7 @@ static int l_tostring(lua_State *L) {
   return 1;
 }
 
-static int l_gc(lua_State *L) {
+static int l_hausdorff_gc(lua_State *L) {
   view_t *v = luaL_checkudata(L, 1, BL_HAUSDORFF);
   hd_result_free(v->owned);
   v->owned = NULL;
@@ -438,34 +430,31 @@ static int l_gc(lua_State *L) {
   return 0;
 }
 
-static int l_call(lua_State *L) {
+static int l_hausdorff_call(lua_State *L) {
   lua_remove(L, 1); /* the module table */
-  return l_compute(L);
+  return l_hausdorff_compute(L);
 }
 
 int luaopen_bonelab_hausdorff(lua_State *L) {
   static const luaL_Reg methods[] = {
-    {"percentile", l_percentile},
-    {"values", l_values},
-    {"histogram", l_histogram},
+    {"percentile", l_hausdorff_percentile},
+    {"values", l_hausdorff_values},
+    {"histogram", l_hausdorff_histogram},
     {NULL, NULL},
   };
   static const luaL_Reg meta[] = {
-    {"__index", l_index},
-    {"__tostring", l_tostring},
-    {"__gc", l_gc},
+    {"__tostring", l_hausdorff_tostring},
+    {"__gc", l_hausdorff_gc},
     {NULL, NULL},
   };
-  luaL_newmetatable(L, BL_HAUSDORFF);
-  luaL_setfuncs(L, meta, 0);
   luaL_newlib(L, methods);
-  lua_setfield(L, -2, "methods");
+  bl_newclass(L, BL_HAUSDORFF, -1, meta, l_hausdorff_index);
   lua_pop(L, 1);
   lua_createtable(L, 0, 1);
-  lua_pushcfunction(L, l_compute);
+  lua_pushcfunction(L, l_hausdorff_compute);
   lua_setfield(L, -2, "compute");
   lua_createtable(L, 0, 1);
-  lua_pushcfunction(L, l_call);
+  lua_pushcfunction(L, l_hausdorff_call);
   lua_setfield(L, -2, "__call");
   lua_setmetatable(L, -2);
   return 1;

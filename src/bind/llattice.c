@@ -16,15 +16,7 @@
 
 
 
-typedef struct llattice {
-  lattice_t *lat;
-} llattice_t;
-
-static lattice_t *check_lattice(lua_State *L, int arg) {
-  llattice_t *u = luaL_checkudata(L, arg, BL_LATTICE);
-  if (!u->lat) luaL_error(L, "attempt to use a closed lattice");
-  return u->lat;
-}
+static lattice_t *check_lattice(lua_State *L, int arg) { return bl_checkbox(L, arg, BL_LATTICE); }
 
 /* The lattice at arg, for a method that reads its template: the core keeps a pointer to the template's
  * mesh_t, which m:close() frees while the userdata (the lattice's user value) lives on. */
@@ -36,37 +28,20 @@ static lattice_t *check_lattice_template(lua_State *L, int arg) {
   return lat;
 }
 
-/* Reads a table of n points {x, y, z} at arg into a new array (freed by the caller), or raises. The array
- * is a Lua userdata on the stack, so that an error does not leak it. */
-static double *check_points(lua_State *L, int arg, size_t n, const char *what) {
-  luaL_checktype(L, arg, LUA_TTABLE);
-  lua_Integer len = luaL_len(L, arg);
+/* Reads the list of n points at stack index idx (argument arg, called `what` in the messages) into a new
+ * scratch array (bl_scratch); items are named "<item> i". */
+static double *check_points(lua_State *L, int idx, int arg, size_t n, const char *what, const char *item) {
+  idx = lua_absindex(L, idx);
+  lua_Integer len = lua_istable(L, idx) ? luaL_len(L, idx) : -1;
+  if (len < 0)
+    luaL_argerror(L, arg, lua_pushfstring(L, "%s expects %d points (one per control vertex), got %s", what, (int)n,
+                                          luaL_typename(L, idx)));
   if (len != (lua_Integer)n)
-    luaL_error(L, "%s expects %d points (one per control vertex), got %d", what, (int)n, (int)len);
-  double *x = lua_newuserdatauv(L, 3 * n * sizeof *x + 1, 0);
-  for (size_t i = 0; i < n; i++) {
-    if (lua_geti(L, arg, (lua_Integer)i + 1) != LUA_TTABLE)
-      luaL_error(L, "%s: point %d must be a table {x, y, z}, got %s", what, (int)i + 1, luaL_typename(L, -1));
-    for (int k = 0; k < 3; k++) {
-      lua_geti(L, -1, k + 1);
-      int ok;
-      double v = lua_tonumberx(L, -1, &ok);
-      if (!ok || !isfinite(v))
-        luaL_error(L, "%s: point %d must be {x, y, z} of finite numbers", what, (int)i + 1);
-      x[3 * i + k] = v;
-      lua_pop(L, 1);
-    }
-    lua_pop(L, 1);
-  }
+    luaL_argerror(L, arg, lua_pushfstring(L, "%s expects %d points (one per control vertex), got %d", what, (int)n,
+                                          (int)len));
+  double *x = bl_scratch(L, 3 * n, sizeof *x);
+  bl_topoints(L, idx, arg, n, item, x);
   return x;
-}
-
-static void push_points(lua_State *L, const double *x, size_t n) {
-  lua_createtable(L, (int)n, 0);
-  for (size_t i = 0; i < n; i++) {
-    bl_pushvec3(L, x + 3 * i);
-    lua_rawseti(L, -2, (lua_Integer)i + 1);
-  }
 }
 
 static const char *const new_options[] = {"vertices", "beta", "control", NULL};
@@ -76,33 +51,26 @@ static int l_lattice_new(lua_State *L) {
   bl_checkoptions(L, 2, new_options);
   double beta = bl_optnumber(L, 2, "beta", 2.0);
   const mesh_t *control = NULL;
-  if (lua_istable(L, 2)) {
-    lua_getfield(L, 2, "control");
-    if (!lua_isnil(L, -1)) {
-      if (!luaL_testudata(L, -1, BL_MESH)) luaL_argerror(L, 2, "option 'control': mesh expected");
-      control = lmesh_check(L, -1); /* a closed mesh: "attempt to use a closed mesh" */
-    }
-    lua_pop(L, 1);
+  if (bl_getoption(L, 2, "control") != LUA_TNIL) {
+    if (!luaL_testudata(L, -1, BL_MESH)) luaL_argerror(L, 2, "option 'control': mesh expected");
+    control = lmesh_check(L, -1); /* a closed mesh: "attempt to use a closed mesh" */
   }
+  lua_pop(L, 1);
   lua_Integer n = bl_optinteger(L, 2, "vertices", 0);
   if (!control && n == 0) luaL_argerror(L, 2, "give the control mesh's size {vertices = N} or {control = mesh}");
   if (control && n != 0) luaL_argerror(L, 2, "give either 'vertices' or 'control', not both");
   if (n < 0) luaL_argerror(L, 2, lua_pushfstring(L, "a control mesh needs at least 4 vertices (got %I)", n));
-  llattice_t *u = lua_newuserdatauv(L, sizeof *u, 1); /* closed until the lattice is made */
-  u->lat = NULL;
-  luaL_setmetatable(L, BL_LATTICE);
+  void **box = bl_newbox(L, BL_LATTICE, 1); /* closed until the lattice is made */
   lua_pushvalue(L, 1);
   lua_setiuservalue(L, -2, 1);
   char err[BL_ERRLEN];
-  u->lat = control ? lattice_from_control(tmpl, control, beta, err) : lattice_new(tmpl, (size_t)n, beta, err);
-  if (!u->lat) return luaL_error(L, "cannot make a lattice: %s", err);
+  *box = control ? lattice_from_control(tmpl, control, beta, err) : lattice_new(tmpl, (size_t)n, beta, err);
+  if (!*box) return luaL_error(L, "cannot make a lattice: %s", err);
   return 1;
 }
 
 static int l_lattice_close(lua_State *L) {
-  llattice_t *u = luaL_checkudata(L, 1, BL_LATTICE);
-  lattice_free(u->lat);
-  u->lat = NULL;
+  lattice_free(bl_closebox(L, 1, BL_LATTICE));
   return 0;
 }
 
@@ -130,7 +98,7 @@ static int l_lattice_nfacets(lua_State *L) {
 
 static int l_lattice_deform(lua_State *L) {
   lattice_t *lat = check_lattice_template(L, 1);
-  const double *x = check_points(L, 2, lat->control->nvertices, "deform");
+  const double *x = check_points(L, 2, 2, lat->control->nvertices, "deform", "point");
   char err[BL_ERRLEN];
   mesh_t *m = lattice_deform(lat, x, err);
   if (!m) return luaL_error(L, "%s", err);
@@ -148,52 +116,36 @@ static int l_lattice_weights(lua_State *L) {
   for (size_t e = t->offsets[p]; e < t->offsets[p + 1]; e++) {
     const double *c = t->entry_uvwk + 4 * e;
     lua_createtable(L, 0, 6);
-    lua_pushinteger(L, (lua_Integer)t->entry_facet[e] + 1);
-    lua_setfield(L, -2, "facet");
-    lua_pushnumber(L, c[3] * t->ksum[p]);
-    lua_setfield(L, -2, "k");
-    lua_pushnumber(L, c[3]);
-    lua_setfield(L, -2, "weight");
-    lua_pushnumber(L, c[0]);
-    lua_setfield(L, -2, "u");
-    lua_pushnumber(L, c[1]);
-    lua_setfield(L, -2, "v");
-    lua_pushnumber(L, c[2]);
-    lua_setfield(L, -2, "w");
+    bl_setinteger(L, "facet", (lua_Integer)t->entry_facet[e] + 1);
+    bl_setnumber(L, "k", c[3] * t->ksum[p]);
+    bl_setnumber(L, "weight", c[3]);
+    bl_setnumber(L, "u", c[0]);
+    bl_setnumber(L, "v", c[1]);
+    bl_setnumber(L, "w", c[2]);
     lua_rawseti(L, -2, (lua_Integer)(e - t->offsets[p]) + 1);
   }
   lua_pushboolean(L, t->ksum[p] == 0); /* bound by the fallback: no facet reaches it */
   return 2;
 }
 
-static void setnum(lua_State *L, const char *k, double v) {
-  lua_pushnumber(L, v);
-  lua_setfield(L, -2, k);
-}
-static void setint(lua_State *L, const char *k, lua_Integer v) {
-  lua_pushinteger(L, v);
-  lua_setfield(L, -2, k);
-}
-
 static int l_lattice_info(lua_State *L) {
   lattice_t *lat = check_lattice(L, 1);
   const lattice_build_report_t *b = &lat->build;
   lua_createtable(L, 0, 16);
-  lua_pushboolean(L, b->decimated);
-  lua_setfield(L, -2, "decimated");
-  setint(L, "stages", b->stages);
-  setnum(L, "normal_bound", b->normal_bound);
-  setint(L, "outside_before", (lua_Integer)b->outside_before);
-  setnum(L, "max_outside_before", b->max_outside_before);
-  setint(L, "outside", (lua_Integer)b->outside_after);
-  setnum(L, "max_outside", b->max_outside_after);
-  setint(L, "push_rounds", b->push_rounds);
-  setint(L, "folded", (lua_Integer)b->folded);
-  setint(L, "intersecting", b->intersecting);
-  setnum(L, "beta", lat->map->beta);
-  setint(L, "entries", (lua_Integer)tffd_nnz(lat->map));
-  setint(L, "bytes", (lua_Integer)tffd_bytes(lat->map));
-  setint(L, "unreached", (lua_Integer)lat->map->nunreached);
+  bl_setboolean(L, "decimated", b->decimated);
+  bl_setinteger(L, "stages", b->stages);
+  bl_setnumber(L, "normal_bound", b->normal_bound);
+  bl_setinteger(L, "outside_before", (lua_Integer)b->outside_before);
+  bl_setnumber(L, "max_outside_before", b->max_outside_before);
+  bl_setinteger(L, "outside", (lua_Integer)b->outside_after);
+  bl_setnumber(L, "max_outside", b->max_outside_after);
+  bl_setinteger(L, "push_rounds", b->push_rounds);
+  bl_setinteger(L, "folded", (lua_Integer)b->folded);
+  bl_setinteger(L, "intersecting", b->intersecting);
+  bl_setnumber(L, "beta", lat->map->beta);
+  bl_setinteger(L, "entries", (lua_Integer)tffd_nnz(lat->map));
+  bl_setinteger(L, "bytes", (lua_Integer)tffd_bytes(lat->map));
+  bl_setinteger(L, "unreached", (lua_Integer)lat->map->nunreached);
   return 1;
 }
 
@@ -228,39 +180,38 @@ static int l_lattice_fit(lua_State *L) {
   luaL_argcheck(L, o.threads >= 1, 3, "option 'threads' must be at least 1");
   size_t nc = lat->control->nvertices;
   double *x;
-  if (lua_istable(L, 3) && lua_getfield(L, 3, "start") != LUA_TNIL) {
-    x = check_points(L, lua_gettop(L), nc, "fit (option 'start')");
+  if (bl_getoption(L, 3, "start") != LUA_TNIL) {
+    x = check_points(L, -1, 3, nc, "option 'start'", "option 'start': point");
   } else {
-    x = lua_newuserdatauv(L, 3 * nc * sizeof *x, 0);
+    x = bl_scratch(L, 3 * nc, sizeof *x);
     memcpy(x, lat->control->vertices, 3 * nc * sizeof *x);
   }
   lattice_fit_report_t r;
   char err[BL_ERRLEN];
   if (lattice_fit(lat, target, &o, x, &r, err) != 0) return luaL_error(L, "cannot fit the lattice: %s", err);
-  push_points(L, x, nc);
+  bl_pushpoints(L, x, nc);
   lua_createtable(L, 0, 12);
-  setnum(L, "max", r.max);
-  setnum(L, "p95", r.p95);
-  setnum(L, "mean", r.mean);
-  setnum(L, "start_mean", r.start_mean);
-  setint(L, "rounds", r.rounds);
-  setint(L, "iterations", r.iterations);
-  setnum(L, "time", r.seconds);
-  setnum(L, "closest_time", r.correspond_seconds);
-  setnum(L, "solve_time", r.solve_seconds);
-  setnum(L, "energy", r.energy);
-  lua_pushstring(L, methods[o.method]);
-  lua_setfield(L, -2, "method");
+  bl_setnumber(L, "max", r.max);
+  bl_setnumber(L, "p95", r.p95);
+  bl_setnumber(L, "mean", r.mean);
+  bl_setnumber(L, "start_mean", r.start_mean);
+  bl_setinteger(L, "rounds", r.rounds);
+  bl_setinteger(L, "iterations", r.iterations);
+  bl_setnumber(L, "time", r.seconds);
+  bl_setnumber(L, "closest_time", r.correspond_seconds);
+  bl_setnumber(L, "solve_time", r.solve_seconds);
+  bl_setnumber(L, "energy", r.energy);
+  bl_setstring(L, "method", methods[o.method]);
   return 2;
 }
 
 static int l_lattice_tostring(lua_State *L) {
-  llattice_t *u = luaL_checkudata(L, 1, BL_LATTICE);
-  if (!u->lat) {
+  const lattice_t *lat = bl_tobox(L, 1, BL_LATTICE);
+  if (!lat) {
     lua_pushliteral(L, "lattice (closed)");
   } else {
     lua_pushfstring(L, "lattice (%d control vertices, %d facets, template of %d vertices)",
-                    (int)u->lat->control->nvertices, (int)u->lat->control->nfaces, (int)u->lat->tmpl_nvertices);
+                    (int)lat->control->nvertices, (int)lat->control->nfaces, (int)lat->tmpl_nvertices);
   }
   return 1;
 }
@@ -288,10 +239,6 @@ static const luaL_Reg metamethods[] = {
 
 int luaopen_bonelab_lattice(lua_State *L) {
   luaL_newlib(L, functions);
-  luaL_newmetatable(L, BL_LATTICE);
-  luaL_setfuncs(L, metamethods, 0);
-  lua_pushvalue(L, -2);
-  lua_setfield(L, -2, "__index");
-  lua_pop(L, 1);
+  bl_newclass(L, BL_LATTICE, -1, metamethods, NULL);
   return 1;
 }

@@ -10,22 +10,6 @@
 #include "measure.h"
 #include "measure_long_bone.h"
 
-static int param_index(const char *name) {
-  for (int k = 0; long_bone_param_names[k]; k++)
-    if (strcmp(long_bone_param_names[k], name) == 0) return k;
-  return -1;
-}
-
-static void push_known(lua_State *L) {
-  luaL_Buffer b;
-  luaL_buffinit(L, &b);
-  for (int k = 0; long_bone_param_names[k]; k++) {
-    if (k) luaL_addstring(&b, ", ");
-    luaL_addstring(&b, long_bone_param_names[k]);
-  }
-  luaL_pushresult(&b);
-}
-
 /* Reads the names argument (nil: all; a string; a list of strings) into want[]. */
 static void check_names(lua_State *L, int arg, int want[LONG_BONE_NPARAMS]) {
   if (lua_isnoneornil(L, arg)) {
@@ -39,15 +23,7 @@ static void check_names(lua_State *L, int arg, int want[LONG_BONE_NPARAMS]) {
   for (lua_Integer i = 1; i <= n; i++) {
     if (single) lua_pushvalue(L, arg);
     else lua_geti(L, arg, i);
-    if (lua_type(L, -1) != LUA_TSTRING)
-      luaL_argerror(L, arg, lua_pushfstring(L, "parameter names must be strings, got %s", luaL_typename(L, -1)));
-    const char *name = lua_tostring(L, -1);
-    int k = param_index(name);
-    if (k < 0) {
-      push_known(L);
-      luaL_argerror(L, arg, lua_pushfstring(L, "unknown parameter '%s' (known: %s)", name, lua_tostring(L, -1)));
-    }
-    want[k] = 1;
+    want[bl_toname(L, -1, arg, long_bone_param_names, "parameter")] = 1;
     lua_pop(L, 1);
   }
 }
@@ -85,11 +61,7 @@ static const luaL_Reg functions[] = {
 
 int luaopen_bonelab_measure_core(lua_State *L) {
   luaL_newlib(L, functions);
-  lua_createtable(L, LONG_BONE_NPARAMS, 0);
-  for (int k = 0; k < LONG_BONE_NPARAMS; k++) {
-    lua_pushstring(L, long_bone_param_names[k]);
-    lua_rawseti(L, -2, k + 1);
-  }
+  bl_pushstrings(L, long_bone_param_names);
   lua_setfield(L, -2, "names");
   return 1;
 }

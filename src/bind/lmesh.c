@@ -19,23 +19,15 @@
 
 /* ---- the object ---- */
 
-static mesh_t **tobox(lua_State *L, int arg) { return (mesh_t **)luaL_checkudata(L, arg, BL_MESH); }
-
-mesh_t *lmesh_check(lua_State *L, int arg) {
-  mesh_t **box = tobox(L, arg);
-  if (!*box) luaL_error(L, "attempt to use a closed mesh");
-  return *box;
-}
+mesh_t *lmesh_check(lua_State *L, int arg) { return bl_checkbox(L, arg, BL_MESH); }
 
 mesh_t *lmesh_test(lua_State *L, int arg) {
-  mesh_t **box = (mesh_t **)luaL_testudata(L, arg, BL_MESH);
+  void **box = luaL_testudata(L, arg, BL_MESH);
   return box ? *box : NULL;
 }
 
 static int newbox(lua_State *L) {
-  mesh_t **box = (mesh_t **)lua_newuserdatauv(L, sizeof *box, 1);
-  *box = NULL; /* closed until filled: nothing half-made if the metatable step fails */
-  luaL_setmetatable(L, BL_MESH);
+  bl_newbox(L, BL_MESH, 1);
   return 1;
 }
 
@@ -47,27 +39,25 @@ void lmesh_push(lua_State *L, mesh_t *m) {
     mesh_free(m);
     lua_error(L);
   }
-  *(mesh_t **)lua_touserdata(L, -1) = m;
+  *(void **)lua_touserdata(L, -1) = m;
 }
 
 static int l_mesh_close(lua_State *L) {
-  mesh_t **box = tobox(L, 1);
-  mesh_free(*box);
-  *box = NULL;
+  mesh_free(bl_closebox(L, 1, BL_MESH));
   return 0;
 }
 
 static int l_mesh_tostring(lua_State *L) {
-  mesh_t **box = tobox(L, 1);
-  if (!*box) {
+  const mesh_t *m = bl_tobox(L, 1, BL_MESH);
+  if (!m) {
     lua_pushliteral(L, "mesh (closed)");
     return 1;
   }
   double lo[3], hi[3];
-  mesh_bbox(*box, lo, hi);
+  mesh_bbox(m, lo, hi);
   char buf[160];
-  snprintf(buf, sizeof buf, "mesh: %zu vertices, %zu faces, %.1f x %.1f x %.1f mm", (*box)->nvertices,
-           (*box)->nfaces, hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  snprintf(buf, sizeof buf, "mesh: %zu vertices, %zu faces, %.1f x %.1f x %.1f mm", m->nvertices, m->nfaces,
+           hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
   lua_pushstring(L, buf);
   return 1;
 }
@@ -95,35 +85,16 @@ static size_t checklength(lua_State *L, int arg, const char *what) {
   return (size_t)n;
 }
 
-/* Reads item i of the table at arg, itself a table of three numbers, into v (doubles or indices). */
-static void checktriple(lua_State *L, int arg, size_t i, const char *what, double v[3]) {
-  if (lua_rawgeti(L, arg, (lua_Integer)i + 1) != LUA_TTABLE)
-    luaL_argerror(L, arg, lua_pushfstring(L, "%s %d: table of 3 numbers expected, got %s", what, (int)i + 1,
-                                          luaL_typename(L, -1)));
-  for (int k = 0; k < 3; k++) {
-    int isnum = 0;
-    lua_rawgeti(L, -1, k + 1);
-    v[k] = lua_tonumberx(L, -1, &isnum);
-    if (!isnum || !isfinite(v[k]))
-      luaL_argerror(L, arg, lua_pushfstring(L, "%s %d: item %d is not a finite number", what, (int)i + 1, k + 1));
-    lua_pop(L, 1);
-  }
-  lua_pop(L, 1);
-}
-
-/* Fills dst (n by 3) from a Lua table of {x, y, z}. */
-static void checkpoints(lua_State *L, int arg, size_t n, double *dst) {
-  for (size_t i = 0; i < n; i++) checktriple(L, arg, i, "vertex", dst + 3 * i);
-}
-
 static int l_mesh_from(lua_State *L) {
   size_t nv = checklength(L, 1, "vertices"), nf = checklength(L, 2, "faces");
   mesh_t *m = mesh_new(nv, nf);
   lmesh_push(L, m); /* owned by Lua from here, so errors below free it */
-  checkpoints(L, 1, nv, m->vertices);
+  bl_topoints(L, 1, 1, nv, "vertex", m->vertices);
   for (size_t f = 0; f < nf; f++) {
     double t[3];
-    checktriple(L, 2, f, "face", t);
+    lua_geti(L, 2, (lua_Integer)f + 1);
+    bl_topoint(L, -1, 2, "face", (lua_Integer)f + 1, t);
+    lua_pop(L, 1);
     for (int k = 0; k < 3; k++) {
       if (t[k] != floor(t[k]) || t[k] < 1 || t[k] > (double)nv)
         luaL_argerror(L, 2, t[k] == floor(t[k]) && fabs(t[k]) < 1e15
@@ -189,17 +160,10 @@ static int l_mesh_save(lua_State *L) {
     luaL_argerror(L, 3, lua_pushfstring(L, "option 'labels': the mesh has no label set '%s'", o.labels));
   luaL_argcheck(L, !(o.field && o.labels), 3, "options 'field' and 'labels' exclude each other");
   luaL_argcheck(L, !o.colors || o.labels, 3, "option 'colors' needs option 'labels'");
-  if (!lua_isnoneornil(L, 3) && lua_getfield(L, 3, "range") != LUA_TNIL) {
-    double r[3] = {0, 0, 0};
-    luaL_argcheck(L, lua_istable(L, -1) && luaL_len(L, -1) == 2, 3, "option 'range': {min, max} expected");
-    for (int k = 0; k < 2; k++) {
-      lua_rawgeti(L, -1, k + 1);
-      r[k] = luaL_checknumber(L, -1);
-      lua_pop(L, 1);
-    }
-    luaL_argcheck(L, r[0] < r[1], 3, "option 'range': min must be below max");
-    o.range_min = r[0];
-    o.range_max = r[1];
+  double range[2];
+  if (bl_optrange(L, 3, "range", range)) {
+    o.range_min = range[0];
+    o.range_max = range[1];
   }
   char err[BL_ERRLEN];
   if (mesh_save(m, path, &o, err) != 0) return bl_fail(L, err);
@@ -233,17 +197,9 @@ static int l_mesh_vertex(lua_State *L) {
   return 3;
 }
 
-static void pushpoints(lua_State *L, const double *p, size_t n) {
-  lua_createtable(L, (int)n, 0);
-  for (size_t i = 0; i < n; i++) {
-    bl_pushvec3(L, p + 3 * i);
-    lua_rawseti(L, -2, (lua_Integer)i + 1);
-  }
-}
-
 static int l_mesh_vertices(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
-  pushpoints(L, m->vertices, m->nvertices);
+  bl_pushpoints(L, m->vertices, m->nvertices);
   return 1;
 }
 
@@ -264,15 +220,15 @@ static int l_mesh_faces(lua_State *L) {
 static int l_mesh_bbox(lua_State *L) {
   double lo[3], hi[3];
   mesh_bbox(lmesh_check(L, 1), lo, hi);
-  bl_pushvec3(L, lo);
-  bl_pushvec3(L, hi);
+  bl_pushpoint(L, lo);
+  bl_pushpoint(L, hi);
   return 2;
 }
 
 static int l_mesh_centroid(lua_State *L) {
   double c[3];
   mesh_centroid(lmesh_check(L, 1), c);
-  bl_pushvec3(L, c);
+  bl_pushpoint(L, c);
   return 1;
 }
 
@@ -288,10 +244,9 @@ static int l_mesh_volume(lua_State *L) {
 
 static int l_mesh_normals(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
-  /* a userdata buffer, so that an error while building the table leaks nothing */
-  double *n = (double *)lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * 3 * sizeof *n, 0);
+  double *n = bl_scratch(L, 3 * m->nvertices, sizeof *n); /* an error while building the table leaks nothing */
   mesh_vertex_normals(m, n);
-  pushpoints(L, n, m->nvertices);
+  bl_pushpoints(L, n, m->nvertices);
   return 1;
 }
 
@@ -324,8 +279,8 @@ static int l_mesh_set_vertices(lua_State *L) {
     luaL_argerror(L, 2, lua_pushfstring(L, "%I vertices expected, got %I", (lua_Integer)m->nvertices,
                                         (lua_Integer)n));
   /* read everything before changing anything, so a bad item leaves the mesh as it was */
-  double *p = (double *)lua_newuserdatauv(L, (n ? n : 1) * 3 * sizeof *p, 0);
-  checkpoints(L, 2, n, p);
+  double *p = bl_scratch(L, 3 * n, sizeof *p);
+  bl_topoints(L, 2, 2, n, "vertex", p);
   memcpy(m->vertices, p, n * 3 * sizeof *p);
   mesh_touch(m);
   lua_settop(L, 1);
@@ -336,7 +291,7 @@ static int l_mesh_set_vertices(lua_State *L) {
  * `uniform`. Returns the index of the next argument. */
 static int checkvector(lua_State *L, int arg, double v[3], int uniform) {
   if (lua_istable(L, arg)) {
-    bl_checkvec3(L, arg, v);
+    bl_checkpoint(L, arg, v);
     return arg + 1;
   }
   v[0] = bl_checkfinite(L, arg);
@@ -379,11 +334,11 @@ static int l_mesh_rotate(lua_State *L) {
   if (lua_type(L, 2) == LUA_TSTRING)
     axis[checkaxis(L, 2)] = 1;
   else
-    bl_checkvec3(L, 2, axis);
+    bl_topoint(L, 2, 2, "axis", 0, axis);
   luaL_argcheck(L, axis[0] != 0 || axis[1] != 0 || axis[2] != 0, 2, "axis must not be zero");
   double degrees = bl_checkfinite(L, 3);
   int has_centre = !lua_isnoneornil(L, 4);
-  if (has_centre) bl_checkvec3(L, 4, centre);
+  if (has_centre) bl_topoint(L, 4, 4, "centre", 0, centre);
   mesh_rotate(m, axis, degrees, has_centre ? centre : NULL);
   lua_settop(L, 1);
   return 1;
@@ -396,37 +351,10 @@ static int l_mesh_mirror(lua_State *L) {
   return 1;
 }
 
-/* Reads a 4x4 matrix given as 4 rows of 4 numbers, or as 16 numbers row by row. */
-static void checkmatrix(lua_State *L, int arg, double M[16]) {
-  luaL_checktype(L, arg, LUA_TTABLE);
-  int nested = lua_rawgeti(L, arg, 1) == LUA_TTABLE;
-  lua_pop(L, 1);
-  lua_Integer n = luaL_len(L, arg);
-  if (n != (nested ? 4 : 16)) luaL_argerror(L, arg, "4x4 matrix expected (4 rows of 4, or 16 numbers)");
-  for (int i = 0; i < 16; i++) {
-    int isnum = 0;
-    if (nested) {
-      if (lua_rawgeti(L, arg, i / 4 + 1) != LUA_TTABLE || luaL_len(L, -1) != 4)
-        luaL_argerror(L, arg, lua_pushfstring(L, "row %d: 4 numbers expected", i / 4 + 1));
-      lua_rawgeti(L, -1, i % 4 + 1);
-      M[i] = lua_tonumberx(L, -1, &isnum);
-      lua_pop(L, 2);
-    } else {
-      lua_rawgeti(L, arg, i + 1);
-      M[i] = lua_tonumberx(L, -1, &isnum);
-      lua_pop(L, 1);
-    }
-    if (!isnum || !isfinite(M[i]))
-      luaL_argerror(L, arg, lua_pushfstring(L, "entry (%d, %d) is not a finite number", i / 4 + 1, i % 4 + 1));
-  }
-  if (M[12] != 0 || M[13] != 0 || M[14] != 0 || M[15] != 1)
-    luaL_argerror(L, arg, "last row must be 0 0 0 1 (affine transforms only)");
-}
-
 static int l_mesh_transform(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
   double M[16];
-  checkmatrix(L, 2, M);
+  bl_checkmatrix4(L, 2, M);
   mesh_transform(m, M);
   lua_settop(L, 1);
   return 1;
@@ -434,11 +362,7 @@ static int l_mesh_transform(lua_State *L) {
 
 /* ---- checks and repairs ---- */
 
-#define SETINT(field)                                   \
-  do {                                                  \
-    lua_pushinteger(L, (lua_Integer)r.field);           \
-    lua_setfield(L, -2, #field);                        \
-  } while (0)
+#define SETINT(field) bl_setinteger(L, #field, (lua_Integer)r.field)
 
 static int l_mesh_check(lua_State *L) {
   mesh_report_t r;
@@ -457,12 +381,9 @@ static int l_mesh_check(lua_State *L) {
   SETINT(unreferenced_vertices);
   SETINT(components);
   SETINT(nonfinite);
-  lua_pushboolean(L, r.closed);
-  lua_setfield(L, -2, "closed");
-  lua_pushboolean(L, r.oriented);
-  lua_setfield(L, -2, "oriented");
-  lua_pushboolean(L, r.outward);
-  lua_setfield(L, -2, "outward");
+  bl_setboolean(L, "closed", r.closed);
+  bl_setboolean(L, "oriented", r.oriented);
+  bl_setboolean(L, "outward", r.outward);
   return 1;
 }
 
@@ -507,14 +428,8 @@ static int l_mesh_set_field(lua_State *L) {
   if (n != m->nvertices)
     luaL_argerror(L, 3, lua_pushfstring(L, "%I values expected (one per vertex), got %I",
                                         (lua_Integer)m->nvertices, (lua_Integer)n));
-  double *v = (double *)lua_newuserdatauv(L, (n ? n : 1) * sizeof *v, 0);
-  for (size_t i = 0; i < n; i++) {
-    int isnum = 0;
-    lua_rawgeti(L, 3, (lua_Integer)i + 1);
-    v[i] = lua_tonumberx(L, -1, &isnum);
-    if (!isnum) luaL_argerror(L, 3, lua_pushfstring(L, "value %I is not a number", (lua_Integer)i + 1));
-    lua_pop(L, 1);
-  }
+  double *v = bl_scratch(L, n, sizeof *v);
+  bl_tonumbers(L, 3, 3, n, "value", v);
   char err[BL_ERRLEN];
   if (mesh_set_field(m, name, v, err) != 0) return luaL_error(L, "%s", err);
   lua_settop(L, 1);
@@ -525,11 +440,7 @@ static int l_mesh_field(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
   const mesh_field_t *f = mesh_get_field(m, luaL_checkstring(L, 2));
   if (!f) return bl_fail(L, lua_pushfstring(L, "the mesh has no field '%s'", lua_tostring(L, 2)));
-  lua_createtable(L, (int)m->nvertices, 0);
-  for (size_t i = 0; i < m->nvertices; i++) {
-    lua_pushnumber(L, f->values[i]);
-    lua_rawseti(L, -2, (lua_Integer)i + 1);
-  }
+  bl_pushnumbers(L, f->values, m->nvertices);
   return 1;
 }
 
@@ -571,7 +482,7 @@ static size_t checklabelnames(lua_State *L, int arg, mesh_label_name_t **names) 
   luaL_checktype(L, arg, LUA_TTABLE);
   size_t n = 0;
   for (lua_pushnil(L); lua_next(L, arg); lua_pop(L, 1)) n++;
-  *names = (mesh_label_name_t *)lua_newuserdatauv(L, (n ? n : 1) * sizeof **names, 0);
+  *names = bl_scratch(L, n, sizeof **names);
   size_t i = 0;
   for (lua_pushnil(L); lua_next(L, arg); lua_pop(L, 1), i++) {
     int isint = 0;
@@ -602,7 +513,7 @@ static int l_mesh_set_labels(lua_State *L) {
   if (n != m->nvertices)
     luaL_argerror(L, 3, lua_pushfstring(L, "%I labels expected (one per vertex), got %I",
                                         (lua_Integer)m->nvertices, (lua_Integer)n));
-  int32_t *v = (int32_t *)lua_newuserdatauv(L, (n ? n : 1) * sizeof *v, 0);
+  int32_t *v = bl_scratch(L, n, sizeof *v);
   for (size_t i = 0; i < n; i++) v[i] = checklabel(L, 3, (lua_Integer)i + 1);
   mesh_label_name_t *names;
   size_t nnames = checklabelnames(L, 4, &names);
@@ -670,10 +581,6 @@ static const luaL_Reg metamethods[] = {
 
 int luaopen_bonelab_mesh(lua_State *L) {
   luaL_newlib(L, functions);
-  luaL_newmetatable(L, BL_MESH);
-  luaL_setfuncs(L, metamethods, 0);
-  lua_pushvalue(L, -2);
-  lua_setfield(L, -2, "__index");
-  lua_pop(L, 1);
+  bl_newclass(L, BL_MESH, -1, metamethods, NULL);
   return 1;
 }

@@ -14,25 +14,15 @@
 #define BL_REGRESSION "bonelab.regression"
 #define STATE_VERSION 1
 
-typedef struct lregression {
-  regression_t *r;
-} lregression_t;
-
 static const char *const kinds[] = {"linear", "poly", "ridge", NULL};
 
-static regression_t *check_regression(lua_State *L, int arg) {
-  lregression_t *u = luaL_checkudata(L, arg, BL_REGRESSION);
-  if (!u->r) luaL_error(L, "attempt to use a closed regression");
-  return u->r;
-}
+static regression_t *check_regression(lua_State *L, int arg) { return bl_checkbox(L, arg, BL_REGRESSION); }
 
-/* The closed userdata, on the stack, with a copy of the names (or nil) at index `names` as user value 1: the
+/* The closed box, on the stack, with a copy of the names (or nil) at index `names` as user value 1: the
  * caller's table stays the caller's, so that changing it later does not rename the parameters. */
-static lregression_t *new_userdata(lua_State *L, int names) {
+static void **new_box(lua_State *L, int names) {
   names = lua_absindex(L, names);
-  lregression_t *u = lua_newuserdatauv(L, sizeof *u, 2);
-  u->r = NULL;
-  luaL_setmetatable(L, BL_REGRESSION);
+  void **box = bl_newbox(L, BL_REGRESSION, 2);
   if (lua_istable(L, names)) {
     lua_Integer k = luaL_len(L, names);
     lua_createtable(L, (int)k, 0);
@@ -46,12 +36,7 @@ static lregression_t *new_userdata(lua_State *L, int names) {
   lua_setiuservalue(L, -2, 1);
   lua_newtable(L);
   lua_setiuservalue(L, -2, 2);
-  return u;
-}
-
-/* Scratch doubles owned by a userdata on the stack, so that a raised error frees them. */
-static double *scratch(lua_State *L, size_t n) {
-  return lua_newuserdatauv(L, (n ? n : 1) * sizeof(double), 0);
+  return box;
 }
 
 /* Reads the value on top (popping it) as parameter `what` of sample i: a finite number, or raises. */
@@ -117,20 +102,15 @@ static void read_params(lua_State *L, int arg, int row, int names, size_t k, siz
 static size_t read_outputs(lua_State *L, int arg, int row, size_t i, double *y) {
   row = lua_absindex(L, row);
   size_t len = (size_t)lua_rawlen(L, row), d = 0;
+  char what[48];
+  snprintf(what, sizeof what, "sample %d: output point", (int)i + 1);
   for (size_t a = 1; a <= len; a++) {
     int t = lua_geti(L, row, (lua_Integer)a);
     if (t == LUA_TTABLE) {
-      for (int c = 1; c <= 3; c++) {
-        lua_geti(L, -1, c);
-        int ok;
-        double v = lua_tonumberx(L, -1, &ok);
-        if (!ok || !isfinite(v))
-          luaL_argerror(L, arg, lua_pushfstring(L, "sample %d: output point %d must be {x, y, z} of finite numbers",
-                                                (int)i + 1, (int)a));
-        if (y) y[d] = v;
-        d++;
-        lua_pop(L, 1);
-      }
+      double p[3];
+      bl_topoint(L, -1, arg, what, (lua_Integer)a, p);
+      if (y) memcpy(y + d, p, sizeof p);
+      d += 3;
     } else {
       int ok;
       double v = lua_tonumberx(L, -1, &ok);
@@ -147,19 +127,15 @@ static size_t read_outputs(lua_State *L, int arg, int row, size_t i, double *y) 
 
 /* Optional k numbers at opts[name] into v; returns v or NULL. */
 static const double *opt_vector(lua_State *L, int arg, const char *name, size_t k, double *v) {
-  if (lua_isnoneornil(L, arg) || lua_getfield(L, arg, name) == LUA_TNIL) {
-    if (!lua_isnoneornil(L, arg)) lua_pop(L, 1);
+  if (bl_getoption(L, arg, name) == LUA_TNIL) {
+    lua_pop(L, 1);
     return NULL;
   }
   if (!lua_istable(L, -1) || lua_rawlen(L, -1) != k)
     luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': a list of %d numbers expected", name, (int)k));
-  for (size_t j = 0; j < k; j++) {
-    lua_geti(L, -1, (lua_Integer)j + 1);
-    int ok;
-    v[j] = lua_tonumberx(L, -1, &ok);
-    if (!ok) luaL_argerror(L, arg, lua_pushfstring(L, "option '%s': item %d is not a number", name, (int)j + 1));
-    lua_pop(L, 1);
-  }
+  char item[64];
+  snprintf(item, sizeof item, "option '%s': item", name);
+  bl_tonumbers(L, -1, arg, k, item, v);
   lua_pop(L, 1);
   return v;
 }
@@ -188,21 +164,18 @@ static int l_regression_fit(lua_State *L) {
   o.interactions = bl_optboolean(L, 3, "interactions", 1);
   o.rcond = bl_optnumber(L, 3, "rcond", o.rcond);
   int quiet = bl_optboolean(L, 3, "quiet", 0);
-  if (lua_istable(L, 3)) {
-    int t = lua_getfield(L, 3, "lambda");
-    if (t == LUA_TSTRING && strcmp(lua_tostring(L, -1), "loo") == 0)
-      o.lambda = REGRESSION_LAMBDA_LOO;
-    else if (t == LUA_TNUMBER)
-      o.lambda = lua_tonumber(L, -1);
-    else if (t != LUA_TNIL)
-      luaL_argerror(L, 3, "option 'lambda': a number >= 0 or \"loo\" expected");
-    lua_pop(L, 1);
-    if (t != LUA_TNIL && o.kind != REGRESSION_RIDGE) luaL_argerror(L, 3, "option 'lambda' is for kind = \"ridge\"");
-    if (t == LUA_TNUMBER && !(o.lambda >= 0 && isfinite(o.lambda)))
-      luaL_argerror(L, 3, "option 'lambda': a number >= 0 or \"loo\" expected");
-  }
-  if (lua_istable(L, 3)) lua_getfield(L, 3, "names");
-  else lua_pushnil(L);
+  int t = bl_getoption(L, 3, "lambda");
+  if (t == LUA_TSTRING && strcmp(lua_tostring(L, -1), "loo") == 0)
+    o.lambda = REGRESSION_LAMBDA_LOO;
+  else if (t == LUA_TNUMBER)
+    o.lambda = lua_tonumber(L, -1);
+  else if (t != LUA_TNIL)
+    luaL_argerror(L, 3, "option 'lambda': a number >= 0 or \"loo\" expected");
+  lua_pop(L, 1);
+  if (t != LUA_TNIL && o.kind != REGRESSION_RIDGE) luaL_argerror(L, 3, "option 'lambda' is for kind = \"ridge\"");
+  if (t == LUA_TNUMBER && !(o.lambda >= 0 && isfinite(o.lambda)))
+    luaL_argerror(L, 3, "option 'lambda': a number >= 0 or \"loo\" expected");
+  bl_getoption(L, 3, "names");
   int names = lua_gettop(L);
   int has_names = !lua_isnil(L, names);
   size_t n = (size_t)luaL_len(L, 1);
@@ -223,7 +196,7 @@ static int l_regression_fit(lua_State *L) {
   size_t d = read_outputs(L, 2, -1, 0, NULL);
   lua_pop(L, 1);
   if (d == 0) luaL_argerror(L, 2, "sample 1: no outputs");
-  double *P = scratch(L, n * k), *Y = scratch(L, n * d);
+  double *P = bl_scratch(L, n * k, sizeof(double)), *Y = bl_scratch(L, n * d, sizeof(double));
   for (size_t i = 0; i < n; i++) {
     if (lua_geti(L, 1, (lua_Integer)i + 1) != LUA_TTABLE)
       luaL_argerror(L, 1, lua_pushfstring(L, "sample %d: a table of parameters expected, got %s", (int)i + 1,
@@ -242,18 +215,18 @@ static int l_regression_fit(lua_State *L) {
     read_outputs(L, 2, -1, i, Y + i * d);
     lua_pop(L, 1);
   }
-  double *center = scratch(L, k), *scale = scratch(L, k);
+  double *center = bl_scratch(L, k, sizeof(double)), *scale = bl_scratch(L, k, sizeof(double));
   o.center = opt_vector(L, 3, "center", k, center);
   o.scale = opt_vector(L, 3, "scale", k, scale);
   if (n < k + 1)
     luaL_argerror(L, 1, lua_pushfstring(L, "%d samples for %d parameters: a regression needs at least "
                                         "parameters + 1 = %d samples", (int)n, (int)k, (int)k + 1));
-  lregression_t *u = new_userdata(L, names);
+  void **box = new_box(L, names);
   int ud = lua_gettop(L);
   char err[BL_ERRLEN];
-  u->r = regression_fit(P, n, k, Y, d, &o, err);
-  if (!u->r) return luaL_error(L, "cannot fit the regression: %s", err);
-  push_warnings(L, ud, u->r, quiet);
+  *box = regression_fit(P, n, k, Y, d, &o, err);
+  if (!*box) return luaL_error(L, "cannot fit the regression: %s", err);
+  push_warnings(L, ud, *box, quiet);
   return 1;
 }
 
@@ -319,18 +292,10 @@ static void check_point(lua_State *L, int ud, int arg, const regression_t *r, do
   else lua_pop(L, 1);
 }
 
-static void push_row(lua_State *L, const double *v, size_t d) {
-  lua_createtable(L, (int)d, 0);
-  for (size_t c = 0; c < d; c++) {
-    lua_pushnumber(L, v[c]);
-    lua_rawseti(L, -2, (lua_Integer)c + 1);
-  }
-}
-
 static void push_rows(lua_State *L, const double *v, size_t n, size_t d) {
   lua_createtable(L, (int)n, 0);
   for (size_t i = 0; i < n; i++) {
-    push_row(L, v + i * d, d);
+    bl_pushnumbers(L, v + i * d, d);
     lua_rawseti(L, -2, (lua_Integer)i + 1);
   }
 }
@@ -338,10 +303,10 @@ static void push_rows(lua_State *L, const double *v, size_t n, size_t d) {
 /* reg:predict(p) -> {y_1, ..., y_d} */
 static int l_regression_predict(lua_State *L) {
   const regression_t *r = check_regression(L, 1);
-  double *p = scratch(L, r->k), *y = scratch(L, r->d);
+  double *p = bl_scratch(L, r->k, sizeof(double)), *y = bl_scratch(L, r->d, sizeof(double));
   check_point(L, 1, 2, r, p);
   regression_predict(r, p, y);
-  push_row(L, y, r->d);
+  bl_pushnumbers(L, y, r->d);
   return 1;
 }
 
@@ -387,7 +352,7 @@ static int l_regression_coefficients(lua_State *L) {
   bl_checkoptions(L, 2, known);
   int standardised = bl_optboolean(L, 2, "standardised", r->degree > 1) || r->degree > 1;
   size_t rows = standardised ? r->m + 1 : r->k + 1;
-  double *c = scratch(L, rows * r->d);
+  double *c = bl_scratch(L, rows * r->d, sizeof(double));
   if (standardised) regression_polynomial(r, c);
   else regression_linear_coefficients(r, c);
   lua_createtable(L, 0, 5);
@@ -395,11 +360,10 @@ static int l_regression_coefficients(lua_State *L) {
   lua_setfield(L, -2, "terms");
   push_rows(L, c, rows, r->d);
   lua_setfield(L, -2, "values");
-  lua_pushboolean(L, standardised);
-  lua_setfield(L, -2, "standardised");
-  push_row(L, r->center, r->k);
+  bl_setboolean(L, "standardised", standardised);
+  bl_pushnumbers(L, r->center, r->k);
   lua_setfield(L, -2, "center");
-  push_row(L, r->scale, r->k);
+  bl_pushnumbers(L, r->scale, r->k);
   lua_setfield(L, -2, "scale");
   return 1;
 }
@@ -422,43 +386,34 @@ static int l_regression_loo(lua_State *L) {
     lua_rawseti(L, -2, (lua_Integer)i + 1);
   }
   lua_setfield(L, -2, "errors");
-  push_row(L, r->hat, n);
+  bl_pushnumbers(L, r->hat, n);
   lua_setfield(L, -2, "hat");
-  lua_pushnumber(L, r->loo_mse);
-  lua_setfield(L, -2, "mse");
-  lua_pushnumber(L, r->fit_mse);
-  lua_setfield(L, -2, "fit_mse");
-  lua_pushinteger(L, (lua_Integer)r->loo_refits);
-  lua_setfield(L, -2, "refits");
+  bl_setnumber(L, "mse", r->loo_mse);
+  bl_setnumber(L, "fit_mse", r->fit_mse);
+  bl_setinteger(L, "refits", (lua_Integer)r->loo_refits);
   return 1;
+}
+
+/* The fields that say which map r is, in the table on top (info and state have them). */
+static void set_kind(lua_State *L, const regression_t *r) {
+  bl_setstring(L, "kind", kinds[r->kind]);
+  bl_setinteger(L, "degree", r->degree);
+  bl_setboolean(L, "interactions", r->interactions);
+  bl_setnumber(L, "lambda", r->lambda);
 }
 
 static int l_regression_info(lua_State *L) {
   const regression_t *r = check_regression(L, 1);
   lua_createtable(L, 0, 12);
-  lua_pushstring(L, kinds[r->kind]);
-  lua_setfield(L, -2, "kind");
-  lua_pushinteger(L, r->degree);
-  lua_setfield(L, -2, "degree");
-  lua_pushboolean(L, r->interactions);
-  lua_setfield(L, -2, "interactions");
-  lua_pushnumber(L, r->lambda);
-  lua_setfield(L, -2, "lambda");
-  lua_pushinteger(L, (lua_Integer)r->rank);
-  lua_setfield(L, -2, "rank");
-  lua_pushinteger(L, (lua_Integer)r->n);
-  lua_setfield(L, -2, "samples");
-  lua_pushinteger(L, (lua_Integer)r->k);
-  lua_setfield(L, -2, "parameters");
-  lua_pushinteger(L, (lua_Integer)r->d);
-  lua_setfield(L, -2, "outputs");
-  lua_pushinteger(L, (lua_Integer)r->m);
-  lua_setfield(L, -2, "terms");
+  set_kind(L, r);
+  bl_setinteger(L, "rank", (lua_Integer)r->rank);
+  bl_setinteger(L, "samples", (lua_Integer)r->n);
+  bl_setinteger(L, "parameters", (lua_Integer)r->k);
+  bl_setinteger(L, "outputs", (lua_Integer)r->d);
+  bl_setinteger(L, "terms", (lua_Integer)r->m);
   if (r->n) {
-    lua_pushnumber(L, r->fit_mse);
-    lua_setfield(L, -2, "fit_mse");
-    lua_pushnumber(L, r->loo_mse);
-    lua_setfield(L, -2, "loo_mse");
+    bl_setnumber(L, "fit_mse", r->fit_mse);
+    bl_setnumber(L, "loo_mse", r->loo_mse);
   }
   push_names(L, 1, r->k);
   lua_setfield(L, -2, "names");
@@ -468,27 +423,19 @@ static int l_regression_info(lua_State *L) {
 /* reg:state() -> a table of plain numbers and strings from which regression.restore rebuilds the map */
 static int l_regression_state(lua_State *L) {
   const regression_t *r = check_regression(L, 1);
-  double *c = scratch(L, (r->m + 1) * r->d);
+  double *c = bl_scratch(L, (r->m + 1) * r->d, sizeof(double));
   regression_polynomial(r, c);
   lua_createtable(L, 0, 10);
-  lua_pushinteger(L, STATE_VERSION);
-  lua_setfield(L, -2, "version");
-  lua_pushstring(L, kinds[r->kind]);
-  lua_setfield(L, -2, "kind");
-  lua_pushinteger(L, r->degree);
-  lua_setfield(L, -2, "degree");
-  lua_pushboolean(L, r->interactions);
-  lua_setfield(L, -2, "interactions");
-  lua_pushnumber(L, r->lambda);
-  lua_setfield(L, -2, "lambda");
+  bl_setinteger(L, "version", STATE_VERSION);
+  set_kind(L, r);
   lua_getiuservalue(L, 1, 1);
   if (lua_istable(L, -1)) push_names(L, 1, r->k);
   else lua_pushnil(L);
   lua_setfield(L, -3, "names");
   lua_pop(L, 1);
-  push_row(L, r->center, r->k);
+  bl_pushnumbers(L, r->center, r->k);
   lua_setfield(L, -2, "center");
-  push_row(L, r->scale, r->k);
+  bl_pushnumbers(L, r->scale, r->k);
   lua_setfield(L, -2, "scale");
   push_rows(L, c, r->m + 1, r->d);
   lua_setfield(L, -2, "polynomial");
@@ -529,7 +476,7 @@ static int l_regression_restore(lua_State *L) {
   size_t k = (size_t)lua_rawlen(L, -1);
   lua_pop(L, 1);
   if (k == 0) luaL_argerror(L, 1, "field 'center': a list of numbers expected");
-  double *center = scratch(L, k), *scale = scratch(L, k);
+  double *center = bl_scratch(L, k, sizeof(double)), *scale = bl_scratch(L, k, sizeof(double));
   opt_vector(L, 1, "center", k, center);
   opt_vector(L, 1, "scale", k, scale) ? (void)0 : (void)luaL_argerror(L, 1, "field 'scale' missing");
   size_t m = regression_nterms(k, degree, interactions);
@@ -541,7 +488,7 @@ static int l_regression_restore(lua_State *L) {
   size_t d = lua_istable(L, -1) ? (size_t)lua_rawlen(L, -1) : 0;
   lua_pop(L, 1);
   if (d == 0) luaL_argerror(L, 1, "field 'polynomial': rows of numbers expected");
-  double *c = scratch(L, (m + 1) * d);
+  double *c = bl_scratch(L, (m + 1) * d, sizeof(double));
   for (size_t l = 0; l <= m; l++) {
     lua_geti(L, poly, (lua_Integer)l + 1);
     read_polynomial_row(L, l, d, c + l * d);
@@ -550,23 +497,20 @@ static int l_regression_restore(lua_State *L) {
   if (lua_getfield(L, 1, "names") != LUA_TNIL && check_names(L, lua_gettop(L), 1) != k)
     luaL_argerror(L, 1, "field 'names': one name per parameter expected");
   int names = lua_gettop(L);
-  lregression_t *u = new_userdata(L, names);
+  void **box = new_box(L, names);
   char err[BL_ERRLEN];
-  u->r = regression_restore(kind, degree, interactions, k, d, center, scale, lambda, c, err);
-  if (!u->r) return luaL_error(L, "cannot restore the regression: %s", err);
+  *box = regression_restore(kind, degree, interactions, k, d, center, scale, lambda, c, err);
+  if (!*box) return luaL_error(L, "cannot restore the regression: %s", err);
   return 1;
 }
 
 static int l_regression_close(lua_State *L) {
-  lregression_t *u = luaL_checkudata(L, 1, BL_REGRESSION);
-  regression_free(u->r);
-  u->r = NULL;
+  regression_free(bl_closebox(L, 1, BL_REGRESSION));
   return 0;
 }
 
 static int l_regression_tostring(lua_State *L) {
-  lregression_t *u = luaL_checkudata(L, 1, BL_REGRESSION);
-  const regression_t *r = u->r;
+  const regression_t *r = bl_tobox(L, 1, BL_REGRESSION);
   if (!r) {
     lua_pushliteral(L, "regression (closed)");
     return 1;
@@ -622,11 +566,6 @@ static const luaL_Reg metamethods[] = {
 
 int luaopen_bonelab_regression(lua_State *L) {
   luaL_newlib(L, functions);
-  luaL_newmetatable(L, BL_REGRESSION);
-  luaL_setfuncs(L, metamethods, 0);
-  lua_pushvalue(L, -2);
-  lua_pushcclosure(L, l_regression_index, 1);
-  lua_setfield(L, -2, "__index");
-  lua_pop(L, 1);
+  bl_newclass(L, BL_REGRESSION, -1, metamethods, l_regression_index);
   return 1;
 }

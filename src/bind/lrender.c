@@ -1,7 +1,7 @@
 /* lrender: the bonelab.render C module (see lrender.h). */
 #include <lauxlib.h>
 #include <lua.h>
-#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -15,28 +15,21 @@ static const char *const png_options[] = {"values", "field", "range", "map", "wi
 
 /* Reads opts.values (a table of #m numbers) or opts.field (a field of m) into a new array, or NULL. */
 static double *check_values(lua_State *L, int opts, const mesh_t *m) {
-  if (!lua_istable(L, opts)) return NULL;
-  lua_getfield(L, opts, "values");
-  lua_getfield(L, opts, "field");
+  bl_getoption(L, opts, "values");
+  bl_getoption(L, opts, "field");
   if (!lua_isnil(L, -2) && !lua_isnil(L, -1)) luaL_argerror(L, opts, "give either option 'values' or 'field'");
   double *v = NULL;
   if (lua_isstring(L, -1)) {
     const mesh_field_t *f = mesh_get_field(m, lua_tostring(L, -1));
     if (!f) luaL_argerror(L, opts, lua_pushfstring(L, "the mesh has no field '%s'", lua_tostring(L, -1)));
-    v = lua_newuserdatauv(L, m->nvertices * sizeof *v, 0);
+    v = bl_scratch(L, m->nvertices, sizeof *v);
     memcpy(v, f->values, m->nvertices * sizeof *v);
   } else if (lua_istable(L, -2)) {
     if ((size_t)lua_rawlen(L, -2) != m->nvertices)
       luaL_argerror(L, opts, lua_pushfstring(L, "option 'values': %d values for a mesh of %d vertices",
                                              (int)lua_rawlen(L, -2), (int)m->nvertices));
-    v = lua_newuserdatauv(L, m->nvertices * sizeof *v, 0);
-    for (size_t i = 0; i < m->nvertices; i++) {
-      lua_rawgeti(L, -3, (lua_Integer)i + 1);
-      int isnum;
-      v[i] = lua_tonumberx(L, -1, &isnum);
-      if (!isnum) luaL_argerror(L, opts, lua_pushfstring(L, "option 'values': item %d is not a number", (int)i + 1));
-      lua_pop(L, 1);
-    }
+    v = bl_scratch(L, m->nvertices, sizeof *v);
+    bl_tonumbers(L, -3, opts, m->nvertices, "option 'values': item", v);
   } else if (!lua_isnil(L, -1) || !lua_isnil(L, -2)) {
     luaL_argerror(L, opts, "option 'values' must be a table, option 'field' a string");
   }
@@ -45,7 +38,7 @@ static double *check_values(lua_State *L, int opts, const mesh_t *m) {
 }
 
 static void check_views(lua_State *L, int opts, render_options_t *o) {
-  if (lua_getfield(L, opts, "views") == LUA_TNIL) {
+  if (bl_getoption(L, opts, "views") == LUA_TNIL) {
     lua_pop(L, 1);
     return;
   }
@@ -58,10 +51,13 @@ static void check_views(lua_State *L, int opts, render_options_t *o) {
     lua_rawgeti(L, -1, i + 1);
     int view = lua_gettop(L);
     if (!lua_istable(L, view)) luaL_argerror(L, opts, lua_pushfstring(L, "option 'views': view %d is not a table", i + 1));
+    char what[64];
     lua_getfield(L, view, "right");
-    bl_checkvec3(L, lua_gettop(L), o->views[i].right);
+    snprintf(what, sizeof what, "option 'views': view %d: right", i + 1);
+    bl_topoint(L, -1, opts, what, 0, o->views[i].right);
     lua_getfield(L, view, "up");
-    bl_checkvec3(L, lua_gettop(L), o->views[i].up);
+    snprintf(what, sizeof what, "option 'views': view %d: up", i + 1);
+    bl_topoint(L, -1, opts, what, 0, o->views[i].up);
     lua_getfield(L, view, "label");
     o->views[i].label = lua_tostring(L, -1); /* anchored by the options table */
     lua_pop(L, 4);
@@ -84,21 +80,12 @@ static int l_render_png(lua_State *L) {
   const char *map = bl_optstring(L, 3, "map", "diverging");
   if (colormap_parse(map, &o.map) != 0)
     luaL_argerror(L, 3, lua_pushfstring(L, "option 'map': unknown colour map '%s' (diverging, sequential)", map));
-  if (lua_istable(L, 3)) {
-    if (lua_getfield(L, 3, "range") != LUA_TNIL) {
-      if (!lua_istable(L, -1) || lua_rawlen(L, -1) != 2) luaL_argerror(L, 3, "option 'range' must be {min, max}");
-      lua_rawgeti(L, -1, 1);
-      lua_rawgeti(L, -2, 2);
-      int ok1, ok2;
-      o.lo = lua_tonumberx(L, -2, &ok1);
-      o.hi = lua_tonumberx(L, -1, &ok2);
-      if (!ok1 || !ok2 || !(o.lo < o.hi) || !isfinite(o.lo) || !isfinite(o.hi))
-        luaL_argerror(L, 3, "option 'range' must be {min, max} with min < max");
-      lua_pop(L, 2);
-    }
-    lua_pop(L, 1);
-    check_views(L, 3, &o);
+  double range[2];
+  if (bl_optrange(L, 3, "range", range)) {
+    o.lo = range[0];
+    o.hi = range[1];
   }
+  check_views(L, 3, &o);
   double *values = check_values(L, 3, m);
   char err[BL_ERRLEN];
   render_image_t *img = render_mesh(m, values, &o, err);
@@ -114,11 +101,7 @@ static int l_render_png(lua_State *L) {
 static int l_render_ticks(lua_State *L) {
   double lo = bl_checkfinite(L, 1), hi = bl_checkfinite(L, 2), t[32];
   int decimals, n = render_ticks(lo, hi, t, 32, &decimals);
-  lua_createtable(L, n, 0);
-  for (int i = 0; i < n; i++) {
-    lua_pushnumber(L, t[i]);
-    lua_rawseti(L, -2, i + 1);
-  }
+  bl_pushnumbers(L, t, (size_t)n);
   lua_pushinteger(L, decimals);
   return 2;
 }

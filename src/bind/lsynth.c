@@ -22,21 +22,8 @@ static void check_params(lua_State *L, int arg, double P[LONG_BONE_NPARAMS]) {
   luaL_checktype(L, arg, LUA_TTABLE);
   lua_pushnil(L);
   while (lua_next(L, arg)) {
-    if (lua_type(L, -2) != LUA_TSTRING)
-      luaL_argerror(L, arg, lua_pushfstring(L, "parameter names must be strings, got %s", luaL_typename(L, -2)));
-    const char *name = lua_tostring(L, -2);
-    int k = 0;
-    while (long_bone_param_names[k] && strcmp(long_bone_param_names[k], name) != 0) k++;
-    if (!long_bone_param_names[k]) {
-      luaL_Buffer b;
-      luaL_buffinit(L, &b);
-      for (int i = 0; long_bone_param_names[i]; i++) {
-        if (i) luaL_addstring(&b, ", ");
-        luaL_addstring(&b, long_bone_param_names[i]);
-      }
-      luaL_pushresult(&b);
-      luaL_argerror(L, arg, lua_pushfstring(L, "unknown parameter '%s' (known: %s)", name, lua_tostring(L, -1)));
-    }
+    int k = bl_toname(L, -2, arg, long_bone_param_names, "parameter");
+    const char *name = long_bone_param_names[k];
     if (lua_type(L, -1) != LUA_TNUMBER)
       luaL_argerror(L, arg, lua_pushfstring(L, "parameter '%s': number expected, got %s", name,
                                             luaL_typename(L, -1)));
@@ -201,7 +188,12 @@ static int l_rng_tostring(lua_State *L) {
 
 static const luaL_Reg rng_methods[] = {
   {"uniform", l_rng_uniform}, {"normal", l_rng_normal}, {"integer", l_rng_integer},
-  {"seed", l_rng_seed},       {"__tostring", l_rng_tostring}, {NULL, NULL},
+  {"seed", l_rng_seed},       {NULL, NULL},
+};
+
+static const luaL_Reg rng_metamethods[] = {
+  {"__tostring", l_rng_tostring},
+  {NULL, NULL},
 };
 
 static const luaL_Reg synth_functions[] = {
@@ -211,14 +203,11 @@ static const luaL_Reg synth_functions[] = {
 };
 
 int luaopen_bonelab_synth_core(lua_State *L) {
-  bl_newclass(L, BL_RNG, rng_methods);
+  luaL_newlib(L, rng_methods);
+  bl_newclass(L, BL_RNG, -1, rng_metamethods, NULL);
   lua_pop(L, 1);
   luaL_newlib(L, synth_functions);
-  lua_createtable(L, LONG_BONE_NPARAMS, 0);
-  for (int k = 0; k < LONG_BONE_NPARAMS; k++) {
-    lua_pushstring(L, long_bone_param_names[k]);
-    lua_rawseti(L, -2, k + 1);
-  }
+  bl_pushstrings(L, long_bone_param_names);
   lua_setfield(L, -2, "param_names");
   return 1;
 }

@@ -79,6 +79,11 @@ assert(#assert(mesh.load(dir .. "/s.ply")) == #s)
 checkerr("option 'colormap': invalid value 'rainbow'", s.save, s, dir .. "/s.ply", {colormap = "rainbow"})
 checkerr("the mesh has no field 'labels'", s.save, s, dir .. "/s.ply", {field = "labels"})
 checkerr("option 'range': min must be below max", s.save, s, dir .. "/s.ply", {field = "deviation", range = {1, 0}})
+-- an item of the range was checked as argument #-1, its place on the stack
+checkerr("bad argument #2 to 'save' (option 'range': item 1 is not a finite number)",
+         function() return s:save(dir .. "/s.ply", {field = "deviation", range = {"low", 1}}) end)
+checkerr("bad argument #2 to 'save' (option 'range': {min, max} expected)",
+         function() return s:save(dir .. "/s.ply", {field = "deviation", range = 1}) end)
 os.execute("rm -rf '" .. dir .. "'")
 
 -- label sets: integers per vertex with names of their values, kept by copy, dropped by a repair
@@ -125,6 +130,13 @@ checkerr("vertex 9 out of range 1..8", b.vertex, b, 9)
 checkerr("finite number expected", b.set_vertex, b, 1, 0 / 0, 0, 0)
 checkerr("4x4 matrix expected", b.transform, b, {1, 2, 3})
 checkerr("last row must be 0 0 0 1", b.transform, b, {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 1, 1}})
+-- matrices are read by one helper, also align.icp's option 'init'
+checkerr("bad argument #1 to 'transform' (4x4 matrix expected (4 rows of 4, or 16 numbers), got number)",
+         function() return b:transform(5) end)
+checkerr("bad argument #1 to 'transform' (row 2: 4 numbers expected)",
+         function() return b:transform({{1, 0, 0, 0}, {0, 1, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}) end)
+checkerr("bad argument #1 to 'transform' (entry (1, 4) is not a finite number)",
+         function() return b:transform({1, 0, 0, 0 / 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}) end)
 checkerr("invalid option 'w'", b.mirror, b, "w")
 checkerr("axis must not be zero", b.rotate, b, {0, 0, 0}, 10)
 checkerr("scale factors must not be zero", b.scale, b, 0)
@@ -135,6 +147,18 @@ near(b:volume(), 6) -- the failed set_vertices changed nothing
 checkerr("face 1: vertex index 4 out of range 1..3", mesh.from, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{1, 2, 4}})
 checkerr("face 1: vertex index 1.5 out of range", mesh.from, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{1, 2, 1.5}})
 checkerr("vertex 1: item 2 is not a finite number", mesh.from, {{0, 1 / 0, 0}}, {})
+checkerr("bad argument #2 to 'bonelab.mesh.from' (face 1: item 3 is not a finite number)", mesh.from,
+         {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{1, 2}})
+checkerr("bad argument #1 to 'set_vertices' (vertex 1: table of 3 numbers expected, got number)",
+         function() return b:set_vertices({1, 2, 3, 4, 5, 6, 7, 8}) end)
+-- points given as tables are read by one helper, which names them
+checkerr("bad argument #1 to 'translate' (point: item 3 is not a finite number)",
+         function() return b:translate({1, 2}) end)
+checkerr("bad argument #1 to 'scale' (point: item 1 is not a finite number)", function() return b:scale({"x", 1, 1}) end)
+checkerr("bad argument #1 to 'rotate' (axis: item 2 is not a finite number)",
+         function() return b:rotate({1, 0 / 0, 0}, 5) end)
+checkerr("bad argument #3 to 'rotate' (centre: table of 3 numbers expected, got number)",
+         function() return b:rotate("x", 5, 1) end)
 checkerr("level must be in 0..9", mesh.icosphere, 1, 12)
 checkerr("radius must be positive", mesh.cylinder, -1, 2)
 checkerr("unknown option 'welding'", b.repair, b, {welding = true})
@@ -142,6 +166,8 @@ checkerr("option 'weld': boolean expected, got string", b.repair, b, {weld = "ye
 -- a non-finite number option names its value, not its type ("got number")
 checkerr("option 'tolerance': finite number expected, got inf", b.repair, b, {tolerance = math.huge})
 checkerr("12 values expected (one per vertex), got 1", s.set_field, s, "x", {1})
+checkerr("bad argument #2 to 'set_field' (value 2 is not a number)",
+         function() return s:set_field("x", {1, {}, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}) end)
 checkerr("invalid value 'inch'", mesh.load, "x.stl", {units = "inch"})
 
 -- close: idempotent, and use after close is an error
