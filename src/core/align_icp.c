@@ -11,6 +11,7 @@
 #include "icp_solver.h"
 #include "mesh_geometry.h"
 #include "surface_sampling.h"
+#include "vec3.h"
 
 void align_icp_defaults(align_icp_options_t *o) {
   memset(o, 0, sizeof *o);
@@ -69,7 +70,7 @@ static size_t correspond(work_t *w, const double T[16], double trim, double *rms
     double nv[3] = {0, 0, 0};
     for (int c = 0; c < 3; c++)
       for (int a = 0; a < 3; a++) nv[a] += h->bary[c] * w->fnormals[3 * f[c] + a];
-    double len = sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
+    double len = vec3_norm(nv);
     if (!(len > 1e-12)) {
       mesh_face_normal(w->fixed, h->face, nv);
       len = 1;
@@ -168,8 +169,7 @@ static double backward_rms(const double T[16], const double *fixed_pts, size_t n
   if (keep < 1) keep = 1;
   double ss = 0;
   for (size_t i = 0; i < keep; i++) ss += dist[i] * dist[i];
-  double scale = cbrt(fabs(T[0] * (T[5] * T[10] - T[6] * T[9]) - T[1] * (T[4] * T[10] - T[6] * T[8]) +
-                           T[2] * (T[4] * T[9] - T[5] * T[8])));
+  double scale = cbrt(fabs(vec3_triple(T, T + 4, T + 8)));
   return scale * sqrt(ss / (double)keep);
 }
 
@@ -319,8 +319,7 @@ int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o,
   r->rms_all = rms_all;
   r->iterations = best_it + it;
   r->start = best_start;
-  double det = best[0] * (best[5] * best[10] - best[6] * best[9]) - best[1] * (best[4] * best[10] - best[6] * best[8]) +
-               best[2] * (best[4] * best[9] - best[5] * best[8]);
+  double det = vec3_triple(best, best + 4, best + 8);
   r->mirrored = det < 0;
   r->scale = cbrt(fabs(det));
   status = 0;

@@ -5,6 +5,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "vec3.h"
+
 void align_eigen3(const double A[9], double values[3], double vectors[3][3]) {
   double a[3][3], v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   for (int i = 0; i < 3; i++)
@@ -49,9 +51,7 @@ void align_eigen3(const double A[9], double values[3], double vectors[3][3]) {
     for (int d = 0; d < 3; d++) vectors[k][d] = v[d][order[k]];
   }
   /* right-handed: vectors[2] = vectors[0] x vectors[1] */
-  double *e0 = vectors[0], *e1 = vectors[1], c[3] = {e0[1] * e1[2] - e0[2] * e1[1], e0[2] * e1[0] - e0[0] * e1[2],
-                                                      e0[0] * e1[1] - e0[1] * e1[0]};
-  if (c[0] * vectors[2][0] + c[1] * vectors[2][1] + c[2] * vectors[2][2] < 0)
+  if (vec3_triple(vectors[2], vectors[0], vectors[1]) < 0)
     for (int d = 0; d < 3; d++) vectors[2][d] = -vectors[2][d];
 }
 
@@ -64,20 +64,6 @@ static double cube_mean(const double u[3]) {
   return s / 10;
 }
 
-static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-static void cross3(const double a[3], const double b[3], double c[3]) {
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static double tri_area(const double *a, const double *b, const double *c) {
-  double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]}, n[3];
-  cross3(e1, e2, n);
-  return 0.5 * sqrt(dot3(n, n));
-}
-
 /* third moment along e, per unit area, of the faces (all, or those whose centroid has p.ez >= zmin) */
 static double third_moment(const mesh_t *m, const double c[3], const double e[3], const double ez[3], double zmin,
                            int region) {
@@ -87,12 +73,13 @@ static double third_moment(const mesh_t *m, const double c[3], const double e[3]
     const double *p[3] = {m->vertices + 3 * t[0], m->vertices + 3 * t[1], m->vertices + 3 * t[2]};
     double u[3], h = 0;
     for (int i = 0; i < 3; i++) {
-      double d[3] = {p[i][0] - c[0], p[i][1] - c[1], p[i][2] - c[2]};
-      u[i] = dot3(d, e);
-      h += dot3(d, ez) / 3;
+      double d[3];
+      vec3_sub(d, p[i], c);
+      u[i] = vec3_dot(d, e);
+      h += vec3_dot(d, ez) / 3;
     }
     if (region && h < zmin) continue;
-    double a = tri_area(p[0], p[1], p[2]);
+    double a = vec3_triangle_area(p[0], p[1], p[2]);
     s += a * cube_mean(u);
     w += a;
   }
@@ -105,7 +92,9 @@ static void extent_along(const mesh_t *m, const double c[3], const double e[3], 
   *hi = -INFINITY;
   for (size_t i = 0; i < m->nvertices; i++) {
     const double *p = m->vertices + 3 * i;
-    double d[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]}, h = dot3(d, e);
+    double d[3];
+    vec3_sub(d, p, c);
+    double h = vec3_dot(d, e);
     if (h < *lo) *lo = h;
     if (h > *hi) *hi = h;
   }
@@ -122,11 +111,12 @@ static void end_areas(const mesh_t *m, const double c[3], const double e[3], dou
     const double *p[3] = {m->vertices + 3 * t[0], m->vertices + 3 * t[1], m->vertices + 3 * t[2]};
     double h = 0;
     for (int i = 0; i < 3; i++) {
-      double d[3] = {p[i][0] - c[0], p[i][1] - c[1], p[i][2] - c[2]};
-      h += dot3(d, e) / 3;
+      double d[3];
+      vec3_sub(d, p[i], c);
+      h += vec3_dot(d, e) / 3;
     }
-    if (h > zhi - w) *hi += tri_area(p[0], p[1], p[2]);
-    if (h < zlo + w) *lo += tri_area(p[0], p[1], p[2]);
+    if (h > zhi - w) *hi += vec3_triangle_area(p[0], p[1], p[2]);
+    if (h < zlo + w) *lo += vec3_triangle_area(p[0], p[1], p[2]);
   }
 }
 
@@ -140,7 +130,7 @@ int align_pca_frame_rule(const mesh_t *m, align_proximal_t rule, align_frame_t *
   for (size_t f = 0; f < m->nfaces; f++) {
     const uint32_t *t = m->faces + 3 * f;
     const double *a = m->vertices + 3 * t[0], *b = m->vertices + 3 * t[1], *d = m->vertices + 3 * t[2];
-    double ar = tri_area(a, b, d);
+    double ar = vec3_triangle_area(a, b, d);
     A += ar;
     for (int k = 0; k < 3; k++) c[k] += ar * (a[k] + b[k] + d[k]) / 3;
   }
@@ -163,7 +153,7 @@ int align_pca_frame_rule(const mesh_t *m, align_proximal_t rule, align_frame_t *
         d[i][k] = m->vertices[3 * t[i] + k] - c[k];
         s[k] += d[i][k];
       }
-    double ar = tri_area(m->vertices + 3 * t[0], m->vertices + 3 * t[1], m->vertices + 3 * t[2]) / 12;
+    double ar = vec3_triangle_area(m->vertices + 3 * t[0], m->vertices + 3 * t[1], m->vertices + 3 * t[2]) / 12;
     for (int r = 0; r < 3; r++)
       for (int q = 0; q < 3; q++)
         C[3 * r + q] += ar * (d[0][r] * d[0][q] + d[1][r] * d[1][q] + d[2][r] * d[2][q] + s[r] * s[q]);
@@ -209,7 +199,7 @@ int align_pca_frame_rule(const mesh_t *m, align_proximal_t rule, align_frame_t *
   }
   if (kx > 0)
     for (int k = 0; k < 3; k++) ex[k] = -ex[k];
-  cross3(ez, ex, ey);
+  vec3_cross(ey, ez, ex);
   memcpy(fr->centroid, c, sizeof c);
   memcpy(fr->axes[0], ex, sizeof ex);
   memcpy(fr->axes[1], ey, sizeof ey);
@@ -225,7 +215,7 @@ int align_pca_frame_rule(const mesh_t *m, align_proximal_t rule, align_frame_t *
 void align_frame_matrix(const align_frame_t *f, double M[16]) {
   for (int r = 0; r < 3; r++) {
     for (int k = 0; k < 3; k++) M[4 * r + k] = f->axes[r][k];
-    M[4 * r + 3] = -dot3(f->axes[r], f->centroid);
+    M[4 * r + 3] = -vec3_dot(f->axes[r], f->centroid);
   }
   M[12] = M[13] = M[14] = 0;
   M[15] = 1;

@@ -14,7 +14,9 @@
 #include <string.h>
 #include <sys/mman.h>
 
+#include "mesh_geometry.h"
 #include "radix_sort.h"
+#include "vec3.h"
 
 #define CHUNK 2048 /* batch points per task: consecutive points share a warm start */
 
@@ -96,17 +98,6 @@ static void unmap_block(void *p, size_t mapped) {
 
 static inline double dmin(double a, double b) { return a < b ? a : b; }
 static inline double dmax(double a, double b) { return a > b ? a : b; }
-static inline double dot3(const double a[3], const double b[3]) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-static inline void sub3(double r[3], const double a[3], const double b[3]) {
-  r[0] = a[0] - b[0]; r[1] = a[1] - b[1]; r[2] = a[2] - b[2];
-}
-static inline void cross3(double r[3], const double a[3], const double b[3]) {
-  r[0] = a[1] * b[2] - a[2] * b[1];
-  r[1] = a[2] * b[0] - a[0] * b[2];
-  r[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 /* The feature of a triangle nearest p, its barycentric coordinates and the squared distance, without the
  * point itself: cheap enough for every candidate of a query. */
@@ -116,18 +107,12 @@ typedef struct near {
   int feature, local;
 } near_t;
 
-static inline double dist2(const double a[3], const double b[3]) {
-  double d[3];
-  sub3(d, a, b);
-  return dot3(d, d);
-}
-
 static inline void near_vertex(near_t *r, const double p[3], const double *const v[3], int c) {
   r->w[0] = r->w[1] = r->w[2] = 0;
   r->w[c] = 1;
   r->feature = CLOSEST_VERTEX;
   r->local = c;
-  r->d2 = dist2(p, v[c]);
+  r->d2 = vec3_dist2(p, v[c]);
 }
 
 /* Point of edge e (from corner e to corner e + 1) at parameter t. */
@@ -140,7 +125,7 @@ static inline void near_edge(near_t *r, const double p[3], const double *const v
   r->local = e;
   double q[3];
   for (int k = 0; k < 3; k++) q[k] = v[e][k] + t * (v[f][k] - v[e][k]);
-  r->d2 = dist2(p, q);
+  r->d2 = vec3_dist2(p, q);
 }
 
 /* A degenerate triangle is its three edges (as segments). */
@@ -149,9 +134,9 @@ static void near_segments(near_t *r, const double p[3], const double *const v[3]
   for (int e = 0; e < 3; e++) {
     const double *a = v[e], *b = v[(e + 1) % 3];
     double ab[3], ap[3];
-    sub3(ab, b, a);
-    sub3(ap, p, a);
-    double len2 = dot3(ab, ab), t = len2 > 0 ? dot3(ap, ab) / len2 : 0;
+    vec3_sub(ab, b, a);
+    vec3_sub(ap, p, a);
+    double len2 = vec3_dot(ab, ab), t = len2 > 0 ? vec3_dot(ap, ab) / len2 : 0;
     near_t h;
     if (t <= 0) near_vertex(&h, p, v, e);
     else if (t >= 1) near_vertex(&h, p, v, (e + 1) % 3);
@@ -163,24 +148,24 @@ static void near_segments(near_t *r, const double p[3], const double *const v[3]
 /* Voronoi regions of the triangle, after Ericson, Real-Time Collision Detection, 5.1.5. */
 static void near_triangle(near_t *r, const double p[3], const double *const v[3]) {
   double ab[3], ac[3], ap[3], bp[3], cp[3], n[3];
-  sub3(ab, v[1], v[0]);
-  sub3(ac, v[2], v[0]);
-  cross3(n, ab, ac);
-  double nn = dot3(n, n);
-  if (!(nn > DBL_EPSILON * DBL_EPSILON * dot3(ab, ab) * dot3(ac, ac))) {
+  vec3_sub(ab, v[1], v[0]);
+  vec3_sub(ac, v[2], v[0]);
+  vec3_cross(n, ab, ac);
+  double nn = vec3_dot(n, n);
+  if (!(nn > DBL_EPSILON * DBL_EPSILON * vec3_dot(ab, ab) * vec3_dot(ac, ac))) {
     near_segments(r, p, v);
     return;
   }
-  sub3(ap, p, v[0]);
-  double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
+  vec3_sub(ap, p, v[0]);
+  double d1 = vec3_dot(ab, ap), d2 = vec3_dot(ac, ap);
   if (d1 <= 0 && d2 <= 0) { near_vertex(r, p, v, 0); return; }
-  sub3(bp, p, v[1]);
-  double d3 = dot3(ab, bp), d4 = dot3(ac, bp);
+  vec3_sub(bp, p, v[1]);
+  double d3 = vec3_dot(ab, bp), d4 = vec3_dot(ac, bp);
   if (d3 >= 0 && d4 <= d3) { near_vertex(r, p, v, 1); return; }
   double vc = d1 * d4 - d3 * d2;
   if (vc <= 0 && d1 >= 0 && d3 <= 0) { near_edge(r, p, v, 0, d1 / (d1 - d3)); return; }
-  sub3(cp, p, v[2]);
-  double d5 = dot3(ab, cp), d6 = dot3(ac, cp);
+  vec3_sub(cp, p, v[2]);
+  double d5 = vec3_dot(ab, cp), d6 = vec3_dot(ac, cp);
   if (d6 >= 0 && d5 <= d6) { near_vertex(r, p, v, 2); return; }
   double vb = d5 * d2 - d1 * d6;
   if (vb <= 0 && d2 >= 0 && d6 <= 0) { near_edge(r, p, v, 2, 1 - d2 / (d2 - d6)); return; }
@@ -200,7 +185,7 @@ static void near_triangle(near_t *r, const double p[3], const double *const v[3]
   r->feature = CLOSEST_FACE;
   r->local = 0;
   /* the distance to the plane: more accurate than |p - point| */
-  double h = dot3(ap, n);
+  double h = vec3_dot(ap, n);
   r->d2 = h * h / nn;
 }
 
@@ -454,9 +439,7 @@ static void test_face(query_t *q, uint32_t id) {
 
 static void test_vertex(query_t *q, uint32_t id) {
   const double *x = q->m->vertices + 3 * (size_t)id;
-  double d[3];
-  sub3(d, q->p, x);
-  double dist = sqrt(dot3(d, d));
+  double dist = vec3_dist(q->p, x);
   if (dist < q->best.distance || (dist == q->best.distance && id < q->best.face)) {
     q->best.distance = dist;
     q->best.face = id;
@@ -579,20 +562,15 @@ static int build_normals(closest_index_t *ix, char err[BL_ERRLEN]) {
   for (size_t f = 0; f < nf; f++) {
     const uint32_t *t = m->faces + 3 * f;
     const double *v[3] = {V + 3 * (size_t)t[0], V + 3 * (size_t)t[1], V + 3 * (size_t)t[2]};
-    double e1[3], e2[3], n[3];
-    sub3(e1, v[1], v[0]);
-    sub3(e2, v[2], v[0]);
-    cross3(n, e1, e2);
-    double len = sqrt(dot3(n, n));
-    if (len > 0)
-      for (int k = 0; k < 3; k++) ix->face_normals[3 * f + k] = n[k] / len;
+    /* coordinates are at most 1e30 (closest_index_get): only a degenerate face gets a zero normal */
+    mesh_face_normal(m, f, ix->face_normals + 3 * f);
     const double *fn = ix->face_normals + 3 * f;
     for (int c = 0; c < 3; c++) {
       double u[3], w[3];
-      sub3(u, v[(c + 1) % 3], v[c]);
-      sub3(w, v[(c + 2) % 3], v[c]);
-      double lu = sqrt(dot3(u, u)), lw = sqrt(dot3(w, w));
-      double cosang = lu > 0 && lw > 0 ? dot3(u, w) / (lu * lw) : 1;
+      vec3_sub(u, v[(c + 1) % 3], v[c]);
+      vec3_sub(w, v[(c + 2) % 3], v[c]);
+      double lu = vec3_norm(u), lw = vec3_norm(w);
+      double cosang = lu > 0 && lw > 0 ? vec3_dot(u, w) / (lu * lw) : 1;
       double angle = acos(cosang > 1 ? 1 : cosang < -1 ? -1 : cosang);
       for (int k = 0; k < 3; k++) ix->vertex_normals[3 * (size_t)t[c] + k] += angle * fn[k];
       uint32_t i = t[c], j = t[(c + 1) % 3];
@@ -625,8 +603,8 @@ int closest_sign(const closest_index_t *ix, const double p[3], const closest_hit
   else
     n = ix->vertex_normals + 3 * (size_t)ix->mesh->faces[3 * (size_t)hit->face + hit->local];
   double d[3];
-  sub3(d, p, hit->point);
-  double s = dot3(d, n);
+  vec3_sub(d, p, hit->point);
+  double s = vec3_dot(d, n);
   return s > 0 ? 1 : s < 0 ? -1 : 0;
 }
 

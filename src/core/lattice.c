@@ -14,6 +14,7 @@
 #include "mesh_check.h"
 #include "mesh_edges.h"
 #include "mesh_geometry.h"
+#include "vec3.h"
 
 static double now(void) {
   struct timespec ts;
@@ -21,23 +22,10 @@ static double now(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static void sub3(const double a[3], const double b[3], double r[3]) {
-  r[0] = a[0] - b[0];
-  r[1] = a[1] - b[1];
-  r[2] = a[2] - b[2];
-}
-static void cross3(const double a[3], const double b[3], double r[3]) {
-  r[0] = a[1] * b[2] - a[2] * b[1];
-  r[1] = a[2] * b[0] - a[0] * b[2];
-  r[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 static double diagonal(const mesh_t *m) {
-  double lo[3], hi[3], d[3];
+  double lo[3], hi[3];
   mesh_bbox(m, lo, hi);
-  sub3(hi, lo, d);
-  return sqrt(dot3(d, d));
+  return vec3_dist(hi, lo);
 }
 
 /* ---- templates ---- */
@@ -95,7 +83,7 @@ static size_t count_folded(const mesh_t *c, const mesh_edges_t *e) {
     double n0[3], n1[3];
     mesh_face_normal(c, ed->f0, n0);
     mesh_face_normal(c, ed->f1, n1);
-    if (dot3(n0, n1) < -0.95) n++;
+    if (vec3_dot(n0, n1) < -0.95) n++;
   }
   return n;
 }
@@ -104,20 +92,20 @@ static size_t count_folded(const mesh_t *c, const mesh_edges_t *e) {
 static int segment_crosses(const double p0[3], const double p1[3], const double a[3], const double b[3],
                            const double c[3]) {
   double d[3], e1[3], e2[3], h[3], s[3], q[3];
-  sub3(p1, p0, d);
-  sub3(b, a, e1);
-  sub3(c, a, e2);
-  cross3(d, e2, h);
-  double det = dot3(e1, h), scale = sqrt(dot3(e1, e1) * dot3(e2, e2) * dot3(d, d));
+  vec3_sub(d, p1, p0);
+  vec3_sub(e1, b, a);
+  vec3_sub(e2, c, a);
+  vec3_cross(h, d, e2);
+  double det = vec3_dot(e1, h), scale = sqrt(vec3_dot(e1, e1) * vec3_dot(e2, e2) * vec3_dot(d, d));
   if (fabs(det) <= 1e-12 * scale) return 0; /* parallel or coplanar: not a crossing */
   double inv = 1.0 / det;
-  sub3(p0, a, s);
-  double u = inv * dot3(s, h);
+  vec3_sub(s, p0, a);
+  double u = inv * vec3_dot(s, h);
   if (u <= 1e-9 || u >= 1 - 1e-9) return 0;
-  cross3(s, e1, q);
-  double v = inv * dot3(d, q);
+  vec3_cross(q, s, e1);
+  double v = inv * vec3_dot(d, q);
   if (v <= 1e-9 || u + v >= 1 - 1e-9) return 0;
-  double t = inv * dot3(e2, q);
+  double t = inv * vec3_dot(e2, q);
   return t > 1e-9 && t < 1 - 1e-9;
 }
 
@@ -200,7 +188,7 @@ static int enclose(mesh_t *ctrl, const mesh_t *tmpl, lattice_build_report_t *rep
       mesh_face_normal(ctrl, h->face, nf);
       for (int k = 0; k < 3; k++) {
         /* a corner moved by s along its normal moves the facet by about s (n_k . n_f) */
-        double along = fmax(dot3(normals + 3 * F[k], nf), 0.3);
+        double along = fmax(vec3_dot(normals + 3 * F[k], nf), 0.3);
         double s = (h->distance + margin) * (h->bary[k] / bmax) / along;
         if (s > push[F[k]]) push[F[k]] = s;
       }
@@ -471,9 +459,9 @@ static void normal_at(const mesh_t *m, const double *vn, const closest_hit_t *h,
   const uint32_t *F = m->faces + 3 * h->face;
   for (int k = 0; k < 3; k++)
     n[k] = h->bary[0] * vn[3 * F[0] + k] + h->bary[1] * vn[3 * F[1] + k] + h->bary[2] * vn[3 * F[2] + k];
-  double l = sqrt(dot3(n, n));
+  double l = vec3_norm(n);
   if (l > 0)
-    for (int k = 0; k < 3; k++) n[k] /= l;
+    vec3_div(n, n, l);
   else
     mesh_face_normal(m, h->face, n);
 }
@@ -504,7 +492,7 @@ static int correspond(fit_state_t *s, int round, double *fmean, double *fmedian,
     const closest_hit_t *h = s->fh + p;
     double n[3];
     normal_at(tg, s->tnormals, h, n);
-    if (dot3(n, s->dnormals + 3 * p) <= 0 || h->distance > s->reject) continue;
+    if (vec3_dot(n, s->dnormals + 3 * p) <= 0 || h->distance > s->reject) continue;
     c->fp[c->nf] = (uint32_t)p;
     memcpy(c->fc + 3 * c->nf, h->point, sizeof h->point);
     memcpy(c->fn + 3 * c->nf, n, sizeof n);
@@ -528,7 +516,7 @@ static int correspond(fit_state_t *s, int round, double *fmean, double *fmedian,
     const closest_hit_t *h = s->bh + t;
     double n[3];
     normal_at(def, s->dnormals, h, n);
-    if (dot3(n, s->tnormals + 3 * t) <= 0 || h->distance > s->reject) continue;
+    if (vec3_dot(n, s->tnormals + 3 * t) <= 0 || h->distance > s->reject) continue;
     c->bface[c->nb] = h->face;
     memcpy(c->bbary + 3 * c->nb, h->bary, sizeof h->bary);
     memcpy(c->bt + 3 * c->nb, tg->vertices + 3 * t, 3 * sizeof(double));
@@ -550,8 +538,8 @@ static double energy(fit_state_t *s, const double *x, double *lambda_p) {
   for (size_t i = 0; i < c->nf; i++) {
     const double *p = q + 3 * c->fp[i], *n = c->fn + 3 * i, *cc = c->fc + 3 * i;
     double d[3];
-    sub3(p, cc, d);
-    double r = dot3(n, d);
+    vec3_sub(d, p, cc);
+    double r = vec3_dot(n, d);
     ef += rho(s->loss, s->delta, r * r, &d1);
     if (lambda_p)
       for (int k = 0; k < 3; k++) lambda_p[3 * c->fp[i] + k] += wf * 2 * d1 * r * n[k];
@@ -561,7 +549,7 @@ static double energy(fit_state_t *s, const double *x, double *lambda_p) {
     const double *b = c->bbary + 3 * i, *n = c->bn + 3 * i, *t = c->bt + 3 * i;
     double y[3];
     for (int k = 0; k < 3; k++) y[k] = b[0] * q[3 * F[0] + k] + b[1] * q[3 * F[1] + k] + b[2] * q[3 * F[2] + k] - t[k];
-    double r = dot3(n, y);
+    double r = vec3_dot(n, y);
     eb += rho(s->loss, s->delta, r * r, &d1);
     if (lambda_p)
       for (int v = 0; v < 3; v++)
@@ -821,11 +809,10 @@ int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, 
     return -1;
   }
   const mesh_t *tm = lat->tmpl;
-  double diag = diagonal(tm), tdiag = diagonal(target), ct[3], cg[3], d[3];
+  double diag = diagonal(tm), tdiag = diagonal(target), ct[3], cg[3];
   mesh_centroid(tm, ct);
   mesh_centroid(target, cg);
-  sub3(cg, ct, d);
-  double apart = sqrt(dot3(d, d));
+  double apart = vec3_dist(cg, ct);
   if (apart > o->far * diag || tdiag > 3 * diag || tdiag < diag / 3) {
     snprintf(err, BL_ERRLEN, "the target is far from the template (centroids %.4g mm apart, sizes %.4g and %.4g "
              "mm): not aligned; align it to the template first", apart, tdiag, diag);

@@ -8,6 +8,7 @@
 
 #include "mesh_edges.h"
 #include "mesh_geometry.h"
+#include "vec3.h"
 
 static void nomem(char err[BL_ERRLEN]) {
   if (err) snprintf(err, BL_ERRLEN, "not enough memory to check the mesh");
@@ -346,8 +347,7 @@ static int orient(mesh_t *m, size_t *flipped) {
     if (flip[f]) { uint32_t s = t[1]; t[1] = t[2]; t[2] = s; }
     const double *a = m->vertices + 3 * (size_t)t[0], *b = m->vertices + 3 * (size_t)t[1],
                  *c = m->vertices + 3 * (size_t)t[2];
-    vol[comp[f]] += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-                    a[2] * (b[0] * c[1] - b[1] * c[0]);
+    vol[comp[f]] += vec3_triple(a, b, c);
   }
   *flipped = 0;
   for (size_t f = 0; f < nf; f++) {

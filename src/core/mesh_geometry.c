@@ -6,14 +6,9 @@
 #include <string.h>
 
 #include "mesh_edges.h"
+#include "vec3.h"
 
 static const double *vtx(const mesh_t *m, uint32_t i) { return m->vertices + 3 * (size_t)i; }
-
-static void cross(const double a[3], const double b[3], double c[3]) {
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 void mesh_bbox(const mesh_t *m, double lo[3], double hi[3]) {
   if (m->nvertices == 0) {
@@ -33,13 +28,10 @@ void mesh_bbox(const mesh_t *m, double lo[3], double hi[3]) {
 
 double mesh_face_normal(const mesh_t *m, size_t f, double normal[3]) {
   const uint32_t *t = m->faces + 3 * f;
-  const double *a = vtx(m, t[0]), *b = vtx(m, t[1]), *c = vtx(m, t[2]);
-  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  cross(u, v, normal);
-  double len = sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+  vec3_triangle_normal(normal, vtx(m, t[0]), vtx(m, t[1]), vtx(m, t[2]));
+  double len = vec3_norm(normal);
   if (len > 0 && isfinite(len)) {
-    for (int k = 0; k < 3; k++) normal[k] /= len;
+    vec3_div(normal, normal, len);
   } else {
     memset(normal, 0, 3 * sizeof *normal);
     len = 0;
@@ -83,14 +75,11 @@ double mesh_volume(const mesh_t *m) {
   double vol = 0;
   for (size_t f = 0; f < m->nfaces; f++) {
     const uint32_t *t = m->faces + 3 * f;
-    double a[3], b[3], c[3], bc[3];
-    for (int k = 0; k < 3; k++) {
-      a[k] = vtx(m, t[0])[k] - o[k];
-      b[k] = vtx(m, t[1])[k] - o[k];
-      c[k] = vtx(m, t[2])[k] - o[k];
-    }
-    cross(b, c, bc);
-    vol += a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2];
+    double a[3], b[3], c[3];
+    vec3_sub(a, vtx(m, t[0]), o);
+    vec3_sub(b, vtx(m, t[1]), o);
+    vec3_sub(c, vtx(m, t[2]), o);
+    vol += vec3_triple(a, b, c);
   }
   return vol / 6;
 }
@@ -106,9 +95,8 @@ void mesh_vertex_normals(const mesh_t *m, double *normals) {
   }
   for (size_t i = 0; i < m->nvertices; i++) {
     double *n = normals + 3 * i;
-    double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if (len > 0)
-      for (int k = 0; k < 3; k++) n[k] /= len;
+    double len = vec3_norm(n);
+    if (len > 0) vec3_div(n, n, len);
   }
 }
 
@@ -121,8 +109,7 @@ void mesh_edge_lengths(const mesh_t *m, double *min, double *mean, double *max) 
   }
   double lo = INFINITY, hi = 0, sum = 0;
   for (size_t i = 0; i < e.nedges; i++) {
-    const double *a = vtx(m, e.edges[i].a), *b = vtx(m, e.edges[i].b);
-    double d = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+    double d = vec3_dist(vtx(m, e.edges[i].a), vtx(m, e.edges[i].b));
     if (d < lo) lo = d;
     if (d > hi) hi = d;
     sum += d;

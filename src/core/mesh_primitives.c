@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "vec3.h"
+
 /* ---- icosphere: subdivision with a midpoint table keyed by edge, so shared edges get one vertex ---- */
 
 typedef struct midpoints {
@@ -23,7 +25,7 @@ static uint32_t midpoint(mesh_t *m, midpoints_t *t, size_t *nv, uint32_t a, uint
   double *p = m->vertices + 3 * *nv;
   const double *pa = m->vertices + 3 * (size_t)a, *pb = m->vertices + 3 * (size_t)b;
   for (int k = 0; k < 3; k++) p[k] = 0.5 * (pa[k] + pb[k]);
-  double len = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+  double len = vec3_norm(p);
   for (int k = 0; k < 3; k++) p[k] *= r / len;
   t->keys[h] = key;
   t->values[h] = (uint32_t)*nv;

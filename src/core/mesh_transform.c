@@ -3,6 +3,8 @@
 
 #include <math.h>
 
+#include "vec3.h"
+
 static void flip_faces(mesh_t *m) {
   for (size_t f = 0; f < m->nfaces; f++) {
     uint32_t *t = m->faces + 3 * f;
@@ -12,18 +14,13 @@ static void flip_faces(mesh_t *m) {
   }
 }
 
-static double det3(const double M[16]) {
-  return M[0] * (M[5] * M[10] - M[6] * M[9]) - M[1] * (M[4] * M[10] - M[6] * M[8]) +
-         M[2] * (M[4] * M[9] - M[5] * M[8]);
-}
-
 void mesh_transform(mesh_t *m, const double M[16]) {
   for (size_t i = 0; i < m->nvertices; i++) {
     double *p = m->vertices + 3 * i;
     double x = p[0], y = p[1], z = p[2];
     for (int r = 0; r < 3; r++) p[r] = M[4 * r] * x + M[4 * r + 1] * y + M[4 * r + 2] * z + M[4 * r + 3];
   }
-  if (det3(M) < 0) flip_faces(m);
+  if (vec3_triple(M, M + 4, M + 8) < 0) flip_faces(m); /* the determinant of the linear part */
   mesh_touch(m);
 }
 
@@ -38,7 +35,7 @@ void mesh_scale(mesh_t *m, double sx, double sy, double sz) {
 }
 
 void mesh_rotation_matrix(const double axis[3], double degrees, const double centre[3], double M[16]) {
-  double len = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+  double len = vec3_norm(axis);
   double x = axis[0] / len, y = axis[1] / len, z = axis[2] / len;
   double a = degrees * (M_PI / 180.0), c = cos(a), s = sin(a), t = 1 - c;
   double R[9] = {t * x * x + c,     t * x * y - s * z, t * x * z + s * y,
@@ -50,7 +47,7 @@ void mesh_rotation_matrix(const double axis[3], double degrees, const double cen
   for (int r = 0; r < 3; r++) {
     for (int k = 0; k < 3; k++) M[4 * r + k] = R[3 * r + k];
     /* p' = R (p - o) + o */
-    M[4 * r + 3] = o[r] - (R[3 * r] * o[0] + R[3 * r + 1] * o[1] + R[3 * r + 2] * o[2]);
+    M[4 * r + 3] = o[r] - vec3_dot(R + 3 * r, o);
   }
   M[12] = M[13] = M[14] = 0;
   M[15] = 1;

@@ -13,6 +13,7 @@
 
 #include "atomic_file.h"
 #include "mesh_geometry.h"
+#include "vec3.h"
 
 #define SUPERSAMPLE 2
 
@@ -166,15 +167,9 @@ typedef struct slot {
 } slot_t;
 
 static void dot_project(const double p[3], const render_view_t *v, const double c[3], double out[3]) {
-  out[0] = p[0] * v->right[0] + p[1] * v->right[1] + p[2] * v->right[2];
-  out[1] = p[0] * v->up[0] + p[1] * v->up[1] + p[2] * v->up[2];
-  out[2] = p[0] * c[0] + p[1] * c[1] + p[2] * c[2];
-}
-
-static void cross(const double a[3], const double b[3], double out[3]) {
-  out[0] = a[1] * b[2] - a[2] * b[1];
-  out[1] = a[2] * b[0] - a[0] * b[2];
-  out[2] = a[0] * b[1] - a[1] * b[0];
+  out[0] = vec3_dot(p, v->right);
+  out[1] = vec3_dot(p, v->up);
+  out[2] = vec3_dot(p, c);
 }
 
 /* Screen position of a projected point: centre (uc, vc) of the bone maps to the slot's centre. */
@@ -204,8 +199,7 @@ static void rasterize(slot_t *s, const mesh_t *m, const double *proj, const doub
     if (y1 > s->h - 1) y1 = s->h - 1;
     double shade_k[3];
     for (int k = 0; k < 3; k++) {
-      const double *n = normals + 3 * t[k];
-      shade_k[k] = n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
+      shade_k[k] = vec3_dot(normals + 3 * t[k], c);
     }
     for (int y = y0; y <= y1; y++) {
       double py = y + 0.5;
@@ -260,17 +254,14 @@ static int resolve(const slot_t *s, const double *values, const render_options_t
 }
 
 static int check_view(render_view_t *v, int i, char err[BL_ERRLEN]) {
-  double lr = sqrt(v->right[0] * v->right[0] + v->right[1] * v->right[1] + v->right[2] * v->right[2]);
-  double lu = sqrt(v->up[0] * v->up[0] + v->up[1] * v->up[1] + v->up[2] * v->up[2]);
+  double lr = vec3_norm(v->right), lu = vec3_norm(v->up);
   if (!(lr > 0) || !(lu > 0) || !isfinite(lr) || !isfinite(lu)) {
     snprintf(err, BL_ERRLEN, "view %d: right and up must be non-zero vectors", i + 1);
     return -1;
   }
-  for (int k = 0; k < 3; k++) {
-    v->right[k] /= lr;
-    v->up[k] /= lu;
-  }
-  double d = v->right[0] * v->up[0] + v->right[1] * v->up[1] + v->right[2] * v->up[2];
+  vec3_div(v->right, v->right, lr);
+  vec3_div(v->up, v->up, lu);
+  double d = vec3_dot(v->right, v->up);
   if (fabs(d) > 1e-6) {
     snprintf(err, BL_ERRLEN, "view %d: right and up must be perpendicular (their cosine is %.3g)", i + 1, d);
     return -1;
@@ -344,7 +335,7 @@ render_image_t *render_mesh(const mesh_t *m, const double *values, const render_
   double eu = 0, ev = 0;
   for (int i = 0; i < o.nviews; i++) {
     double lo_u = DBL_MAX, hi_u = -DBL_MAX, lo_v = DBL_MAX, hi_v = -DBL_MAX, c[3], q[3];
-    cross(o.views[i].right, o.views[i].up, c);
+    vec3_cross(c, o.views[i].right, o.views[i].up);
     for (size_t j = 0; j < m->nvertices; j++) {
       dot_project(m->vertices + 3 * j, &o.views[i], c, q);
       lo_u = fmin(lo_u, q[0]);
@@ -375,7 +366,7 @@ render_image_t *render_mesh(const mesh_t *m, const double *values, const render_
   static const unsigned char black[3] = {0, 0, 0};
   for (int i = 0; i < o.nviews; i++) {
     double c[3], lo_u = DBL_MAX, hi_u = -DBL_MAX, lo_v = DBL_MAX, hi_v = -DBL_MAX;
-    cross(o.views[i].right, o.views[i].up, c);
+    vec3_cross(c, o.views[i].right, o.views[i].up);
     for (size_t j = 0; j < m->nvertices; j++) {
       double *q = proj + 3 * j;
       dot_project(m->vertices + 3 * j, &o.views[i], c, q);

@@ -4,6 +4,7 @@
 #include <math.h>
 
 #include "rng.h"
+#include "vec3.h"
 
 void smooth_noise_init(smooth_noise_t *n, uint64_t seed, int nmodes, double fmin, double fmax) {
   const double two_pi = 6.283185307179586;
@@ -17,7 +18,7 @@ void smooth_noise_init(smooth_noise_t *n, uint64_t seed, int nmodes, double fmin
     double d[3], len;
     do {
       for (int c = 0; c < 3; c++) d[c] = rng_normal(&r);
-      len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      len = vec3_norm(d);
     } while (len < 1e-9);
     double f = fmin + (fmax - fmin) * rng_uniform(&r);
     for (int c = 0; c < 3; c++) n->k[i][c] = two_pi * f * d[c] / len;
@@ -29,6 +30,6 @@ void smooth_noise_init(smooth_noise_t *n, uint64_t seed, int nmodes, double fmin
 double smooth_noise_eval(const smooth_noise_t *n, const double p[3]) {
   double s = 0;
   for (int i = 0; i < n->nmodes; i++)
-    s += cos(n->k[i][0] * p[0] + n->k[i][1] * p[1] + n->k[i][2] * p[2] + n->phase[i]);
+    s += cos(vec3_dot(n->k[i], p) + n->phase[i]);
   return n->amp * s;
 }

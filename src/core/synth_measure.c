@@ -7,6 +7,7 @@
 
 #include "align_pca.h"
 #include "mesh_transform.h"
+#include "vec3.h"
 
 #define NSECTIONS 7
 static const double section_at[NSECTIONS] = {0.05, 0.15, 0.25, 0.5, 0.75, 0.85, 0.95};
@@ -158,13 +159,11 @@ int synth_measure(const mesh_t *m, synth_measurement_t *out, char err[BL_ERRLEN]
       if (lo < h[k] && hi >= h[k]) add_crossing(&sec[k], a, b, c, h[k]);
     double zc = (a[2] + b[2] + c[2]) / 3;
     if (zc >= z1 - END_BANDS * band || zc <= z0 + END_BANDS * band) {
-      double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-      double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-      double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                     e1[0] * e2[1] - e1[1] * e2[0]};
-      double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      double n[3], u[3];
+      vec3_triangle_normal(n, a, b, c);
+      double nn = vec3_norm(n);
       if (nn > 0) {
-        double u[3] = {n[0] / nn, n[1] / nn, n[2] / nn};
+        vec3_div(u, n, nn);
         add_band(&head, (z1 - zc) / band, u, 0.5 * nn);
         add_band(&tail, (zc - z0) / band, u, 0.5 * nn);
       }

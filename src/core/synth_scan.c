@@ -7,6 +7,7 @@
 
 #include "mesh_geometry.h"
 #include "rng.h"
+#include "vec3.h"
 
 int synth_add_noise(mesh_t *m, double sigma, uint64_t seed, char err[BL_ERRLEN]) {
   if (m->nvertices == 0 || sigma == 0) return 0;
@@ -60,8 +61,7 @@ static double *concavity(const mesh_t *m) {
     for (int j = 0; j < 3; j++) {
       uint32_t a = m->faces[3 * f + j], b = m->faces[3 * f + (j + 1) % 3];
       const double *pa = m->vertices + 3 * (size_t)a, *pb = m->vertices + 3 * (size_t)b;
-      double d = sqrt((pa[0] - pb[0]) * (pa[0] - pb[0]) + (pa[1] - pb[1]) * (pa[1] - pb[1]) +
-                      (pa[2] - pb[2]) * (pa[2] - pb[2]));
+      double d = vec3_dist(pa, pb);
       for (int k = 0; k < 3; k++) sum[3 * (size_t)a + k] += pb[k], sum[3 * (size_t)b + k] += pa[k];
       len[a] += d, len[b] += d;
       deg[a]++, deg[b]++;
@@ -124,9 +124,7 @@ mesh_t *synth_punch_holes(const mesh_t *m, int count, double radius, uint64_t se
     face_centroid(m, f, c);
     keep[f] = 1;
     for (int h = 0; h < count; h++) {
-      const double *q = centres + 3 * h;
-      double d2 = (c[0] - q[0]) * (c[0] - q[0]) + (c[1] - q[1]) * (c[1] - q[1]) + (c[2] - q[2]) * (c[2] - q[2]);
-      if (d2 <= r2) {
+      if (vec3_dist2(c, centres + 3 * h) <= r2) {
         keep[f] = 0;
         break;
       }

@@ -6,29 +6,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void sub3(const double a[3], const double b[3], double r[3]) {
-  r[0] = a[0] - b[0];
-  r[1] = a[1] - b[1];
-  r[2] = a[2] - b[2];
-}
-static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static void cross3(const double a[3], const double b[3], double r[3]) {
-  r[0] = a[1] * b[2] - a[2] * b[1];
-  r[1] = a[2] * b[0] - a[0] * b[2];
-  r[2] = a[0] * b[1] - a[1] * b[0];
-}
-static double dist3(const double a[3], const double b[3]) {
-  double d[3];
-  sub3(a, b, d);
-  return sqrt(dot3(d, d));
-}
+#include "vec3.h"
 
 double tffd_frame(const double a[3], const double b[3], const double c[3], double W[3]) {
-  double U[3], V[3], N[3];
-  sub3(b, a, U);
-  sub3(c, a, V);
-  cross3(U, V, N);
-  double len = sqrt(dot3(N, N));
+  double N[3];
+  vec3_triangle_normal(N, a, b, c);
+  double len = vec3_norm(N);
   double s = len > 0 ? 1.0 / sqrt(len) : 0.0;
   W[0] = N[0] * s;
   W[1] = N[1] * s;
@@ -48,11 +31,11 @@ static void mul_cross(const double J[9], const double x[3], double sign, double 
 double tffd_frame_jacobian(const double a[3], const double b[3], const double c[3], double W[3],
                            double dWda[9], double dWdb[9], double dWdc[9]) {
   double U[3], V[3], N[3], CB[3];
-  sub3(b, a, U);
-  sub3(c, a, V);
-  sub3(c, b, CB);
-  cross3(U, V, N);
-  double len = sqrt(dot3(N, N));
+  vec3_sub(U, b, a);
+  vec3_sub(V, c, a);
+  vec3_sub(CB, c, b);
+  vec3_cross(N, U, V);
+  double len = vec3_norm(N);
   if (!(len > 0)) {
     memset(W, 0, 3 * sizeof *W);
     memset(dWda, 0, 9 * sizeof *dWda);
@@ -60,7 +43,8 @@ double tffd_frame_jacobian(const double a[3], const double b[3], const double c[
     memset(dWdc, 0, 9 * sizeof *dWdc);
     return 0;
   }
-  double s = 1.0 / sqrt(len), n[3] = {N[0] / len, N[1] / len, N[2] / len};
+  double s = 1.0 / sqrt(len), n[3];
+  vec3_div(n, N, len);
   for (int k = 0; k < 3; k++) W[k] = N[k] * s;
   double J[9]; /* dW/dN = (I - n n^T / 2) / sqrt|N| */
   for (int r = 0; r < 3; r++)
@@ -73,18 +57,18 @@ double tffd_frame_jacobian(const double a[3], const double b[3], const double c[
 
 int tffd_local(const double q[3], const double a[3], const double b[3], const double c[3], double uvw[3]) {
   double U[3], V[3], N[3], d[3];
-  sub3(b, a, U);
-  sub3(c, a, V);
-  sub3(q, a, d);
-  cross3(U, V, N);
-  double n2 = dot3(N, N);
+  vec3_sub(U, b, a);
+  vec3_sub(V, c, a);
+  vec3_sub(d, q, a);
+  vec3_cross(N, U, V);
+  double n2 = vec3_dot(N, N);
   if (!(n2 > 0)) return -1;
-  double uu = dot3(U, U), uv = dot3(U, V), vv = dot3(V, V), du = dot3(d, U), dv = dot3(d, V);
+  double uu = vec3_dot(U, U), uv = vec3_dot(U, V), vv = vec3_dot(V, V), du = vec3_dot(d, U), dv = vec3_dot(d, V);
   /* W is normal to U and V, so the in-plane part is the 2 by 2 Gram system, whose determinant is |N|^2 */
   uvw[0] = (vv * du - uv * dv) / n2;
   uvw[1] = (uu * dv - uv * du) / n2;
   /* w W = (d.N / |N|^2) N and W = N / |N|^{1/2}, so w = d.N / |N|^{3/2} */
-  uvw[2] = dot3(d, N) / (sqrt(n2) * sqrt(sqrt(n2)));
+  uvw[2] = vec3_dot(d, N) / (sqrt(n2) * sqrt(sqrt(n2)));
   return 0;
 }
 
@@ -161,7 +145,7 @@ tffd_t *tffd_bind(const double *control, size_t ncontrol, const uint32_t *facets
       goto fail;
     }
     for (int k = 0; k < 3; k++) geom[f].G[k] = (a[k] + b[k] + c[k]) / 3.0;
-    geom[f].r = (dist3(a, geom[f].G) + dist3(b, geom[f].G) + dist3(c, geom[f].G)) / 3.0;
+    geom[f].r = (vec3_dist(a, geom[f].G) + vec3_dist(b, geom[f].G) + vec3_dist(c, geom[f].G)) / 3.0;
   }
   /* pass 1: count the reaching facets of every point (1 for the fallback) */
   t->offsets[0] = 0;
@@ -170,7 +154,7 @@ tffd_t *tffd_bind(const double *control, size_t ncontrol, const uint32_t *facets
   for (size_t p = 0; p < npoints; p++) {
     size_t n = 0;
     for (size_t f = 0; f < nfacets; f++)
-      if (dist3(points + 3 * p, geom[f].G) < beta * geom[f].r) n++;
+      if (vec3_dist(points + 3 * p, geom[f].G) < beta * geom[f].r) n++;
     t->offsets[p + 1] = n ? n : 1;
   }
   for (size_t p = 0; p < npoints; p++) t->offsets[p + 1] += t->offsets[p];
@@ -187,7 +171,7 @@ tffd_t *tffd_bind(const double *control, size_t ncontrol, const uint32_t *facets
     double sum = 0, best = INFINITY;
     size_t bestf = 0;
     for (size_t f = 0; f < nfacets; f++) {
-      double d = dist3(q, geom[f].G);
+      double d = vec3_dist(q, geom[f].G);
       if (d < beta * geom[f].r) {
         t->entry_facet[e] = (uint32_t)f;
         t->entry_uvwk[4 * e + 3] = 1.0 - d / (beta * geom[f].r);

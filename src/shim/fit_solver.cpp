@@ -15,6 +15,8 @@
 #include <new>
 #include <vector>
 
+#include "../core/vec3.h" // header-only: the shim links nothing of the core
+
 namespace {
 
 // W = N / sqrt|N| of every facet and its derivatives, shared by every term at one evaluation point.
@@ -32,21 +34,20 @@ class Frames : public ceres::EvaluationCallback {
   void compute(size_t f) {
     const uint32_t *F = p_->facets + 3 * f;
     const double *a = p_->x + 3 * F[0], *b = p_->x + 3 * F[1], *c = p_->x + 3 * F[2];
-    double U[3], V[3], CB[3];
-    for (int k = 0; k < 3; k++) {
-      U[k] = b[k] - a[k];
-      V[k] = c[k] - a[k];
-      CB[k] = c[k] - b[k];
-    }
-    double N[3] = {U[1] * V[2] - U[2] * V[1], U[2] * V[0] - U[0] * V[2], U[0] * V[1] - U[1] * V[0]};
-    double len = std::sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+    double U[3], V[3], CB[3], N[3];
+    vec3_sub(U, b, a);
+    vec3_sub(V, c, a);
+    vec3_sub(CB, c, b);
+    vec3_cross(N, U, V);
+    double len = vec3_norm(N);
     double *W = &W_[3 * f], *D = &dW_[27 * f];
     if (!(len > 0)) {
       std::memset(W, 0, 3 * sizeof(double));
       std::memset(D, 0, 27 * sizeof(double));
       return;
     }
-    double s = 1.0 / std::sqrt(len), n[3] = {N[0] / len, N[1] / len, N[2] / len}, J[9];
+    double s = 1.0 / std::sqrt(len), n[3], J[9];
+    vec3_div(n, N, len);
     for (int k = 0; k < 3; k++) W[k] = N[k] * s;
     for (int r = 0; r < 3; r++)
       for (int q = 0; q < 3; q++) J[3 * r + q] = ((r == q) - 0.5 * n[r] * n[q]) * s;
@@ -99,7 +100,7 @@ class Term : public ceres::CostFunction {
       const double *W = frames_->W(e.facet);
       for (int k = 0; k < 3; k++) y[k] += e.c * W[k];
     }
-    res[0] = n_[0] * y[0] + n_[1] * y[1] + n_[2] * y[2];
+    res[0] = vec3_dot(n_, y);
     if (!jac) return true;
     size_t nb = parameter_block_sizes().size();
     for (size_t b = 0; b < nb; b++)
@@ -135,7 +136,7 @@ double term_residual(const fit_problem_t *p, const Frames &frames, size_t t) {
     const double *W = frames.W(p->w_facet[e]);
     for (int k = 0; k < 3; k++) y[k] += p->w_coef[e] * W[k];
   }
-  return n[0] * y[0] + n[1] * y[1] + n[2] * y[2];
+  return vec3_dot(n, y);
 }
 
 // The IRLS weight rho'(r^2) of a residual: 1 within the loss scale, less beyond.
@@ -221,7 +222,7 @@ bool compress(const fit_problem_t *p, const std::vector<double> &omega, const st
     double w = omega[t];
     if (!(w > 0)) continue;
     const double *n = p->normal + 3 * t, *c = p->target + 3 * t;
-    double d = n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
+    double d = vec3_dot(n, c);
     const double nn[6] = {w * n[0] * n[0], w * n[0] * n[1], w * n[0] * n[2],
                           w * n[1] * n[1], w * n[1] * n[2], w * n[2] * n[2]};
     g.clear();
