@@ -8,53 +8,6 @@
 
 #include "vec3.h"
 
-double tffd_frame(const double a[3], const double b[3], const double c[3], double W[3]) {
-  double N[3];
-  vec3_triangle_normal(N, a, b, c);
-  double len = vec3_norm(N);
-  double s = len > 0 ? 1.0 / sqrt(len) : 0.0;
-  W[0] = N[0] * s;
-  W[1] = N[1] * s;
-  W[2] = N[2] * s;
-  return len;
-}
-
-/* M = J_N [x]_cross, where [x]_cross y = x cross y: column s of [x]_cross is x cross e_s. */
-static void mul_cross(const double J[9], const double x[3], double sign, double out[9]) {
-  const double X[9] = {0, -x[2], x[1], x[2], 0, -x[0], -x[1], x[0], 0};
-  for (int r = 0; r < 3; r++)
-    for (int s = 0; s < 3; s++)
-      out[r * 3 + s] = sign * (J[r * 3 + 0] * X[0 * 3 + s] + J[r * 3 + 1] * X[1 * 3 + s] +
-                               J[r * 3 + 2] * X[2 * 3 + s]);
-}
-
-double tffd_frame_jacobian(const double a[3], const double b[3], const double c[3], double W[3],
-                           double dWda[9], double dWdb[9], double dWdc[9]) {
-  double U[3], V[3], N[3], CB[3];
-  vec3_sub(U, b, a);
-  vec3_sub(V, c, a);
-  vec3_sub(CB, c, b);
-  vec3_cross(N, U, V);
-  double len = vec3_norm(N);
-  if (!(len > 0)) {
-    memset(W, 0, 3 * sizeof *W);
-    memset(dWda, 0, 9 * sizeof *dWda);
-    memset(dWdb, 0, 9 * sizeof *dWdb);
-    memset(dWdc, 0, 9 * sizeof *dWdc);
-    return 0;
-  }
-  double s = 1.0 / sqrt(len), n[3];
-  vec3_div(n, N, len);
-  for (int k = 0; k < 3; k++) W[k] = N[k] * s;
-  double J[9]; /* dW/dN = (I - n n^T / 2) / sqrt|N| */
-  for (int r = 0; r < 3; r++)
-    for (int q = 0; q < 3; q++) J[r * 3 + q] = ((r == q ? 1.0 : 0.0) - 0.5 * n[r] * n[q]) * s;
-  mul_cross(J, V, -1.0, dWdb);
-  mul_cross(J, U, 1.0, dWdc);
-  mul_cross(J, CB, 1.0, dWda);
-  return len;
-}
-
 int tffd_local(const double q[3], const double a[3], const double b[3], const double c[3], double uvw[3]) {
   double U[3], V[3], N[3], d[3];
   vec3_sub(U, b, a);

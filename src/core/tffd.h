@@ -29,6 +29,7 @@
 #include <stdint.h>
 
 #include "mesh.h"
+#include "tffd_frame.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -46,12 +47,7 @@ typedef struct tffd {
   size_t nunreached;      /* points bound by the fallback */
 } tffd_t;
 
-/* W = N / sqrt(|N|), N = (b - a) x (c - a). Returns |N| (twice the facet's area). */
-double tffd_frame(const double a[3], const double b[3], const double c[3], double W[3]);
-/* W and its 3 by 3 derivatives (row-major, dW[r*3+s] = d W_r / d x_s) with respect to a, b and c.
- * Returns |N|; for a degenerate facet (|N| == 0) W and the derivatives are zero. */
-double tffd_frame_jacobian(const double a[3], const double b[3], const double c[3], double W[3],
-                           double dWda[9], double dWdb[9], double dWdc[9]);
+/* tffd_frame (W of a facet) and tffd_frame_jacobian (with its derivatives) are in tffd_frame.h. */
 /* (u, v, w) of q in the frame of (a, b, c). Returns -1 for a degenerate facet. */
 int tffd_local(const double q[3], const double a[3], const double b[3], const double c[3], double uvw[3]);
 

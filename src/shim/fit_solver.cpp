@@ -15,7 +15,7 @@
 #include <new>
 #include <vector>
 
-#include "../core/vec3.h" // header-only: the shim links nothing of the core
+#include "../core/tffd_frame.h" // header-only: the shim links nothing of the core
 
 namespace {
 
@@ -33,35 +33,8 @@ class Frames : public ceres::EvaluationCallback {
   const double *dW(size_t f, int v) const { return &dW_[27 * f + 9 * v]; }
   void compute(size_t f) {
     const uint32_t *F = p_->facets + 3 * f;
-    const double *a = p_->x + 3 * F[0], *b = p_->x + 3 * F[1], *c = p_->x + 3 * F[2];
-    double U[3], V[3], CB[3], N[3];
-    vec3_sub(U, b, a);
-    vec3_sub(V, c, a);
-    vec3_sub(CB, c, b);
-    vec3_cross(N, U, V);
-    double len = vec3_norm(N);
-    double *W = &W_[3 * f], *D = &dW_[27 * f];
-    if (!(len > 0)) {
-      std::memset(W, 0, 3 * sizeof(double));
-      std::memset(D, 0, 27 * sizeof(double));
-      return;
-    }
-    double s = 1.0 / std::sqrt(len), n[3], J[9];
-    vec3_div(n, N, len);
-    for (int k = 0; k < 3; k++) W[k] = N[k] * s;
-    for (int r = 0; r < 3; r++)
-      for (int q = 0; q < 3; q++) J[3 * r + q] = ((r == q) - 0.5 * n[r] * n[q]) * s;
-    // dN/da = [c - b]x, dN/db = -[V]x, dN/dc = [U]x; [x]x column s is x cross e_s
-    const double *vecs[3] = {CB, V, U};
-    const double sign[3] = {1, -1, 1};
-    for (int v = 0; v < 3; v++) {
-      const double *x = vecs[v];
-      const double X[9] = {0, -x[2], x[1], x[2], 0, -x[0], -x[1], x[0], 0};
-      for (int r = 0; r < 3; r++)
-        for (int q = 0; q < 3; q++)
-          D[9 * v + 3 * r + q] =
-              sign[v] * (J[3 * r] * X[q] + J[3 * r + 1] * X[3 + q] + J[3 * r + 2] * X[6 + q]);
-    }
+    double *D = &dW_[27 * f];
+    tffd_frame_jacobian(p_->x + 3 * F[0], p_->x + 3 * F[1], p_->x + 3 * F[2], &W_[3 * f], D, D + 9, D + 18);
   }
 
  private:
