@@ -28,6 +28,7 @@ bonelab_lua_spec(mesh_real_spec)
 # The program: command line, REPL, help, man page (tests/program/CMakeLists.txt).
 add_subdirectory(program)
 bonelab_c_test(test_vec3)
+bonelab_c_test(test_mesh_geometry)
 bonelab_c_test(test_closest)
 bonelab_c_test(test_hausdorff)
 bonelab_lua_spec(hausdorff_spec)

@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "closest.h"
+#include "mesh_geometry.h"
 #include "surface_sampling.h"
 
 #define MAX_SAMPLES 1000000000u
@@ -82,7 +83,7 @@ static int make_samples(const mesh_t *m, const char *name, const hd_options_t *o
   }
   double n = (double)m->nvertices;
   if (o->samples > 0) n = (double)o->samples;
-  else if (o->density > 0) n = ceil(o->density * surface_area(m));
+  else if (o->density > 0) n = ceil(o->density * mesh_area(m));
   if (n > MAX_SAMPLES) {
     snprintf(err, BL_ERRLEN, "too many samples for mesh %s (%.0f, at most %u)", name, n, MAX_SAMPLES);
     return -1;

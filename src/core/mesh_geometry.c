@@ -39,10 +39,14 @@ double mesh_face_normal(const mesh_t *m, size_t f, double normal[3]) {
   return len;
 }
 
+double mesh_face_area(const mesh_t *m, size_t f) {
+  double n[3];
+  return 0.5 * mesh_face_normal(m, f, n);
+}
+
 double mesh_area(const mesh_t *m) {
   double area = 0;
-  double n[3];
-  for (size_t f = 0; f < m->nfaces; f++) area += 0.5 * mesh_face_normal(m, f, n);
+  for (size_t f = 0; f < m->nfaces; f++) area += mesh_face_area(m, f);
   return area;
 }
 

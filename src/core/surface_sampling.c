@@ -5,6 +5,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "mesh_geometry.h"
+
 static uint64_t splitmix64(uint64_t *state) {
   uint64_t z = (*state += 0x9e3779b97f4a7c15ull);
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
@@ -16,25 +18,10 @@ static double uniform01(uint64_t *state) { /* in [0, 1) with 53 random bits */
   return (double)(splitmix64(state) >> 11) * 0x1.0p-53;
 }
 
-static double face_area(const mesh_t *m, size_t f) {
-  const uint32_t *t = m->faces + 3 * f;
-  const double *a = m->vertices + 3 * (size_t)t[0], *b = m->vertices + 3 * (size_t)t[1],
-               *c = m->vertices + 3 * (size_t)t[2];
-  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-}
-
-double surface_area(const mesh_t *m) {
-  double s = 0;
-  for (size_t f = 0; f < m->nfaces; f++) s += face_area(m, f);
-  return s;
-}
-
 void surface_vertex_areas(const mesh_t *m, double *areas) {
   for (size_t i = 0; i < m->nvertices; i++) areas[i] = 0;
   for (size_t f = 0; f < m->nfaces; f++) {
-    double a3 = face_area(m, f) / 3;
+    double a3 = mesh_face_area(m, f) / 3;
     for (int k = 0; k < 3; k++) areas[m->faces[3 * f + k]] += a3;
   }
 }
@@ -47,7 +34,7 @@ int surface_sample(const mesh_t *m, size_t n, uint64_t seed, double *points, uin
     return -1;
   }
   double total = 0;
-  for (size_t f = 0; f < m->nfaces; f++) cum[f] = (total += face_area(m, f));
+  for (size_t f = 0; f < m->nfaces; f++) cum[f] = (total += mesh_face_area(m, f));
   if (!(total > 0) || !isfinite(total)) {
     free(cum);
     snprintf(err, BL_ERRLEN, "cannot sample the surface: mesh has no area");

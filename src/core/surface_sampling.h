@@ -21,11 +21,9 @@ int surface_sample(const mesh_t *m, size_t n, uint64_t seed, double *points, uin
                    double *bary, char err[BL_ERRLEN]);
 
 /* The area of the surface around each vertex: a third of the area of every face it belongs to (the
- * barycentric dual area), so the areas sum to the mesh's area. areas receives nvertices values. */
+ * barycentric dual area; face areas as mesh_face_area gives them), so the areas sum to mesh_area.
+ * areas receives nvertices values. */
 void surface_vertex_areas(const mesh_t *m, double *areas);
-
-/* The total area of m. */
-double surface_area(const mesh_t *m);
 
 #ifdef __cplusplus
 }

@@ -4,6 +4,7 @@
 
 #include "closest.h"
 #include "hausdorff.h"
+#include "mesh_geometry.h"
 #include "mesh_io.h"
 #include "mesh_primitives.h"
 #include "mesh_transform.h"
@@ -193,7 +194,7 @@ static void symmetric_statistics_are_over_the_union(void) {
   for (size_t i = 0; i < a->nvertices; i++) sw += wa[i], swd += wa[i] * r->forward.values[i];
   for (size_t i = 0; i < b->nvertices; i++) sw += wb[i], swd += wb[i] * r->backward.values[i];
   CHECK_NEAR(r->summary.mean, swd / sw, 1e-12);
-  CHECK_NEAR(sw, surface_area(a) + surface_area(b), 1e-12);
+  CHECK_NEAR(sw, mesh_area(a) + mesh_area(b), 1e-12);
   double p;
   char err[BL_ERRLEN];
   CHECK(hd_percentile(r, HD_SYMMETRIC, 100, &p, err) == 0 && p == r->summary.max);
@@ -225,7 +226,7 @@ static void surface_samples_are_reproducible(void) {
   o.samples = 0;
   o.density = 100; /* points per unit area */
   r1 = compute(a, b, &o);
-  CHECK(r1->forward.n == (size_t)ceil(100 * surface_area(a)));
+  CHECK(r1->forward.n == (size_t)ceil(100 * mesh_area(a)));
   hd_result_free(r1);
   /* the samples are uniform: the mean distance from the unit sphere's samples to the origin */
   mesh_t *s = mesh_icosphere(1, 4);
