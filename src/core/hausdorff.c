@@ -5,8 +5,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "clock.h"
 #include "closest.h"
 #include "mesh_geometry.h"
 #include "surface_sampling.h"
@@ -25,12 +25,6 @@ typedef struct samples {
 
 void hd_options_init(hd_options_t *o) {
   *o = (hd_options_t){.symmetric = 1, .sampling = HD_SAMPLE_VERTICES, .seed = 1, .mode = HD_MODE_SURFACE};
-}
-
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 static int nomem(char err[BL_ERRLEN]) {
@@ -313,7 +307,7 @@ static int compute_regions(hd_result_t *r, const samples_t *sa, const samples_t 
 /* ---- the computation ---- */
 
 hd_result_t *hd_compute(mesh_t *a, mesh_t *b, const hd_options_t *o, char err[BL_ERRLEN]) {
-  double t0 = now();
+  double t0 = clock_seconds();
   int surface_target = o->mode == HD_MODE_SURFACE;
   int sample_faces = o->sampling == HD_SAMPLE_SURFACE || o->weighted;
   if (o->signed_distance && o->mode == HD_MODE_VERTEX) {
@@ -357,7 +351,7 @@ hd_result_t *hd_compute(mesh_t *a, mesh_t *b, const hd_options_t *o, char err[BL
   if (o->labels_a && compute_regions(r, &sa, &sb, a, b, o, err) != 0) goto fail;
   samples_free(&sa);
   samples_free(&sb);
-  r->seconds = now() - t0;
+  r->seconds = clock_seconds() - t0;
   return r;
 fail:
   samples_free(&sa);

@@ -5,8 +5,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "clock.h"
 #include "closest.h"
 #include "decimate.h"
 #include "fit_solver.h"
@@ -15,12 +15,6 @@
 #include "mesh_edges.h"
 #include "mesh_geometry.h"
 #include "vec3.h"
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static double diagonal(const mesh_t *m) {
   double lo[3], hi[3];
@@ -801,7 +795,7 @@ static void corr_free(corr_t *c) {
 
 int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, double *x,
                 lattice_fit_report_t *r, char err[BL_ERRLEN]) {
-  double t0 = now();
+  double t0 = clock_seconds();
   memset(r, 0, sizeof *r);
   if (template_unchanged(lat, err) != 0) return -1;
   if (target->nvertices == 0 || target->nfaces == 0) {
@@ -860,9 +854,9 @@ int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, 
   double fmean = 0, prev = INFINITY, median = 0, e = 0;
   for (int round = 0; round < o->rounds; round++) {
     deform_into(&s, x, frames);
-    double tc = now();
+    double tc = clock_seconds();
     if (correspond(&s, round, &fmean, round == 0 ? &median : NULL, err) != 0) goto done;
-    r->correspond_seconds += now() - tc;
+    r->correspond_seconds += clock_seconds() - tc;
     if (round == 0) {
       r->start_mean = fmean;
       if (median > 0.1 * diag) {
@@ -878,13 +872,13 @@ int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, 
       goto done;
     }
     int its = 0;
-    double ts = now();
+    double ts = clock_seconds();
     if (o->method == LATTICE_DESCENT) {
       its = descent_round(&s, x, o->iterations, frames, &e);
     } else {
       if (lsq_round(&s, x, o, &its, err) != 0) goto done;
     }
-    r->solve_seconds += now() - ts;
+    r->solve_seconds += clock_seconds() - ts;
     r->iterations += its;
     r->rounds++;
   }
@@ -914,6 +908,6 @@ done:
   free(s.grad);
   free(s.xtry);
   free(frames);
-  r->seconds = now() - t0;
+  r->seconds = clock_seconds() - t0;
   return status;
 }
