@@ -13,6 +13,7 @@ set_target_properties(bonelab_shim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 bonelab_target_options(bonelab_shim)
 
 add_library(bonelab_core STATIC
+  core/arena.c
   core/mesh.c
   core/mesh_edges.c
   core/mesh_smooth.c
