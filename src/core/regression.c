@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "arena.h"
+
 #define LOO_SINGULAR 1e-8 /* 1 - h_ii below this: the closed form divides by (nearly) zero */
 #define NGRID 41
 
@@ -178,10 +180,10 @@ static regression_t *fit(const double *P, size_t n, size_t k, const double *Y, s
 static int refit_without(const regression_t *r, const double *P, const double *Y, size_t i, double *y,
                          char err[BL_ERRLEN]) {
   size_t n = r->n, k = r->k, d = r->d;
-  double *P1 = malloc((n - 1) * k * sizeof *P1), *Y1 = malloc((n - 1) * d * sizeof *Y1);
-  if (!P1 || !Y1) {
-    free(P1);
-    free(Y1);
+  arena_t ar = ARENA_INIT;
+  double *P1 = arena_alloc(&ar, (n - 1) * k, sizeof *P1), *Y1 = arena_alloc(&ar, (n - 1) * d, sizeof *Y1);
+  if (ar.failed) {
+    arena_free(&ar);
     snprintf(err, BL_ERRLEN, "not enough memory");
     return -1;
   }
@@ -199,17 +201,46 @@ static int refit_without(const regression_t *r, const double *P, const double *Y
   o.center = r->center;
   o.scale = r->scale;
   regression_t *s = fit(P1, n - 1, k, Y1, d, &o, 0, err);
-  free(P1);
-  free(Y1);
+  arena_free(&ar);
   if (!s) return -1;
   regression_predict(s, P + i * k, y);
   regression_free(s);
   return 0;
 }
 
-/* Leave-one-out mean squared error (over n d) of the smoother with shrink factors g (q of them). */
-static double loo_mse_for(size_t n, size_t d, size_t q, const double *U, const double *UtY, const double *g,
-                          const double *Yc, double *fitc, double *h) {
+/* The scratch of one fit: the centred design and its SVD, and the linear smoother's values. Column-major. */
+typedef struct fit_work {
+  size_t n, k, d, m, q, rank;  /* samples, parameters, outputs, terms, min(n, m), rank of the design */
+  double *T;                   /* n by m: the centred terms (dgesvd overwrites them) */
+  double *Yc;                  /* n by d: the centred outputs */
+  double *s, *U, *VT, *superb; /* the thin SVD T = U diag(s) VT: q, n by q, q by m; dgesvd's q - 1 */
+  double *UtY;                 /* q by d: U' Yc on the first rank rows, 0 below */
+  double *g;                   /* q shrink factors s^2 / (s^2 + lambda) */
+  double *fitc, *h;            /* n by d centred fitted values; n hat values h_ii */
+  double *z;                   /* k: one standardised parameter vector */
+} fit_work_t;
+
+static void work_alloc(fit_work_t *w, arena_t *a, size_t n, size_t k, size_t d, size_t m) {
+  size_t q = n < m ? n : m;
+  *w = (fit_work_t){.n = n, .k = k, .d = d, .m = m, .q = q};
+  w->T = arena_alloc(a, n * m, sizeof *w->T);
+  w->Yc = arena_alloc(a, n * d, sizeof *w->Yc);
+  w->s = arena_alloc(a, q, sizeof *w->s);
+  w->U = arena_alloc(a, n * q, sizeof *w->U);
+  w->VT = arena_alloc(a, q * m, sizeof *w->VT);
+  w->superb = arena_alloc(a, q > 1 ? q : 2, sizeof *w->superb);
+  w->UtY = arena_alloc(a, q * d, sizeof *w->UtY);
+  w->g = arena_alloc(a, q, sizeof *w->g);
+  w->fitc = arena_alloc(a, n * d, sizeof *w->fitc);
+  w->h = arena_alloc(a, n, sizeof *w->h);
+  w->z = arena_alloc(a, k, sizeof *w->z);
+}
+
+/* Leave-one-out mean squared error (over n d) of the smoother with w->g; fills w->h and w->fitc. */
+static double loo_mse(fit_work_t *w) {
+  size_t n = w->n, d = w->d, q = w->q;
+  const double *U = w->U, *UtY = w->UtY, *g = w->g, *Yc = w->Yc;
+  double *fitc = w->fitc, *h = w->h;
   for (size_t i = 0; i < n; i++) {
     double hi = 1.0 / (double)n;
     for (size_t j = 0; j < q; j++) hi += U[i + j * n] * U[i + j * n] * g[j];
@@ -233,28 +264,9 @@ static double loo_mse_for(size_t n, size_t d, size_t q, const double *U, const d
   return singular ? INFINITY : sse / (double)(n * d);
 }
 
-static regression_t *fit(const double *P, size_t n, size_t k, const double *Y, size_t d,
-                         const regression_options_t *o, int want_loo, char err[BL_ERRLEN]) {
-  size_t m = regression_nterms(k, o->degree, o->interactions);
-  regression_t *r = alloc_regression(k, d, m, n);
-  size_t q = n < m ? n : m;
-  double *T = malloc(n * m * sizeof *T), *Yc = malloc(n * d * sizeof *Yc);
-  double *s = malloc(q * sizeof *s), *U = malloc(n * q * sizeof *U), *VT = malloc(q * m * sizeof *VT);
-  double *superb = malloc((q > 1 ? q : 2) * sizeof *superb), *UtY = malloc(q * d * sizeof *UtY);
-  double *g = malloc(q * sizeof *g), *fitc = malloc(n * d * sizeof *fitc), *h = malloc(n * sizeof *h);
-  double *z = malloc(k * sizeof *z);
-  regression_t *out = NULL;
-  if (!r || !T || !Yc || !s || !U || !VT || !superb || !UtY || !g || !fitc || !h || !z) {
-    snprintf(err, BL_ERRLEN, "not enough memory");
-    goto done;
-  }
-  r->kind = o->kind;
-  r->degree = o->degree;
-  r->interactions = o->interactions;
-  make_exponents(k, o->degree, o->interactions, r->exponents);
-  memcpy(r->y, Y, n * d * sizeof *Y);
-
-  /* Standardise. */
+/* r->center and r->scale: the given ones, or the samples' mean and standard deviation (1 for a constant). */
+static void standardise(regression_t *r, const double *P, const regression_options_t *o, int want_loo) {
+  size_t n = r->n, k = r->k;
   for (size_t j = 0; j < k; j++) {
     double mean = 0, ss = 0;
     for (size_t i = 0; i < n; i++) mean += P[i * k + j];
@@ -273,8 +285,12 @@ static regression_t *fit(const double *P, size_t n, size_t k, const double *Y, s
                 "zero coefficients", j + 1, mean);
     }
   }
+}
 
-  /* Centred terms (column-major) and outputs. */
+/* The centred terms w->T (and their means r->term_mean), the centred outputs w->Yc (and r->intercept). */
+static void centre(regression_t *r, fit_work_t *w, const double *P, const double *Y) {
+  size_t n = w->n, k = w->k, d = w->d, m = w->m;
+  double *T = w->T, *z = w->z;
   for (size_t i = 0; i < n; i++) {
     for (size_t j = 0; j < k; j++) z[j] = (P[i * k + j] - r->center[j]) / r->scale[j];
     for (size_t l = 0; l < m; l++) T[i + l * n] = term_value(r->exponents + l * k, z, k);
@@ -291,87 +307,110 @@ static regression_t *fit(const double *P, size_t n, size_t k, const double *Y, s
     for (size_t i = 0; i < n; i++) mean += Y[i * d + c];
     mean /= (double)n;
     r->intercept[c] = mean;
-    for (size_t i = 0; i < n; i++) Yc[i + c * n] = Y[i * d + c] - mean;
+    for (size_t i = 0; i < n; i++) w->Yc[i + c * n] = Y[i * d + c] - mean;
   }
+}
 
-  lapack_int info = LAPACKE_dgesvd(LAPACK_COL_MAJOR, 'S', 'S', (lapack_int)n, (lapack_int)m, T, (lapack_int)n,
-                                   s, U, (lapack_int)n, VT, (lapack_int)q, superb);
+/* The SVD of the centred terms, its rank (singular values above rcond times the largest) and U' Yc. */
+static int decompose(fit_work_t *w, double rcond, char err[BL_ERRLEN]) {
+  size_t n = w->n, d = w->d, m = w->m, q = w->q;
+  lapack_int info = LAPACKE_dgesvd(LAPACK_COL_MAJOR, 'S', 'S', (lapack_int)n, (lapack_int)m, w->T, (lapack_int)n,
+                                   w->s, w->U, (lapack_int)n, w->VT, (lapack_int)q, w->superb);
   if (info != 0) {
     snprintf(err, BL_ERRLEN, "the singular value decomposition failed (dgesvd info %d)", (int)info);
-    goto done;
+    return -1;
   }
   size_t rank = 0;
   for (size_t j = 0; j < q; j++)
-    if (s[j] > 0 && s[j] > o->rcond * s[0]) rank++;
-  r->rank = rank;
+    if (w->s[j] > 0 && w->s[j] > rcond * w->s[0]) rank++;
+  w->rank = rank;
   for (size_t c = 0; c < d; c++)
     for (size_t j = 0; j < q; j++) {
       double v = 0;
       if (j < rank)
-        for (size_t i = 0; i < n; i++) v += U[i + j * n] * Yc[i + c * n];
-      UtY[j + c * q] = v;
+        for (size_t i = 0; i < n; i++) v += w->U[i + j * n] * w->Yc[i + c * n];
+      w->UtY[j + c * q] = v;
     }
+  return 0;
+}
 
-  /* lambda */
+/* The ridge penalty: the given one (0 unless ridge), or the least leave-one-out error on a grid of NGRID
+ * values from n 1e-6 to n 1e3, with a warning when the best is at an end of the grid or there is none. */
+static double choose_lambda(regression_t *r, fit_work_t *w, const regression_options_t *o) {
   double lambda = o->kind == REGRESSION_RIDGE ? o->lambda : 0;
-  if (lambda == REGRESSION_LAMBDA_LOO) {
-    double best = INFINITY;
-    int besti = -1;
-    for (int t = 0; t < NGRID; t++) {
-      double lam = (double)n * pow(10.0, -6.0 + 9.0 * t / (NGRID - 1));
-      for (size_t j = 0; j < q; j++) g[j] = j < rank ? s[j] * s[j] / (s[j] * s[j] + lam) : 0;
-      double e = loo_mse_for(n, d, q, U, UtY, g, Yc, fitc, h);
-      if (e < best) {
-        best = e;
-        besti = t;
-        lambda = lam;
-      }
-    }
-    if (besti < 0) {
-      lambda = (double)n;
-      warn(r, "lambda by leave-one-out: no value of the grid gives finite leave-one-out errors; lambda = n = %zu "
-              "used", n);
-    } else if (besti == 0 || besti == NGRID - 1) {
-      warn(r, "lambda by leave-one-out: the best value, %g, is at the %s end of the grid (n 1e-6 to n 1e3)",
-           lambda, besti == 0 ? "lower" : "upper");
+  if (lambda != REGRESSION_LAMBDA_LOO) return lambda;
+  size_t n = w->n;
+  double best = INFINITY;
+  int besti = -1;
+  for (int t = 0; t < NGRID; t++) {
+    double lam = (double)n * pow(10.0, -6.0 + 9.0 * t / (NGRID - 1));
+    for (size_t j = 0; j < w->q; j++) w->g[j] = j < w->rank ? w->s[j] * w->s[j] / (w->s[j] * w->s[j] + lam) : 0;
+    double e = loo_mse(w);
+    if (e < best) {
+      best = e;
+      besti = t;
+      lambda = lam;
     }
   }
-  r->lambda = lambda;
+  if (besti < 0) {
+    lambda = (double)n;
+    warn(r, "lambda by leave-one-out: no value of the grid gives finite leave-one-out errors; lambda = n = %zu "
+            "used", n);
+  } else if (besti == 0 || besti == NGRID - 1) {
+    warn(r, "lambda by leave-one-out: the best value, %g, is at the %s end of the grid (n 1e-6 to n 1e3)",
+         lambda, besti == 0 ? "lower" : "upper");
+  }
+  return lambda;
+}
 
+/* The shrink factors w->g for r->lambda, and the coefficients B = V diag(s / (s^2 + lambda)) U' Yc. */
+static void coefficients(regression_t *r, fit_work_t *w) {
+  size_t d = w->d, m = w->m, q = w->q, rank = w->rank;
+  double lambda = r->lambda;
+  const double *s = w->s;
   for (size_t j = 0; j < q; j++) {
     double s2 = s[j] * s[j];
-    g[j] = j < rank ? s2 / (s2 + lambda) : 0;
+    w->g[j] = j < rank ? s2 / (s2 + lambda) : 0;
   }
-  /* B = V diag(s / (s^2 + lambda)) U' Yc */
   for (size_t l = 0; l < m; l++)
     for (size_t c = 0; c < d; c++) {
       double v = 0;
-      for (size_t j = 0; j < rank; j++) v += VT[j + l * q] * (s[j] / (s[j] * s[j] + lambda)) * UtY[j + c * q];
+      for (size_t j = 0; j < rank; j++) v += w->VT[j + l * q] * (s[j] / (s[j] * s[j] + lambda)) * w->UtY[j + c * q];
       r->coef[l * d + c] = v;
     }
+}
 
-  if (want_loo) {
-    if (n < m + 1)
-      warn(r, "%zu samples for %zu coefficients (%zu terms and the intercept): the system is underdetermined; "
-              "%s (use fewer parameters, a lower degree or more samples)", n, m + 1, m,
-           lambda > 0 ? "the ridge penalty picks the solution" : "minimum-norm least-squares solution");
-    else if (n == m + 1)
-      warn(r, "%zu samples for %zu coefficients: the fit passes through every sample, so the fit error says "
-              "nothing; leave-one-out refits are underdetermined (%s)", n, m + 1,
-           lambda > 0 ? "ridge" : "minimum-norm");
-    if (rank < (m < n - 1 ? m : n - 1))
-      warn(r, "the design is singular: the %zu centred terms have rank %zu (a parameter is constant or a "
-              "combination of others); %s", m, rank,
-           lambda > 0 ? "the ridge penalty makes the solution unique"
-                      : "minimum-norm least-squares solution (or use kind = \"ridge\")");
-  }
+/* What the user should know about the design: underdetermined, interpolating, singular. */
+static void warn_design(regression_t *r, size_t rank) {
+  size_t n = r->n, m = r->m;
+  double lambda = r->lambda;
+  if (n < m + 1)
+    warn(r, "%zu samples for %zu coefficients (%zu terms and the intercept): the system is underdetermined; "
+            "%s (use fewer parameters, a lower degree or more samples)", n, m + 1, m,
+         lambda > 0 ? "the ridge penalty picks the solution" : "minimum-norm least-squares solution");
+  else if (n == m + 1)
+    warn(r, "%zu samples for %zu coefficients: the fit passes through every sample, so the fit error says "
+            "nothing; leave-one-out refits are underdetermined (%s)", n, m + 1,
+         lambda > 0 ? "ridge" : "minimum-norm");
+  if (rank < (m < n - 1 ? m : n - 1))
+    warn(r, "the design is singular: the %zu centred terms have rank %zu (a parameter is constant or a "
+            "combination of others); %s", m, rank,
+         lambda > 0 ? "the ridge penalty makes the solution unique"
+                    : "minimum-norm least-squares solution (or use kind = \"ridge\")");
+}
 
-  (void)loo_mse_for(n, d, q, U, UtY, g, Yc, fitc, h);
+/* The fitted values, hat values and leave-one-out predictions (closed form, or explicit refits where
+ * h_ii = 1), and the two mean squared errors. */
+static int fitted_and_loo(regression_t *r, fit_work_t *w, const double *P, const double *Y, int want_loo,
+                          char err[BL_ERRLEN]) {
+  size_t n = w->n, d = w->d;
+  const double *h = w->h;
+  (void)loo_mse(w);
   double fsse = 0, lsse = 0;
   memcpy(r->hat, h, n * sizeof *h);
   for (size_t i = 0; i < n; i++)
     for (size_t c = 0; c < d; c++) {
-      double f = r->intercept[c] + fitc[i + c * n], y = Y[i * d + c];
+      double f = r->intercept[c] + w->fitc[i + c * n], y = Y[i * d + c];
       r->fitted[i * d + c] = f;
       fsse += (y - f) * (y - f);
       r->loo[i * d + c] = 1 - h[i] >= LOO_SINGULAR ? y - (y - f) / (1 - h[i]) : NAN;
@@ -379,7 +418,7 @@ static regression_t *fit(const double *P, size_t n, size_t k, const double *Y, s
   if (want_loo) {
     for (size_t i = 0; i < n; i++) {
       if (1 - h[i] >= LOO_SINGULAR) continue;
-      if (refit_without(r, P, Y, i, r->loo + i * d, err) != 0) goto done;
+      if (refit_without(r, P, Y, i, r->loo + i * d, err) != 0) return -1;
       r->loo_refits++;
     }
     if (r->loo_refits)
@@ -389,21 +428,38 @@ static regression_t *fit(const double *P, size_t n, size_t k, const double *Y, s
   }
   r->fit_mse = fsse / (double)(n * d);
   r->loo_mse = want_loo ? lsse / (double)(n * d) : NAN;
+  return 0;
+}
+
+static regression_t *fit(const double *P, size_t n, size_t k, const double *Y, size_t d,
+                         const regression_options_t *o, int want_loo, char err[BL_ERRLEN]) {
+  size_t m = regression_nterms(k, o->degree, o->interactions);
+  regression_t *r = alloc_regression(k, d, m, n), *out = NULL;
+  arena_t a = ARENA_INIT;
+  fit_work_t w;
+  work_alloc(&w, &a, n, k, d, m);
+  if (!r || a.failed) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    goto done;
+  }
+  r->kind = o->kind;
+  r->degree = o->degree;
+  r->interactions = o->interactions;
+  make_exponents(k, o->degree, o->interactions, r->exponents);
+  memcpy(r->y, Y, n * d * sizeof *Y);
+  standardise(r, P, o, want_loo);
+  centre(r, &w, P, Y);
+  if (decompose(&w, o->rcond, err) != 0) goto done;
+  r->rank = w.rank;
+  r->lambda = choose_lambda(r, &w, o);
+  coefficients(r, &w);
+  if (want_loo) warn_design(r, w.rank);
+  if (fitted_and_loo(r, &w, P, Y, want_loo, err) != 0) goto done;
   out = r;
   r = NULL;
 done:
   regression_free(r);
-  free(T);
-  free(Yc);
-  free(s);
-  free(U);
-  free(VT);
-  free(superb);
-  free(UtY);
-  free(g);
-  free(fitc);
-  free(h);
-  free(z);
+  arena_free(&a);
   return out;
 }
 
