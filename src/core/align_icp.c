@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "align_pca.h"
+#include "arena.h"
 #include "closest.h"
 #include "icp_solver.h"
 #include "mesh_geometry.h"
@@ -125,30 +126,28 @@ static int run(work_t *w, double T[16], const align_icp_options_t *o, int maxit,
   return it;
 }
 
-static double *sample(const mesh_t *m, size_t n, char err[BL_ERRLEN]) {
-  double *p = malloc(3 * n * sizeof *p);
+/* n area-uniform points of m (seed 1), from the arena. */
+static double *sample(arena_t *a, const mesh_t *m, size_t n, char err[BL_ERRLEN]) {
+  double *p = arena_alloc(a, 3 * n, sizeof *p);
   if (!p) {
     snprintf(err, BL_ERRLEN, "not enough memory for %zu sample points", n);
     return NULL;
   }
-  if (surface_sample(m, n, 1, p, NULL, NULL, err) != 0) {
-    free(p);
-    return NULL;
-  }
+  if (surface_sample(m, n, 1, p, NULL, NULL, err) != 0) return NULL;
   return p;
 }
 
-static int work_points(work_t *w, const double *src, size_t n, char err[BL_ERRLEN]) {
+/* Points src (n of them) for the next runs, with fresh correspondence arrays from the arena. */
+static int work_points(work_t *w, arena_t *a, const double *src, size_t n, char err[BL_ERRLEN]) {
   w->src = src;
   w->n = n;
-  free(w->x), free(w->q), free(w->nq), free(w->d), free(w->sorted), free(w->hits);
-  w->x = malloc(3 * n * sizeof(double));
-  w->q = malloc(3 * n * sizeof(double));
-  w->nq = malloc(3 * n * sizeof(double));
-  w->d = malloc(n * sizeof(double));
-  w->sorted = malloc(n * sizeof(double));
-  w->hits = malloc(n * sizeof(closest_hit_t));
-  if (!w->x || !w->q || !w->nq || !w->d || !w->sorted || !w->hits) {
+  w->x = arena_alloc(a, 3 * n, sizeof(double));
+  w->q = arena_alloc(a, 3 * n, sizeof(double));
+  w->nq = arena_alloc(a, 3 * n, sizeof(double));
+  w->d = arena_alloc(a, n, sizeof(double));
+  w->sorted = arena_alloc(a, n, sizeof(double));
+  w->hits = arena_alloc(a, n, sizeof(closest_hit_t));
+  if (a->failed) {
     snprintf(err, BL_ERRLEN, "not enough memory for %zu correspondences", n);
     return -1;
   }
@@ -173,11 +172,7 @@ static double backward_rms(const double T[16], const double *fixed_pts, size_t n
   return scale * sqrt(ss / (double)keep);
 }
 
-int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o, align_icp_result_t *r,
-              char err[BL_ERRLEN]) {
-  memset(r, 0, sizeof *r);
-  mesh_t *moving_copy = NULL;
-  double *fixed_pts = NULL, *buf = NULL, *dist = NULL;
+static int check_options(const align_icp_options_t *o, char err[BL_ERRLEN]) {
   if (!(o->trim >= 0 && o->trim <= 0.9)) {
     snprintf(err, BL_ERRLEN, "trim must be between 0 and 0.9 (got %g)", o->trim);
     return -1;
@@ -188,144 +183,190 @@ int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o,
                              "least 1, tolerance positive, mirror margin in [0, 1))");
     return -1;
   }
-  align_frame_t fm, ff;
+  return 0;
+}
+
+/* The principal-axes frames of both meshes by the options' rule. */
+static int pca_frames(const mesh_t *moving, const mesh_t *fixed, const align_icp_options_t *o, align_frame_t *fm,
+                      align_frame_t *ff, char err[BL_ERRLEN]) {
   char sub[BL_ERRLEN];
   align_proximal_t rule = o->proximal < 0 ? ALIGN_PROXIMAL_MOMENT : (align_proximal_t)o->proximal;
-  if (align_pca_frame_rule(moving, rule, &fm, sub) != 0) {
+  if (align_pca_frame_rule(moving, rule, fm, sub) != 0) {
     snprintf(err, BL_ERRLEN, "moving mesh: %.480s", sub);
     return -1;
   }
-  if (align_pca_frame_rule(fixed, rule, &ff, sub) != 0) {
+  if (align_pca_frame_rule(fixed, rule, ff, sub) != 0) {
     snprintf(err, BL_ERRLEN, "fixed mesh: %.480s", sub);
     return -1;
   }
+  return 0;
+}
+
+/* The start that the refinement begins from, and what it became. */
+typedef struct choice {
+  double T[16];         /* the chosen start, then the refined transform */
+  double proper_rms;    /* the least coarse RMS of the proper starts (INFINITY with init) */
+  int start, start_it;  /* the chosen start (-1: init) and its coarse iterations */
+  double starts[4][16]; /* the proper starts after their coarse runs */
+  int starts_it[4];
+  double rms, rms_all;  /* after the refinement */
+  int it;               /* refinement iterations */
+} choice_t;
+
+/* Coarse ICP from every PCA start the options allow (on w's coarse points); the proper start with the least
+ * trimmed RMS, or the best reflected one when it is below (1 - mirror_margin) times that. */
+static int coarse_starts(work_t *w, const align_icp_options_t *o, const align_frame_t *fm, const align_frame_t *ff,
+                         align_icp_result_t *r, choice_t *c, char err[BL_ERRLEN]) {
+  double bestm[16], best_mirror = INFINITY;
+  int bestm_start = -1, bestm_it = 0;
+  double Pm[16], Pf[16], Pfi[16];
+  align_frame_matrix(fm, Pm);
+  align_frame_matrix(ff, Pf);
+  align_mat_inverse_similarity(Pf, Pfi);
+  double s0 = o->scale ? sqrt((ff->variance[0] + ff->variance[1] + ff->variance[2]) /
+                              (fm->variance[0] + fm->variance[1] + fm->variance[2]))
+                       : 1;
+  static const double diag[8][3] = {{1, 1, 1},  {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1},
+                                    {1, -1, 1}, {-1, 1, 1},  {1, 1, -1},  {-1, -1, -1}};
+  int nst = o->flips ? 4 : 1;
+  for (int st = 0; st < 8; st++) {
+    if ((st & 3) >= nst || (st >= 4 && !o->mirror)) continue;
+    if (o->proximal >= 0 && diag[st][2] < 0) continue; /* would turn the proximal end down */
+    double F[16] = {0};
+    for (int a = 0; a < 3; a++) F[5 * a] = s0 * diag[st][a];
+    F[15] = 1;
+    double T[16], rms, rms_all;
+    align_mat_mul(F, Pm, T);
+    align_mat_mul(Pfi, T, T);
+    int it = run(w, T, o, o->coarse_iterations, &rms, &rms_all, err);
+    if (it < 0) return -1;
+    r->start_rms[st] = rms;
+    r->tried[st] = 1;
+    r->nstarts++;
+    if (st < 4) {
+      memcpy(c->starts[st], T, sizeof c->starts[st]);
+      c->starts_it[st] = it;
+    }
+    if (st < 4 && rms < c->proper_rms) {
+      c->proper_rms = rms;
+      memcpy(c->T, T, sizeof c->T);
+      c->start = st;
+      c->start_it = it;
+    } else if (st >= 4 && rms < best_mirror) {
+      best_mirror = rms;
+      memcpy(bestm, T, sizeof bestm);
+      bestm_start = st;
+      bestm_it = it;
+    }
+  }
+  if (best_mirror < (1 - o->mirror_margin) * c->proper_rms) {
+    memcpy(c->T, bestm, sizeof c->T);
+    c->start = bestm_start;
+    c->start_it = bestm_it;
+  }
+  return 0;
+}
+
+/* Is proper start st within the ambiguity of the best coarse RMS? */
+static int candidate(const align_icp_result_t *r, const align_icp_options_t *o, const choice_t *c, int st) {
+  return r->start_rms[st] > 0 && r->start_rms[st] <= (1 + o->ambiguity) * c->proper_rms;
+}
+
+/* Several proper starts fit about as well one way (a nearly symmetric bone, a scan with holes): refines each,
+ * and keeps the one whose forward and backward distances together are least. */
+static int refine_candidates(work_t *w, arena_t *a, const mesh_t *moving, const mesh_t *fixed,
+                             const align_icp_options_t *o, const align_icp_result_t *r, choice_t *c,
+                             char err[BL_ERRLEN]) {
+  char sub[BL_ERRLEN];
+  int status = -1;
+  mesh_t *moving_copy = mesh_copy(moving);
+  double *fixed_pts = sample(a, fixed, o->samples, err);
+  double *buf = arena_alloc(a, 3 * o->samples, sizeof *buf), *dist = arena_alloc(a, o->samples, sizeof *dist);
+  closest_index_t *mix = moving_copy ? closest_index_get(moving_copy, CLOSEST_FACES, sub) : NULL;
+  if (!fixed_pts || !buf || !dist || !mix) {
+    snprintf(err, BL_ERRLEN, "not enough memory to compare the starts");
+    goto done;
+  }
+  double best_score = INFINITY;
+  for (int st = 0; st < 4; st++) {
+    if (!candidate(r, o, c, st)) continue;
+    double T[16], rms, all;
+    memcpy(T, c->starts[st], sizeof T);
+    int k = run(w, T, o, o->max_iterations, &rms, &all, err);
+    if (k < 0) goto done;
+    double back = backward_rms(T, fixed_pts, o->samples, mix, o->trim, buf, dist);
+    double score = rms * rms + back * back;
+    if (score < best_score) {
+      best_score = score;
+      memcpy(c->T, T, sizeof c->T);
+      c->rms = rms;
+      c->rms_all = all;
+      c->start = st;
+      c->start_it = c->starts_it[st];
+      c->it = k;
+    }
+  }
+  status = 0;
+done:
+  mesh_free(moving_copy);
+  return status;
+}
+
+/* The refinement on w's fine points: of every candidate start when several are, else of the chosen one. */
+static int refine(work_t *w, arena_t *a, const mesh_t *moving, const mesh_t *fixed, const align_icp_options_t *o,
+                  const align_icp_result_t *r, choice_t *c, char err[BL_ERRLEN]) {
+  int ncand = 0;
+  if (!o->init && c->start < 4)
+    for (int st = 0; st < 4; st++) ncand += candidate(r, o, c, st);
+  if (ncand > 1) return refine_candidates(w, a, moving, fixed, o, r, c, err);
+  c->it = run(w, c->T, o, o->max_iterations, &c->rms, &c->rms_all, err);
+  return c->it < 0 ? -1 : 0;
+}
+
+int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o, align_icp_result_t *r,
+              char err[BL_ERRLEN]) {
+  memset(r, 0, sizeof *r);
+  align_frame_t fm, ff;
+  if (check_options(o, err) != 0 || pca_frames(moving, fixed, o, &fm, &ff, err) != 0) return -1;
   work_t w = {0};
   w.fixed = fixed;
   w.size = sqrt(ff.variance[0] + ff.variance[1] + ff.variance[2]);
+  char sub[BL_ERRLEN];
   w.ix = closest_index_get(fixed, CLOSEST_FACES, sub);
   if (!w.ix) {
     snprintf(err, BL_ERRLEN, "fixed mesh: %.480s", sub);
     return -1;
   }
+  arena_t a = ARENA_INIT;
   int status = -1;
-  double *fn = malloc(3 * fixed->nvertices * sizeof *fn), *coarse = NULL, *fine = NULL;
+  double *fn = arena_alloc(&a, 3 * fixed->nvertices, sizeof *fn), *coarse, *fine;
   if (!fn) {
     snprintf(err, BL_ERRLEN, "not enough memory for the normals of %zu vertices", fixed->nvertices);
     goto done;
   }
   mesh_vertex_normals(fixed, fn);
   w.fnormals = fn;
-  if (!(coarse = sample(moving, o->coarse_samples, err)) || !(fine = sample(moving, o->samples, err))) goto done;
-
-  double best[16], best_rms = INFINITY, best_proper = INFINITY, best_mirror = INFINITY, bestm[16];
-  int best_start = -1, best_it = 0, bestm_start = -1, bestm_it = 0;
-  double starts[4][16];  /* the proper starts after their coarse runs */
-  int start_it[4] = {0};
-
+  if (!(coarse = sample(&a, moving, o->coarse_samples, err)) || !(fine = sample(&a, moving, o->samples, err)))
+    goto done;
+  choice_t c = {.proper_rms = INFINITY, .start = -1, .rms = INFINITY};
   if (o->init) {
-    memcpy(best, o->init, sizeof best);
-  } else {
-    if (work_points(&w, coarse, o->coarse_samples, err) != 0) goto done;
-    double Pm[16], Pf[16], Pfi[16];
-    align_frame_matrix(&fm, Pm);
-    align_frame_matrix(&ff, Pf);
-    align_mat_inverse_similarity(Pf, Pfi);
-    double s0 = o->scale ? sqrt((ff.variance[0] + ff.variance[1] + ff.variance[2]) /
-                                (fm.variance[0] + fm.variance[1] + fm.variance[2]))
-                         : 1;
-    static const double diag[8][3] = {{1, 1, 1},  {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1},
-                                      {1, -1, 1}, {-1, 1, 1},  {1, 1, -1},  {-1, -1, -1}};
-    int nst = o->flips ? 4 : 1;
-    for (int st = 0; st < 8; st++) {
-      if ((st & 3) >= nst || (st >= 4 && !o->mirror)) continue;
-      if (o->proximal >= 0 && diag[st][2] < 0) continue; /* would turn the proximal end down */
-      double F[16] = {0};
-      for (int a = 0; a < 3; a++) F[5 * a] = s0 * diag[st][a];
-      F[15] = 1;
-      double T[16], rms, rms_all;
-      align_mat_mul(F, Pm, T);
-      align_mat_mul(Pfi, T, T);
-      int it = run(&w, T, o, o->coarse_iterations, &rms, &rms_all, err);
-      if (it < 0) goto done;
-      r->start_rms[st] = rms;
-      r->tried[st] = 1;
-      r->nstarts++;
-      if (st < 4) {
-        memcpy(starts[st], T, sizeof starts[st]);
-        start_it[st] = it;
-      }
-      if (st < 4 && rms < best_proper) {
-        best_proper = rms;
-        memcpy(best, T, sizeof best);
-        best_start = st;
-        best_it = it;
-      } else if (st >= 4 && rms < best_mirror) {
-        best_mirror = rms;
-        memcpy(bestm, T, sizeof bestm);
-        bestm_start = st;
-        bestm_it = it;
-      }
-    }
-    if (best_mirror < (1 - o->mirror_margin) * best_proper) {
-      memcpy(best, bestm, sizeof best);
-      best_start = bestm_start;
-      best_it = bestm_it;
-    }
+    memcpy(c.T, o->init, sizeof c.T);
+  } else if (work_points(&w, &a, coarse, o->coarse_samples, err) != 0 ||
+             coarse_starts(&w, o, &fm, &ff, r, &c, err) != 0) {
+    goto done;
   }
-  if (work_points(&w, fine, o->samples, err) != 0) goto done;
-  double rms_all;
-  int it = 0;
-  int ncand = 0;
-  if (!o->init && best_start < 4)
-    for (int st = 0; st < 4; st++)
-      ncand += r->start_rms[st] > 0 && r->start_rms[st] <= (1 + o->ambiguity) * best_proper;
-  if (ncand > 1) {
-    /* Several proper starts fit about as well one way (a nearly symmetric bone, a scan with holes): refine
-     * each, and keep the one whose forward and backward distances together are least. */
-    moving_copy = mesh_copy(moving);
-    fixed_pts = sample(fixed, o->samples, err);
-    buf = malloc(3 * o->samples * sizeof *buf);
-    dist = malloc(o->samples * sizeof *dist);
-    closest_index_t *mix = moving_copy ? closest_index_get(moving_copy, CLOSEST_FACES, sub) : NULL;
-    if (!fixed_pts || !buf || !dist || !mix) {
-      snprintf(err, BL_ERRLEN, "not enough memory to compare the starts");
-      goto done;
-    }
-    double best_score = INFINITY;
-    for (int st = 0; st < 4; st++) {
-      if (!(r->start_rms[st] > 0 && r->start_rms[st] <= (1 + o->ambiguity) * best_proper)) continue;
-      double T[16], rms, all;
-      memcpy(T, starts[st], sizeof T);
-      int k = run(&w, T, o, o->max_iterations, &rms, &all, err);
-      if (k < 0) goto done;
-      double back = backward_rms(T, fixed_pts, o->samples, mix, o->trim, buf, dist);
-      double score = rms * rms + back * back;
-      if (score < best_score) {
-        best_score = score;
-        memcpy(best, T, sizeof best);
-        best_rms = rms;
-        rms_all = all;
-        best_start = st;
-        best_it = start_it[st];
-        it = k;
-      }
-    }
-  } else {
-    it = run(&w, best, o, o->max_iterations, &best_rms, &rms_all, err);
-    if (it < 0) goto done;
-  }
-  memcpy(r->transform, best, sizeof best);
-  r->rms = best_rms;
-  r->rms_all = rms_all;
-  r->iterations = best_it + it;
-  r->start = best_start;
-  double det = vec3_triple(best, best + 4, best + 8);
+  if (work_points(&w, &a, fine, o->samples, err) != 0 || refine(&w, &a, moving, fixed, o, r, &c, err) != 0)
+    goto done;
+  memcpy(r->transform, c.T, sizeof c.T);
+  r->rms = c.rms;
+  r->rms_all = c.rms_all;
+  r->iterations = c.start_it + c.it;
+  r->start = c.start;
+  double det = vec3_triple(c.T, c.T + 4, c.T + 8);
   r->mirrored = det < 0;
   r->scale = cbrt(fabs(det));
   status = 0;
 done:
-  free(fn), free(coarse), free(fine), free(fixed_pts), free(buf), free(dist);
-  mesh_free(moving_copy);
-  free(w.x), free(w.q), free(w.nq), free(w.d), free(w.sorted), free(w.hits);
+  arena_free(&a);
   return status;
 }
