@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "arena.h"
 #include "clock.h"
 #include "closest.h"
 #include "decimate.h"
@@ -155,12 +156,13 @@ static int count_outside(mesh_t *ctrl, const mesh_t *tmpl, closest_hit_t *hits, 
 
 static int enclose(mesh_t *ctrl, const mesh_t *tmpl, lattice_build_report_t *rep, char err[BL_ERRLEN]) {
   size_t nc = ctrl->nvertices, nt = tmpl->nvertices;
-  closest_hit_t *hits = malloc(nt * sizeof *hits);
-  unsigned char *outside = malloc(nt);
-  double *push = malloc(nc * sizeof *push), *normals = malloc(3 * nc * sizeof *normals);
-  double *saved = malloc(3 * nc * sizeof *saved);
+  arena_t a = ARENA_INIT;
+  closest_hit_t *hits = arena_alloc(&a, nt, sizeof *hits);
+  unsigned char *outside = arena_alloc(&a, nt, 1);
+  double *push = arena_alloc(&a, nc, sizeof *push), *normals = arena_alloc(&a, 3 * nc, sizeof *normals);
+  double *saved = arena_alloc(&a, 3 * nc, sizeof *saved);
   int status = -1;
-  if (!hits || !outside || !push || !normals || !saved) {
+  if (a.failed) {
     snprintf(err, BL_ERRLEN, "not enough memory");
     goto done;
   }
@@ -215,11 +217,7 @@ static int enclose(mesh_t *ctrl, const mesh_t *tmpl, lattice_build_report_t *rep
   rep->max_outside_after = maxd;
   status = 0;
 done:
-  free(hits);
-  free(outside);
-  free(push);
-  free(normals);
-  free(saved);
+  arena_free(&a);
   return status;
 }
 
@@ -309,15 +307,13 @@ lattice_t *lattice_from_control(const mesh_t *tmpl, const mesh_t *control, doubl
   }
   mesh_clear_fields(ctrl);
   lattice_build_report_t rep = {0};
-  closest_hit_t *hits = malloc(tmpl->nvertices * sizeof *hits);
-  unsigned char *outside = malloc(tmpl->nvertices);
-  int ok = hits && outside;
-  if (ok && count_outside(ctrl, tmpl, hits, outside, &rep.outside_before, &rep.max_outside_before, err) != 0)
-    ok = -1;
-  free(hits);
-  free(outside);
-  if (ok != 1) {
-    if (ok == 0) snprintf(err, BL_ERRLEN, "not enough memory");
+  arena_t a = ARENA_INIT;
+  closest_hit_t *hits = arena_alloc(&a, tmpl->nvertices, sizeof *hits);
+  unsigned char *outside = arena_alloc(&a, tmpl->nvertices, 1);
+  int rc = a.failed ? -1 : count_outside(ctrl, tmpl, hits, outside, &rep.outside_before, &rep.max_outside_before, err);
+  if (a.failed) snprintf(err, BL_ERRLEN, "not enough memory");
+  arena_free(&a);
+  if (rc != 0) {
     mesh_free(ctrl);
     return NULL;
   }
@@ -403,7 +399,8 @@ typedef struct corr {
 
 /* The problem of fit_solver.h for the current correspondences; its arrays grow as needed and are kept from
  * round to round (fresh ones every round cost more in page faults than filling them). pt holds every template
- * vertex's t-FFD map as terms (tffd_point_terms), made once per fit: a round copies and merges them. */
+ * vertex's t-FFD map as terms (tffd_point_terms), made once per fit in the fit's arena (they never grow): a
+ * round copies and merges them. terms_free frees the growing arrays. */
 typedef struct terms {
   size_t *lin_off, *w_off;
   uint32_t *lin_index, *w_facet;
@@ -416,12 +413,15 @@ typedef struct terms {
 } terms_t;
 
 typedef struct fit_state {
+  arena_t *arena;                   /* holds every array below but def and the terms' growing ones */
   lattice_t *lat;
   mesh_t *target, *def;
   closest_index_t *tix;
   double *tnormals, *dnormals;      /* target and deformed-template vertex normals */
   closest_hit_t *fh, *bh;
   corr_t c;
+  double *frames;                   /* nfacets by 3: W of every control facet (tffd_frames) */
+  double diag;                      /* the template's bounding-box diagonal */
   double wf, wb, lambda, delta, reject;
   size_t samples;
   int loss;
@@ -557,7 +557,7 @@ static double energy(fit_state_t *s, const double *x, double *lambda_p) {
 }
 
 /* One round of the paper's steepest descent; returns the iterations made. */
-static int descent_round(fit_state_t *s, double *x, int iterations, double *frames, double *e_out) {
+static int descent_round(fit_state_t *s, double *x, int iterations, double *frames) {
   size_t nc = s->lat->control->nvertices;
   const double *rest = s->lat->control->vertices;
   double step = 0;
@@ -593,7 +593,6 @@ static int descent_round(fit_state_t *s, double *x, int iterations, double *fram
     if (!accepted) break;
     energy(s, x, s->lambda_p);
   }
-  *e_out = e;
   return it;
 }
 
@@ -608,13 +607,6 @@ static void terms_free(terms_t *t) {
   free(t->normal);
   free(t->target);
   free(t->weight);
-  free(t->pt_loff);
-  free(t->pt_woff);
-  free(t->pt_lin);
-  free(t->pt_wf);
-  free(t->pt_lc);
-  free(t->pt_wc);
-  free(t->pos);
   memset(t, 0, sizeof *t);
 }
 
@@ -635,17 +627,18 @@ static size_t merge_entries(uint32_t *index, double *coef, size_t n, int32_t *po
   return m;
 }
 
-static int point_terms(const tffd_t *map, terms_t *t) {
+/* The terms of every template vertex (pt_*) and pos, from the fit's arena. */
+static int point_terms(const tffd_t *map, terms_t *t, arena_t *ar) {
   size_t np = map->npoints, nnz = map->offsets[np];
-  t->pt_loff = malloc((np + 1) * sizeof *t->pt_loff);
-  t->pt_woff = malloc((np + 1) * sizeof *t->pt_woff);
-  t->pt_lin = malloc((3 * nnz + 1) * sizeof *t->pt_lin);
-  t->pt_lc = malloc((3 * nnz + 1) * sizeof *t->pt_lc);
-  t->pt_wf = malloc((nnz + 1) * sizeof *t->pt_wf);
-  t->pt_wc = malloc((nnz + 1) * sizeof *t->pt_wc);
+  t->pt_loff = arena_alloc(ar, np + 1, sizeof *t->pt_loff);
+  t->pt_woff = arena_alloc(ar, np + 1, sizeof *t->pt_woff);
+  t->pt_lin = arena_alloc(ar, 3 * nnz + 1, sizeof *t->pt_lin);
+  t->pt_lc = arena_alloc(ar, 3 * nnz + 1, sizeof *t->pt_lc);
+  t->pt_wf = arena_alloc(ar, nnz + 1, sizeof *t->pt_wf);
+  t->pt_wc = arena_alloc(ar, nnz + 1, sizeof *t->pt_wc);
   size_t npos = map->ncontrol > map->nfacets ? map->ncontrol : map->nfacets;
-  t->pos = malloc(npos * sizeof *t->pos);
-  if (!t->pt_loff || !t->pt_woff || !t->pt_lin || !t->pt_lc || !t->pt_wf || !t->pt_wc || !t->pos) return -1;
+  t->pos = arena_alloc(ar, npos, sizeof *t->pos);
+  if (ar->failed) return -1;
   for (size_t i = 0; i < npos; i++) t->pos[i] = -1;
   size_t nl = 0, nw = 0;
   t->pt_loff[0] = t->pt_woff[0] = 0;
@@ -669,7 +662,7 @@ static int resize(void **a, size_t n, size_t size) {
 static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
   const tffd_t *map = s->lat->map;
   const corr_t *c = &s->c;
-  if (!t->pt_loff && point_terms(map, t) != 0) goto oom;
+  if (!t->pt_loff && point_terms(map, t, s->arena) != 0) goto oom;
   size_t n = c->nf + c->nb, lin_n = 0, w_n = 0;
   for (size_t i = 0; i < c->nf; i++) {
     lin_n += t->pt_loff[c->fp[i] + 1] - t->pt_loff[c->fp[i]];
@@ -783,131 +776,137 @@ static int lsq_round(fit_state_t *s, double *x, const lattice_fit_options_t *o, 
   return rc;
 }
 
-static void corr_free(corr_t *c) {
-  free(c->fp);
-  free(c->fc);
-  free(c->fn);
-  free(c->bface);
-  free(c->bbary);
-  free(c->bt);
-  free(c->bn);
-}
-
-int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, double *x,
-                lattice_fit_report_t *r, char err[BL_ERRLEN]) {
-  double t0 = clock_seconds();
-  memset(r, 0, sizeof *r);
+/* Refuses a target without faces or not aligned with the template: centroids or sizes far apart. */
+static int check_target(const lattice_t *lat, const mesh_t *target, const lattice_fit_options_t *o, double *diag,
+                        char err[BL_ERRLEN]) {
   if (template_unchanged(lat, err) != 0) return -1;
   if (target->nvertices == 0 || target->nfaces == 0) {
     snprintf(err, BL_ERRLEN, "the target has no faces");
     return -1;
   }
   const mesh_t *tm = lat->tmpl;
-  double diag = diagonal(tm), tdiag = diagonal(target), ct[3], cg[3];
+  double tdiag = diagonal(target), ct[3], cg[3];
+  *diag = diagonal(tm);
   mesh_centroid(tm, ct);
   mesh_centroid(target, cg);
   double apart = vec3_dist(cg, ct);
-  if (apart > o->far * diag || tdiag > 3 * diag || tdiag < diag / 3) {
+  if (apart > o->far * *diag || tdiag > 3 * *diag || tdiag < *diag / 3) {
     snprintf(err, BL_ERRLEN, "the target is far from the template (centroids %.4g mm apart, sizes %.4g and %.4g "
-             "mm): not aligned; align it to the template first", apart, tdiag, diag);
+             "mm): not aligned; align it to the template first", apart, tdiag, *diag);
     return -1;
   }
-  fit_state_t s = {0};
-  int status = -1;
-  size_t np = tm->nvertices, nt = target->nvertices, nc = lat->control->nvertices;
-  s.lat = lat;
-  s.target = target;
-  s.wf = 1;
-  s.wb = o->backward_weight;
-  s.lambda = o->regularize;
-  s.loss = o->loss;
-  s.delta = o->loss_scale > 0 ? o->loss_scale : 0.005 * diag;
-  s.reject = o->reject > 0 ? o->reject : 0.1 * diag;
-  s.samples = o->samples;
-  s.def = mesh_new(np, tm->nfaces);
-  s.tnormals = malloc(3 * nt * sizeof *s.tnormals);
-  s.dnormals = malloc(3 * np * sizeof *s.dnormals);
-  s.fh = malloc(np * sizeof *s.fh);
-  s.bh = malloc(nt * sizeof *s.bh);
-  s.c.fp = malloc(np * sizeof *s.c.fp);
-  s.c.fc = malloc(3 * np * sizeof *s.c.fc);
-  s.c.fn = malloc(3 * np * sizeof *s.c.fn);
-  s.c.bface = malloc(nt * sizeof *s.c.bface);
-  s.c.bbary = malloc(3 * nt * sizeof *s.c.bbary);
-  s.c.bt = malloc(3 * nt * sizeof *s.c.bt);
-  s.c.bn = malloc(3 * nt * sizeof *s.c.bn);
-  s.lambda_p = malloc(3 * np * sizeof *s.lambda_p);
-  s.scratch = malloc(3 * lat->control->nfaces * sizeof *s.scratch);
-  s.grad = malloc(3 * nc * sizeof *s.grad);
-  s.xtry = malloc(3 * nc * sizeof *s.xtry);
-  double *frames = malloc(3 * lat->control->nfaces * sizeof *frames);
-  hd_result_t *hd = NULL;
-  if (!s.def || !s.tnormals || !s.dnormals || !s.fh || !s.bh || !s.c.fp || !s.c.fc || !s.c.fn || !s.c.bface ||
-      !s.c.bbary || !s.c.bt || !s.c.bn || !s.lambda_p || !s.scratch || !s.grad || !s.xtry || !frames) {
+  return 0;
+}
+
+/* The fit's weights and loss from the options, its arrays (from arena a), the target's normals and index. */
+static int fit_state_init(fit_state_t *s, arena_t *a, lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o,
+                          double diag, char err[BL_ERRLEN]) {
+  const mesh_t *tm = lat->tmpl;
+  size_t np = tm->nvertices, nt = target->nvertices, nc = lat->control->nvertices, nfc = lat->control->nfaces;
+  *s = (fit_state_t){0};
+  s->arena = a;
+  s->lat = lat;
+  s->target = target;
+  s->diag = diag;
+  s->wf = 1;
+  s->wb = o->backward_weight;
+  s->lambda = o->regularize;
+  s->loss = o->loss;
+  s->delta = o->loss_scale > 0 ? o->loss_scale : 0.005 * diag;
+  s->reject = o->reject > 0 ? o->reject : 0.1 * diag;
+  s->samples = o->samples;
+  s->def = mesh_new(np, tm->nfaces);
+  s->tnormals = arena_alloc(a, 3 * nt, sizeof *s->tnormals);
+  s->dnormals = arena_alloc(a, 3 * np, sizeof *s->dnormals);
+  s->fh = arena_alloc(a, np, sizeof *s->fh);
+  s->bh = arena_alloc(a, nt, sizeof *s->bh);
+  s->c.fp = arena_alloc(a, np, sizeof *s->c.fp);
+  s->c.fc = arena_alloc(a, 3 * np, sizeof *s->c.fc);
+  s->c.fn = arena_alloc(a, 3 * np, sizeof *s->c.fn);
+  s->c.bface = arena_alloc(a, nt, sizeof *s->c.bface);
+  s->c.bbary = arena_alloc(a, 3 * nt, sizeof *s->c.bbary);
+  s->c.bt = arena_alloc(a, 3 * nt, sizeof *s->c.bt);
+  s->c.bn = arena_alloc(a, 3 * nt, sizeof *s->c.bn);
+  s->lambda_p = arena_alloc(a, 3 * np, sizeof *s->lambda_p);
+  s->scratch = arena_alloc(a, 3 * nfc, sizeof *s->scratch);
+  s->grad = arena_alloc(a, 3 * nc, sizeof *s->grad);
+  s->xtry = arena_alloc(a, 3 * nc, sizeof *s->xtry);
+  s->frames = arena_alloc(a, 3 * nfc, sizeof *s->frames);
+  if (!s->def || a->failed) {
     snprintf(err, BL_ERRLEN, "not enough memory");
-    goto done;
+    return -1;
   }
-  memcpy(s.def->faces, tm->faces, 3 * tm->nfaces * sizeof *tm->faces);
-  mesh_vertex_normals(target, s.tnormals);
-  s.tix = closest_index_get(target, CLOSEST_FACES, err);
-  if (!s.tix) goto done;
-  double fmean = 0, prev = INFINITY, median = 0, e = 0;
+  memcpy(s->def->faces, tm->faces, 3 * tm->nfaces * sizeof *tm->faces);
+  mesh_vertex_normals(target, s->tnormals);
+  s->tix = closest_index_get(target, CLOSEST_FACES, err);
+  return s->tix ? 0 : -1;
+}
+
+/* Rounds of correspondences and a minimisation with them fixed, until a round improves the mean distance by
+ * less than the tolerance; refuses a target whose median distance says it is not aligned. */
+static int fit_rounds(fit_state_t *s, double *x, const lattice_fit_options_t *o, lattice_fit_report_t *r,
+                      char err[BL_ERRLEN]) {
+  double fmean = 0, prev = INFINITY, median = 0;
   for (int round = 0; round < o->rounds; round++) {
-    deform_into(&s, x, frames);
+    deform_into(s, x, s->frames);
     double tc = clock_seconds();
-    if (correspond(&s, round, &fmean, round == 0 ? &median : NULL, err) != 0) goto done;
+    if (correspond(s, round, &fmean, round == 0 ? &median : NULL, err) != 0) return -1;
     r->correspond_seconds += clock_seconds() - tc;
     if (round == 0) {
       r->start_mean = fmean;
-      if (median > 0.1 * diag) {
+      if (median > 0.1 * s->diag) {
         snprintf(err, BL_ERRLEN, "the target is far from the template (median distance %.4g mm, %.0f%% of the "
-                 "template's size): not aligned; align it to the template first", median, 100 * median / diag);
-        goto done;
+                 "template's size): not aligned; align it to the template first", median, 100 * median / s->diag);
+        return -1;
       }
     }
     if (prev - fmean < o->tolerance * prev) break;
     prev = fmean;
-    if (s.c.nf + s.c.nb == 0) {
+    if (s->c.nf + s->c.nb == 0) {
       snprintf(err, BL_ERRLEN, "no correspondences between the template and the target (every pair rejected)");
-      goto done;
+      return -1;
     }
     int its = 0;
     double ts = clock_seconds();
-    if (o->method == LATTICE_DESCENT) {
-      its = descent_round(&s, x, o->iterations, frames, &e);
-    } else {
-      if (lsq_round(&s, x, o, &its, err) != 0) goto done;
-    }
+    if (o->method == LATTICE_DESCENT) its = descent_round(s, x, o->iterations, s->frames);
+    else if (lsq_round(s, x, o, &its, err) != 0) return -1;
     r->solve_seconds += clock_seconds() - ts;
     r->iterations += its;
     r->rounds++;
   }
-  deform_into(&s, x, frames);
-  r->energy = energy(&s, x, NULL);
+  return 0;
+}
+
+/* The energy at x and the symmetric deviation (max, mean, 95%) of the deformed template from the target. */
+static int fit_deviation(fit_state_t *s, const double *x, lattice_fit_report_t *r, char err[BL_ERRLEN]) {
+  deform_into(s, x, s->frames);
+  r->energy = energy(s, x, NULL);
   hd_options_t ho;
   hd_options_init(&ho);
-  hd = hd_compute(s.def, target, &ho, err);
-  if (!hd) goto done;
+  hd_result_t *hd = hd_compute(s->def, s->target, &ho, err);
+  if (!hd) return -1;
   const stats_summary_t *sm = hd_summary(hd, HD_SYMMETRIC, 0);
   r->max = sm->max;
   r->mean = sm->mean;
-  if (hd_percentile(hd, HD_SYMMETRIC, 95, &r->p95, err) != 0) goto done;
-  (void)e;
-  status = 0;
-done:
+  int rc = hd_percentile(hd, HD_SYMMETRIC, 95, &r->p95, err);
   hd_result_free(hd);
+  return rc;
+}
+
+int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, double *x,
+                lattice_fit_report_t *r, char err[BL_ERRLEN]) {
+  double t0 = clock_seconds(), diag;
+  memset(r, 0, sizeof *r);
+  if (check_target(lat, target, o, &diag, err) != 0) return -1;
+  arena_t a = ARENA_INIT;
+  fit_state_t s;
+  int status = -1;
+  if (fit_state_init(&s, &a, lat, target, o, diag, err) == 0 && fit_rounds(&s, x, o, r, err) == 0 &&
+      fit_deviation(&s, x, r, err) == 0)
+    status = 0;
   mesh_free(s.def);
-  free(s.tnormals);
-  free(s.dnormals);
-  free(s.fh);
-  free(s.bh);
-  corr_free(&s.c);
   terms_free(&s.terms);
-  free(s.lambda_p);
-  free(s.scratch);
-  free(s.grad);
-  free(s.xtry);
-  free(frames);
+  arena_free(&a);
   r->seconds = clock_seconds() - t0;
   return status;
 }
