@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "arena.h"
 #include "clock.h"
 #include "closest.h"
 #include "mesh_geometry.h"
@@ -83,38 +84,29 @@ static int make_samples(const mesh_t *m, const char *name, const hd_options_t *o
     return -1;
   }
   s->n = n < 1 ? 1 : (size_t)n;
-  uint32_t *faces = malloc(s->n * sizeof *faces);
-  double *bary = malloc(3 * s->n * sizeof *bary);
+  arena_t a = ARENA_INIT; /* the faces and barycentric coordinates of the samples, for their labels */
+  uint32_t *faces = arena_alloc(&a, s->n, sizeof *faces);
+  double *bary = arena_alloc(&a, 3 * s->n, sizeof *bary);
   s->own_points = malloc(3 * s->n * sizeof(double));
-  if (!faces || !bary || !s->own_points) {
-    free(faces);
-    free(bary);
-    return nomem(err);
-  }
-  s->points = s->own_points;
+  if (labels) s->own_labels = malloc(s->n * sizeof(int64_t));
+  int rc = 0;
   char e2[BL_ERRLEN];
-  if (surface_sample(m, s->n, seed, s->own_points, faces, bary, e2) != 0) {
-    free(faces);
-    free(bary);
+  if (a.failed || !s->own_points || (labels && !s->own_labels)) {
+    rc = nomem(err);
+  } else if (surface_sample(m, s->n, seed, s->own_points, faces, bary, e2) != 0) {
     snprintf(err, BL_ERRLEN, "mesh %s: %.480s", name, e2);
-    return -1;
-  }
-  if (labels) {
-    if (!(s->own_labels = malloc(s->n * sizeof(int64_t)))) {
-      free(faces);
-      free(bary);
-      return nomem(err);
-    }
-    for (size_t i = 0; i < s->n; i++) {
+    rc = -1;
+  } else {
+    s->points = s->own_points;
+    for (size_t i = 0; labels && i < s->n; i++) {
       const double *w = bary + 3 * i;
       int k = w[0] >= w[1] && w[0] >= w[2] ? 0 : w[1] >= w[2] ? 1 : 2;
       s->own_labels[i] = labels[m->faces[3 * (size_t)faces[i] + k]];
     }
-    s->labels = s->own_labels;
+    if (labels) s->labels = s->own_labels;
   }
-  free(faces);
-  free(bary);
-  return 0;
+  arena_free(&a);
+  return rc;
 }
 
 static unsigned index_needs(const hd_options_t *o) {

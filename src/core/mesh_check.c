@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "arena.h"
 #include "mesh_edges.h"
 #include "mesh_geometry.h"
 #include "vec3.h"
@@ -30,16 +31,15 @@ static int cmp_vertex(const void *x, const void *y) {
  * tol > 0, so that near-coincident points weld (those straddling a grid cell boundary do not). */
 static int weld_map(const mesh_t *m, double tol, uint32_t *map) {
   size_t n = m->nvertices;
-  uint32_t *order = malloc((n ? n : 1) * sizeof *order);
-  double *q = NULL;
-  if (!order) return -1;
+  arena_t a = ARENA_INIT;
+  uint32_t *order = arena_alloc(&a, n, sizeof *order);
+  double *q = tol > 0 ? arena_alloc(&a, 3 * n, sizeof *q) : NULL;
+  if (a.failed) {
+    arena_free(&a);
+    return -1;
+  }
   const double *coords = m->vertices;
   if (tol > 0) {
-    q = malloc((n ? n : 1) * 3 * sizeof *q);
-    if (!q) {
-      free(order);
-      return -1;
-    }
     for (size_t i = 0; i < 3 * n; i++) q[i] = floor(m->vertices[i] / tol + 0.5);
     coords = q;
   }
@@ -53,8 +53,7 @@ static int weld_map(const mesh_t *m, double tol, uint32_t *map) {
       i++;
     for (size_t j = first; j <= i; j++) map[order[j]] = order[first];
   }
-  free(order);
-  free(q);
+  arena_free(&a);
   return 0;
 }
 
@@ -201,13 +200,14 @@ int mesh_check(const mesh_t *m, mesh_report_t *r, char err[BL_ERRLEN]) {
   r->vertices = m->nvertices;
   r->faces = m->nfaces;
   size_t nv = m->nvertices, nf = m->nfaces;
-  uint32_t *map = malloc((nv ? nv : 1) * sizeof *map);
-  unsigned char *dup = malloc(nf ? nf : 1), *used = calloc(nv ? nv : 1, 1);
+  arena_t a = ARENA_INIT;
+  uint32_t *map = arena_alloc(&a, nv, sizeof *map);
+  unsigned char *dup = arena_alloc(&a, nf, 1), *used = arena_calloc(&a, nv, 1);
   union_find_t comp = {0}, loops = {0};
   mesh_edges_t e = {0};
   vertex_faces_t vf = {0};
   int status = -1;
-  if (!map || !dup || !used || union_find_init(&comp, nv) || union_find_init(&loops, nv) ||
+  if (a.failed || union_find_init(&comp, nv) || union_find_init(&loops, nv) ||
       weld_map(m, 0, map) || duplicate_faces(m, dup) || mesh_edges_build(m, &e) || vertex_faces_build(m, &vf))
     goto done;
   for (size_t v = 0; v < nv; v++) {
@@ -226,18 +226,15 @@ int mesh_check(const mesh_t *m, mesh_report_t *r, char err[BL_ERRLEN]) {
   size_t maxval = 0;
   for (size_t v = 0; v < nv; v++)
     if (vf.start[v + 1] - vf.start[v] > maxval) maxval = vf.start[v + 1] - vf.start[v];
-  uint32_t *scratch = malloc((maxval ? maxval : 1) * sizeof *scratch);
+  uint32_t *scratch = arena_alloc(&a, maxval, sizeof *scratch);
   if (!scratch) goto done;
   for (size_t v = 0; v < nv; v++) r->nonmanifold_vertices += fans_at(m, &vf, (uint32_t)v, scratch) > 1;
-  free(scratch);
   r->closed = nf > 0 && r->boundary_edges == 0 && r->nonmanifold_edges == 0;
   r->outward = r->closed && r->oriented && mesh_volume(m) > 0;
   status = 0;
 done:
   if (status) nomem(err);
-  free(map);
-  free(dup);
-  free(used);
+  arena_free(&a);
   union_find_free(&comp);
   union_find_free(&loops);
   mesh_edges_free(&e);
@@ -260,10 +257,11 @@ void mesh_repair_defaults(mesh_repair_options_t *o) {
 static mesh_t *rebuild(const mesh_t *m, const uint32_t *vmap, const unsigned char *keep, int drop_unused,
                        size_t *removed_unused) {
   size_t nv = m->nvertices, nf = 0;
-  uint32_t *newidx = malloc((nv ? nv : 1) * sizeof *newidx);
-  unsigned char *used = calloc(nv ? nv : 1, 1);
+  arena_t a = ARENA_INIT;
+  uint32_t *newidx = arena_alloc(&a, nv, sizeof *newidx);
+  unsigned char *used = arena_calloc(&a, nv, 1);
   mesh_t *out = NULL;
-  if (!newidx || !used) goto done;
+  if (a.failed) goto done;
   for (size_t f = 0; f < m->nfaces; f++) {
     if (!keep[f]) continue;
     nf++;
@@ -288,8 +286,7 @@ static mesh_t *rebuild(const mesh_t *m, const uint32_t *vmap, const unsigned cha
     g++;
   }
 done:
-  free(newidx);
-  free(used);
+  arena_free(&a);
   return out;
 }
 
@@ -299,13 +296,11 @@ static int orient(mesh_t *m, size_t *flipped) {
   mesh_edges_t e;
   if (mesh_edges_build(m, &e)) return -1;
   size_t nf = m->nfaces;
-  uint32_t *queue = malloc((nf ? nf : 1) * sizeof *queue);
-  uint32_t *comp = malloc((nf ? nf : 1) * sizeof *comp);
-  unsigned char *flip = calloc(nf ? nf : 1, 1);
-  if (!queue || !comp || !flip) {
-    free(queue), free(comp), free(flip), mesh_edges_free(&e);
-    return -1;
-  }
+  arena_t ar = ARENA_INIT;
+  int status = -1;
+  uint32_t *queue = arena_alloc(&ar, nf, sizeof *queue), *comp = arena_alloc(&ar, nf, sizeof *comp);
+  unsigned char *flip = arena_calloc(&ar, nf, 1);
+  if (ar.failed) goto done;
   for (size_t f = 0; f < nf; f++) comp[f] = UINT32_MAX;
   uint32_t ncomp = 0;
   for (size_t seed = 0; seed < nf; seed++) {
@@ -334,12 +329,9 @@ static int orient(mesh_t *m, size_t *flipped) {
     }
     ncomp++;
   }
-  double *vol = calloc(ncomp ? ncomp : 1, sizeof *vol);
-  unsigned char *open = calloc(ncomp ? ncomp : 1, 1);
-  if (!vol || !open) {
-    free(queue), free(comp), free(flip), free(vol), free(open), mesh_edges_free(&e);
-    return -1;
-  }
+  double *vol = arena_calloc(&ar, ncomp, sizeof *vol);
+  unsigned char *open = arena_calloc(&ar, ncomp, 1);
+  if (ar.failed) goto done;
   for (size_t i = 0; i < e.nedges; i++)
     if (e.edges[i].nfaces != 2) open[comp[e.edges[i].f0]] = 1;
   for (size_t f = 0; f < nf; f++) {
@@ -358,19 +350,24 @@ static int orient(mesh_t *m, size_t *flipped) {
     }
     *flipped += (size_t)(flip[f] ^ outward_flip);
   }
-  free(queue), free(comp), free(flip), free(vol), free(open);
+  status = 0;
+done:
+  arena_free(&ar);
   mesh_edges_free(&e);
-  return 0;
+  return status;
 }
 
 int mesh_repair(mesh_t *m, const mesh_repair_options_t *o, mesh_repair_log_t *log, char err[BL_ERRLEN]) {
   memset(log, 0, sizeof *log);
   size_t nv = m->nvertices, nf = m->nfaces;
-  uint32_t *vmap = malloc((nv ? nv : 1) * sizeof *vmap);
-  unsigned char *keep = malloc(nf ? nf : 1), *dup = malloc(nf ? nf : 1);
+  arena_t a = ARENA_INIT;
+  uint32_t *vmap = arena_alloc(&a, nv, sizeof *vmap);
+  unsigned char *keep = arena_alloc(&a, nf, 1), *dup = arena_alloc(&a, nf, 1);
+  mesh_t welded = *m;
+  welded.faces = arena_alloc(&a, 3 * nf, sizeof *welded.faces);
   mesh_t *out = NULL;
   int status = -1;
-  if (!vmap || !keep || !dup) goto done;
+  if (a.failed) goto done;
   if (o->weld) {
     if (weld_map(m, o->weld_tolerance, vmap)) goto done;
   } else {
@@ -378,9 +375,6 @@ int mesh_repair(mesh_t *m, const mesh_repair_options_t *o, mesh_repair_log_t *lo
   }
   for (size_t v = 0; v < nv; v++) log->welded_vertices += vmap[v] != v;
   /* judge degeneracy and duplication on the welded faces */
-  mesh_t welded = *m;
-  welded.faces = malloc((nf ? nf : 1) * 3 * sizeof *welded.faces);
-  if (!welded.faces) goto done;
   for (size_t i = 0; i < 3 * nf; i++) welded.faces[i] = vmap[m->faces[i]];
   int dup_ok = duplicate_faces(&welded, dup) == 0;
   for (size_t f = 0; f < nf; f++) {
@@ -393,7 +387,6 @@ int mesh_repair(mesh_t *m, const mesh_repair_options_t *o, mesh_repair_log_t *lo
       log->removed_duplicate_faces++;
     }
   }
-  free(welded.faces);
   if (!dup_ok) goto done;
   out = rebuild(m, vmap, keep, o->remove_unreferenced, &log->removed_unreferenced);
   if (!out) goto done;
@@ -406,8 +399,6 @@ done:
     nomem(err);
     mesh_free(out);
   }
-  free(vmap);
-  free(keep);
-  free(dup);
+  arena_free(&a);
   return status;
 }

@@ -2,9 +2,9 @@
 #include "mesh_smooth.h"
 
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
+#include "arena.h"
 #include "mesh_edges.h"
 
 /* x += step * (mean of neighbours - x), from src into dst */
@@ -29,10 +29,11 @@ static void umbrella_step(const mesh_t *m, const mesh_edges_t *e, const double *
 int mesh_smooth_taubin(mesh_t *m, int iterations, double lambda, double mu, char err[BL_ERRLEN]) {
   size_t nv = m->nvertices;
   mesh_edges_t e;
-  double *tmp = malloc((nv ? nv : 1) * 3 * sizeof *tmp), *sum = malloc((nv ? nv : 1) * 3 * sizeof *sum);
-  unsigned *deg = malloc((nv ? nv : 1) * sizeof *deg);
+  arena_t a = ARENA_INIT;
+  double *tmp = arena_alloc(&a, 3 * nv, sizeof *tmp), *sum = arena_alloc(&a, 3 * nv, sizeof *sum);
+  unsigned *deg = arena_alloc(&a, nv, sizeof *deg);
   int status = -1;
-  if (!tmp || !sum || !deg || mesh_edges_build(m, &e) != 0) {
+  if (a.failed || mesh_edges_build(m, &e) != 0) {
     if (err) snprintf(err, BL_ERRLEN, "not enough memory to smooth a mesh of %zu vertices", nv);
     goto done;
   }
@@ -44,6 +45,6 @@ int mesh_smooth_taubin(mesh_t *m, int iterations, double lambda, double mu, char
   if (iterations > 0) mesh_touch(m);
   status = 0;
 done:
-  free(tmp), free(sum), free(deg);
+  arena_free(&a);
   return status;
 }

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "arena.h"
 #include "atomic_file.h"
 #include "mesh_geometry.h"
 #include "vec3.h"
@@ -322,10 +323,11 @@ render_image_t *render_mesh(const mesh_t *m, const double *values, const render_
   }
 
   render_image_t *img = render_image_new(o.width, o.height, o.background);
-  double *proj = malloc(m->nvertices * 3 * sizeof *proj);
-  double *normals = malloc(m->nvertices * 3 * sizeof *normals);
+  arena_t a = ARENA_INIT;
+  double *proj = arena_alloc(&a, m->nvertices * 3, sizeof *proj);
+  double *normals = arena_alloc(&a, m->nvertices * 3, sizeof *normals);
   slot_t s = {0, 0, NULL, NULL, NULL};
-  if (!img || !proj || !normals) goto nomem;
+  if (!img || a.failed) goto nomem;
   mesh_vertex_normals(m, normals);
 
   int bar = values && o.colorbar;
@@ -349,20 +351,17 @@ render_image_t *render_mesh(const mesh_t *m, const double *values, const render_
   int stacked = eu >= ev;
   int sw = stacked ? aw : aw / o.nviews, sh = stacked ? ah / o.nviews - label_h : ah - label_h;
   if (sw < 8 || sh < 8) {
-    render_image_free(img);
-    free(proj);
-    free(normals);
     snprintf(err, BL_ERRLEN, "image %dx%d too small for %d views", o.width, o.height, o.nviews);
-    return NULL;
+    goto fail;
   }
   double scale = fmin(sw / fmax(eu, 1e-12), sh / fmax(ev, 1e-12)) * 0.95;
   s.w = sw * SUPERSAMPLE;
   s.h = sh * SUPERSAMPLE;
   size_t npx = (size_t)s.w * (size_t)s.h;
-  s.depth = malloc(npx * sizeof *s.depth);
-  s.value = malloc(npx * sizeof *s.value);
-  s.shade = malloc(npx * sizeof *s.shade);
-  if (!s.depth || !s.value || !s.shade) goto nomem;
+  s.depth = arena_alloc(&a, npx, sizeof *s.depth);
+  s.value = arena_alloc(&a, npx, sizeof *s.value);
+  s.shade = arena_alloc(&a, npx, sizeof *s.shade);
+  if (a.failed) goto nomem;
   static const unsigned char black[3] = {0, 0, 0};
   for (int i = 0; i < o.nviews; i++) {
     double c[3], lo_u = DBL_MAX, hi_u = -DBL_MAX, lo_v = DBL_MAX, hi_v = -DBL_MAX;
@@ -388,20 +387,13 @@ render_image_t *render_mesh(const mesh_t *m, const double *values, const render_
   }
   if (o.title) render_text(img, margin, 12, 2, o.title, black);
   if (bar) draw_colorbar(img, &o, lo, hi, o.width - bar_w + 16, title_h + 40, o.height - 40);
-  free(s.depth);
-  free(s.value);
-  free(s.shade);
-  free(proj);
-  free(normals);
+  arena_free(&a);
   return img;
 nomem:
-  free(s.depth);
-  free(s.value);
-  free(s.shade);
-  free(proj);
-  free(normals);
-  render_image_free(img);
   snprintf(err, BL_ERRLEN, "not enough memory");
+fail:
+  arena_free(&a);
+  render_image_free(img);
   return NULL;
 }
 

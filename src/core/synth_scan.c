@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "arena.h"
 #include "mesh_geometry.h"
 #include "rng.h"
 #include "vec3.h"
@@ -46,16 +47,14 @@ static void face_centroid(const mesh_t *m, size_t f, double c[3]) {
 }
 
 /* Per vertex, how far it lies inside the mean of its neighbours, along its normal, relative to the mean
- * distance to them, clamped to [0, 1]: 0 on convex or flat surface, towards 1 at the bottom of a hollow. */
-static double *concavity(const mesh_t *m) {
+ * distance to them, clamped to [0, 1]: 0 on convex or flat surface, towards 1 at the bottom of a hollow.
+ * The result and the scratch come from arena ar; NULL when it has no memory. */
+static double *concavity(const mesh_t *m, arena_t *ar) {
   size_t nv = m->nvertices;
-  double *sum = calloc(3 * (nv ? nv : 1), sizeof *sum), *len = calloc(nv ? nv : 1, sizeof *len);
-  double *n = malloc(3 * (nv ? nv : 1) * sizeof *n);
-  unsigned *deg = calloc(nv ? nv : 1, sizeof *deg);
-  if (!sum || !len || !n || !deg) {
-    free(sum), free(len), free(n), free(deg);
-    return NULL;
-  }
+  double *sum = arena_calloc(ar, 3 * nv, sizeof *sum), *len = arena_calloc(ar, nv, sizeof *len);
+  double *n = arena_alloc(ar, 3 * nv, sizeof *n);
+  unsigned *deg = arena_calloc(ar, nv, sizeof *deg);
+  if (ar->failed) return NULL;
   mesh_vertex_normals(m, n);
   for (size_t f = 0; f < m->nfaces; f++) /* each interior edge is seen twice, once from each face: fine */
     for (int j = 0; j < 3; j++) {
@@ -76,7 +75,6 @@ static double *concavity(const mesh_t *m) {
     }
     len[v] = c < 0 ? 0 : c > 1 ? 1 : c; /* the mean neighbour lies outside v: a hollow */
   }
-  free(sum), free(n), free(deg);
   return len;
 }
 
@@ -84,12 +82,14 @@ mesh_t *synth_punch_holes(const mesh_t *m, int count, double radius, uint64_t se
   char scratch[BL_ERRLEN];
   if (!err) err = scratch;
   size_t nf = m->nfaces, nv = m->nvertices;
-  double *cum = malloc((nf ? nf : 1) * sizeof *cum);
-  double *centres = malloc((size_t)(count > 0 ? count : 1) * 3 * sizeof *centres);
-  unsigned char *keep = malloc(nf ? nf : 1);
-  uint32_t *remap = malloc((nv ? nv : 1) * sizeof *remap);
+  arena_t a = ARENA_INIT;
+  double *cum = arena_alloc(&a, nf, sizeof *cum);
+  double *centres = arena_alloc(&a, (size_t)(count > 0 ? count : 0) * 3, sizeof *centres);
+  unsigned char *keep = arena_alloc(&a, nf, 1);
+  uint32_t *remap = arena_alloc(&a, nv, sizeof *remap);
+  double *concave = concavity(m, &a);
   mesh_t *out = NULL;
-  if (!cum || !centres || !keep || !remap) {
+  if (a.failed) {
     snprintf(err, BL_ERRLEN, "not enough memory");
     goto done;
   }
@@ -98,11 +98,6 @@ mesh_t *synth_punch_holes(const mesh_t *m, int count, double radius, uint64_t se
    * the undersides of a neck) are the ones it misses. A face's chance is its area times the square of its
    * normal's z component, plus a term for concavity (its corners lie above the plane of their neighbours),
    * plus a floor, so that a hole can still fall anywhere. */
-  double *concave = concavity(m);
-  if (!concave) {
-    snprintf(err, BL_ERRLEN, "not enough memory");
-    goto done;
-  }
   double total = 0;
   for (size_t f = 0; f < nf; f++) {
     double nrm[3];
@@ -112,7 +107,6 @@ mesh_t *synth_punch_holes(const mesh_t *m, int count, double radius, uint64_t se
     total += area * (0.1 + nrm[2] * nrm[2] + c);
     cum[f] = total;
   }
-  free(concave);
   rng_t r;
   rng_seed(&r, seed ^ 0x686f6c65u); /* "hole" */
   for (int h = 0; h < count && nf > 0; h++)
@@ -160,9 +154,6 @@ mesh_t *synth_punch_holes(const mesh_t *m, int count, double radius, uint64_t se
       g++;
     }
 done:
-  free(cum);
-  free(centres);
-  free(keep);
-  free(remap);
+  arena_free(&a);
   return out;
 }
