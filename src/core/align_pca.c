@@ -142,7 +142,7 @@ int align_pca_frame_rule(const mesh_t *m, align_proximal_t rule, align_frame_t *
     snprintf(err, BL_ERRLEN, "the mesh has no area (%zu faces): it has no principal axes", m->nfaces);
     return -1;
   }
-  for (int k = 0; k < 3; k++) c[k] /= A;
+  vec3_div(c, c, A);
   /* covariance about c: int (p - c)(p - c)^T dA = sum A/12 (sum d_i d_i^T + s s^T), d_i = v_i - c */
   double C[9] = {0};
   for (size_t f = 0; f < m->nfaces; f++) {

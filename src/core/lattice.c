@@ -454,10 +454,8 @@ static void normal_at(const mesh_t *m, const double *vn, const closest_hit_t *h,
   for (int k = 0; k < 3; k++)
     n[k] = h->bary[0] * vn[3 * F[0] + k] + h->bary[1] * vn[3 * F[1] + k] + h->bary[2] * vn[3 * F[2] + k];
   double l = vec3_norm(n);
-  if (l > 0)
-    vec3_div(n, n, l);
-  else
-    mesh_face_normal(m, h->face, n);
+  if (l > 0) vec3_div(n, n, l);
+  else mesh_face_normal(m, h->face, n);
 }
 
 /* Deforms the template into s->def for x. */

@@ -60,14 +60,13 @@ void mesh_centroid(const mesh_t *m, double c[3]) {
     total += w;
   }
   if (total > 0) {
-    for (int k = 0; k < 3; k++) c[k] = sum[k] / total;
+    vec3_div(c, sum, total);
     return;
   }
   memset(c, 0, 3 * sizeof *c);
   for (size_t i = 0; i < m->nvertices; i++)
     for (int k = 0; k < 3; k++) c[k] += m->vertices[3 * i + k];
-  if (m->nvertices)
-    for (int k = 0; k < 3; k++) c[k] /= (double)m->nvertices;
+  if (m->nvertices) vec3_div(c, c, (double)m->nvertices);
 }
 
 double mesh_volume(const mesh_t *m) {

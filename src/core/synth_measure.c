@@ -36,12 +36,11 @@ static void add_crossing(section_t *s, const double *a, const double *b, const d
     n++;
   }
   if (n != 2) return;
-  double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  double nx = e1[1] * e2[2] - e1[2] * e2[1], ny = e1[2] * e2[0] - e1[0] * e2[2];
+  double nf[3];
+  vec3_triangle_normal(nf, a, b, c);
   double dx = pts[1][0] - pts[0][0], dy = pts[1][1] - pts[0][1];
   /* for a counter-clockwise boundary the outward normal in the plane is (dy, -dx) */
-  int flip = dy * nx - dx * ny < 0;
+  int flip = dy * nf[0] - dx * nf[1] < 0;
   const double *p = pts[flip], *q = pts[!flip];
   double cr = p[0] * q[1] - q[0] * p[1];
   s->area2 += cr;
