@@ -5,9 +5,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "arena.h"
+#include "clock.h"
 #include "closest.h"
+#include "mesh_geometry.h"
 #include "surface_sampling.h"
 
 #define MAX_SAMPLES 1000000000u
@@ -24,12 +26,6 @@ typedef struct samples {
 
 void hd_options_init(hd_options_t *o) {
   *o = (hd_options_t){.symmetric = 1, .sampling = HD_SAMPLE_VERTICES, .seed = 1, .mode = HD_MODE_SURFACE};
-}
-
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 static int nomem(char err[BL_ERRLEN]) {
@@ -82,44 +78,35 @@ static int make_samples(const mesh_t *m, const char *name, const hd_options_t *o
   }
   double n = (double)m->nvertices;
   if (o->samples > 0) n = (double)o->samples;
-  else if (o->density > 0) n = ceil(o->density * surface_area(m));
+  else if (o->density > 0) n = ceil(o->density * mesh_area(m));
   if (n > MAX_SAMPLES) {
     snprintf(err, BL_ERRLEN, "too many samples for mesh %s (%.0f, at most %u)", name, n, MAX_SAMPLES);
     return -1;
   }
   s->n = n < 1 ? 1 : (size_t)n;
-  uint32_t *faces = malloc(s->n * sizeof *faces);
-  double *bary = malloc(3 * s->n * sizeof *bary);
+  arena_t a = ARENA_INIT; /* the faces and barycentric coordinates of the samples, for their labels */
+  uint32_t *faces = arena_alloc(&a, s->n, sizeof *faces);
+  double *bary = arena_alloc(&a, 3 * s->n, sizeof *bary);
   s->own_points = malloc(3 * s->n * sizeof(double));
-  if (!faces || !bary || !s->own_points) {
-    free(faces);
-    free(bary);
-    return nomem(err);
-  }
-  s->points = s->own_points;
+  if (labels) s->own_labels = malloc(s->n * sizeof(int64_t));
+  int rc = 0;
   char e2[BL_ERRLEN];
-  if (surface_sample(m, s->n, seed, s->own_points, faces, bary, e2) != 0) {
-    free(faces);
-    free(bary);
+  if (a.failed || !s->own_points || (labels && !s->own_labels)) {
+    rc = nomem(err);
+  } else if (surface_sample(m, s->n, seed, s->own_points, faces, bary, e2) != 0) {
     snprintf(err, BL_ERRLEN, "mesh %s: %.480s", name, e2);
-    return -1;
-  }
-  if (labels) {
-    if (!(s->own_labels = malloc(s->n * sizeof(int64_t)))) {
-      free(faces);
-      free(bary);
-      return nomem(err);
-    }
-    for (size_t i = 0; i < s->n; i++) {
+    rc = -1;
+  } else {
+    s->points = s->own_points;
+    for (size_t i = 0; labels && i < s->n; i++) {
       const double *w = bary + 3 * i;
       int k = w[0] >= w[1] && w[0] >= w[2] ? 0 : w[1] >= w[2] ? 1 : 2;
       s->own_labels[i] = labels[m->faces[3 * (size_t)faces[i] + k]];
     }
-    s->labels = s->own_labels;
+    if (labels) s->labels = s->own_labels;
   }
-  free(faces);
-  free(bary);
-  return 0;
+  arena_free(&a);
+  return rc;
 }
 
 static unsigned index_needs(const hd_options_t *o) {
@@ -314,7 +301,7 @@ static int compute_regions(hd_result_t *r, const samples_t *sa, const samples_t 
 /* ---- the computation ---- */
 
 static hd_result_t *compute(mesh_t *a, mesh_t *b, const hd_options_t *o, char err[BL_ERRLEN]) {
-  double t0 = now();
+  double t0 = clock_seconds();
   int surface_target = o->mode == HD_MODE_SURFACE;
   int sample_faces = o->sampling == HD_SAMPLE_SURFACE || o->weighted;
   if (o->signed_distance && o->mode == HD_MODE_VERTEX) {
@@ -358,7 +345,7 @@ static hd_result_t *compute(mesh_t *a, mesh_t *b, const hd_options_t *o, char er
   if (o->labels_a && compute_regions(r, &sa, &sb, a, b, o, err) != 0) goto fail;
   samples_free(&sa);
   samples_free(&sb);
-  r->seconds = now() - t0;
+  r->seconds = clock_seconds() - t0;
   return r;
 fail:
   samples_free(&sa);

@@ -5,8 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "arena.h"
+#include "clock.h"
 #include "closest.h"
 #include "decimate.h"
 #include "fit_solver.h"
@@ -14,30 +15,12 @@
 #include "mesh_check.h"
 #include "mesh_edges.h"
 #include "mesh_geometry.h"
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static void sub3(const double a[3], const double b[3], double r[3]) {
-  r[0] = a[0] - b[0];
-  r[1] = a[1] - b[1];
-  r[2] = a[2] - b[2];
-}
-static void cross3(const double a[3], const double b[3], double r[3]) {
-  r[0] = a[1] * b[2] - a[2] * b[1];
-  r[1] = a[2] * b[0] - a[0] * b[2];
-  r[2] = a[0] * b[1] - a[1] * b[0];
-}
+#include "vec3.h"
 
 static double diagonal(const mesh_t *m) {
-  double lo[3], hi[3], d[3];
+  double lo[3], hi[3];
   mesh_bbox(m, lo, hi);
-  sub3(hi, lo, d);
-  return sqrt(dot3(d, d));
+  return vec3_dist(hi, lo);
 }
 
 /* ---- templates ---- */
@@ -95,7 +78,7 @@ static size_t count_folded(const mesh_t *c, const mesh_edges_t *e) {
     double n0[3], n1[3];
     mesh_face_normal(c, ed->f0, n0);
     mesh_face_normal(c, ed->f1, n1);
-    if (dot3(n0, n1) < -0.95) n++;
+    if (vec3_dot(n0, n1) < -0.95) n++;
   }
   return n;
 }
@@ -104,20 +87,20 @@ static size_t count_folded(const mesh_t *c, const mesh_edges_t *e) {
 static int segment_crosses(const double p0[3], const double p1[3], const double a[3], const double b[3],
                            const double c[3]) {
   double d[3], e1[3], e2[3], h[3], s[3], q[3];
-  sub3(p1, p0, d);
-  sub3(b, a, e1);
-  sub3(c, a, e2);
-  cross3(d, e2, h);
-  double det = dot3(e1, h), scale = sqrt(dot3(e1, e1) * dot3(e2, e2) * dot3(d, d));
+  vec3_sub(d, p1, p0);
+  vec3_sub(e1, b, a);
+  vec3_sub(e2, c, a);
+  vec3_cross(h, d, e2);
+  double det = vec3_dot(e1, h), scale = sqrt(vec3_dot(e1, e1) * vec3_dot(e2, e2) * vec3_dot(d, d));
   if (fabs(det) <= 1e-12 * scale) return 0; /* parallel or coplanar: not a crossing */
   double inv = 1.0 / det;
-  sub3(p0, a, s);
-  double u = inv * dot3(s, h);
+  vec3_sub(s, p0, a);
+  double u = inv * vec3_dot(s, h);
   if (u <= 1e-9 || u >= 1 - 1e-9) return 0;
-  cross3(s, e1, q);
-  double v = inv * dot3(d, q);
+  vec3_cross(q, s, e1);
+  double v = inv * vec3_dot(d, q);
   if (v <= 1e-9 || u + v >= 1 - 1e-9) return 0;
-  double t = inv * dot3(e2, q);
+  double t = inv * vec3_dot(e2, q);
   return t > 1e-9 && t < 1 - 1e-9;
 }
 
@@ -173,12 +156,13 @@ static int count_outside(mesh_t *ctrl, const mesh_t *tmpl, closest_hit_t *hits, 
 
 static int enclose(mesh_t *ctrl, const mesh_t *tmpl, lattice_build_report_t *rep, char err[BL_ERRLEN]) {
   size_t nc = ctrl->nvertices, nt = tmpl->nvertices;
-  closest_hit_t *hits = malloc(nt * sizeof *hits);
-  unsigned char *outside = malloc(nt);
-  double *push = malloc(nc * sizeof *push), *normals = malloc(3 * nc * sizeof *normals);
-  double *saved = malloc(3 * nc * sizeof *saved);
+  arena_t a = ARENA_INIT;
+  closest_hit_t *hits = arena_alloc(&a, nt, sizeof *hits);
+  unsigned char *outside = arena_alloc(&a, nt, 1);
+  double *push = arena_alloc(&a, nc, sizeof *push), *normals = arena_alloc(&a, 3 * nc, sizeof *normals);
+  double *saved = arena_alloc(&a, 3 * nc, sizeof *saved);
   int status = -1;
-  if (!hits || !outside || !push || !normals || !saved) {
+  if (a.failed) {
     snprintf(err, BL_ERRLEN, "not enough memory");
     goto done;
   }
@@ -200,7 +184,7 @@ static int enclose(mesh_t *ctrl, const mesh_t *tmpl, lattice_build_report_t *rep
       mesh_face_normal(ctrl, h->face, nf);
       for (int k = 0; k < 3; k++) {
         /* a corner moved by s along its normal moves the facet by about s (n_k . n_f) */
-        double along = fmax(dot3(normals + 3 * F[k], nf), 0.3);
+        double along = fmax(vec3_dot(normals + 3 * F[k], nf), 0.3);
         double s = (h->distance + margin) * (h->bary[k] / bmax) / along;
         if (s > push[F[k]]) push[F[k]] = s;
       }
@@ -233,11 +217,7 @@ static int enclose(mesh_t *ctrl, const mesh_t *tmpl, lattice_build_report_t *rep
   rep->max_outside_after = maxd;
   status = 0;
 done:
-  free(hits);
-  free(outside);
-  free(push);
-  free(normals);
-  free(saved);
+  arena_free(&a);
   return status;
 }
 
@@ -327,15 +307,13 @@ lattice_t *lattice_from_control(const mesh_t *tmpl, const mesh_t *control, doubl
   }
   mesh_clear_fields(ctrl);
   lattice_build_report_t rep = {0};
-  closest_hit_t *hits = malloc(tmpl->nvertices * sizeof *hits);
-  unsigned char *outside = malloc(tmpl->nvertices);
-  int ok = hits && outside;
-  if (ok && count_outside(ctrl, tmpl, hits, outside, &rep.outside_before, &rep.max_outside_before, err) != 0)
-    ok = -1;
-  free(hits);
-  free(outside);
-  if (ok != 1) {
-    if (ok == 0) snprintf(err, BL_ERRLEN, "not enough memory");
+  arena_t a = ARENA_INIT;
+  closest_hit_t *hits = arena_alloc(&a, tmpl->nvertices, sizeof *hits);
+  unsigned char *outside = arena_alloc(&a, tmpl->nvertices, 1);
+  int rc = a.failed ? -1 : count_outside(ctrl, tmpl, hits, outside, &rep.outside_before, &rep.max_outside_before, err);
+  if (a.failed) snprintf(err, BL_ERRLEN, "not enough memory");
+  arena_free(&a);
+  if (rc != 0) {
     mesh_free(ctrl);
     return NULL;
   }
@@ -421,7 +399,8 @@ typedef struct corr {
 
 /* The problem of fit_solver.h for the current correspondences; its arrays grow as needed and are kept from
  * round to round (fresh ones every round cost more in page faults than filling them). pt holds every template
- * vertex's t-FFD map as terms (tffd_point_terms), made once per fit: a round copies and merges them. */
+ * vertex's t-FFD map as terms (tffd_point_terms), made once per fit in the fit's arena (they never grow): a
+ * round copies and merges them. terms_free frees the growing arrays. */
 typedef struct terms {
   size_t *lin_off, *w_off;
   uint32_t *lin_index, *w_facet;
@@ -434,12 +413,15 @@ typedef struct terms {
 } terms_t;
 
 typedef struct fit_state {
+  arena_t *arena;                   /* holds every array below but def and the terms' growing ones */
   lattice_t *lat;
   mesh_t *target, *def;
   closest_index_t *tix;
   double *tnormals, *dnormals;      /* target and deformed-template vertex normals */
   closest_hit_t *fh, *bh;
   corr_t c;
+  double *frames;                   /* nfacets by 3: W of every control facet (tffd_frames) */
+  double diag;                      /* the template's bounding-box diagonal */
   double wf, wb, lambda, delta, reject;
   size_t samples;
   int loss;
@@ -471,11 +453,9 @@ static void normal_at(const mesh_t *m, const double *vn, const closest_hit_t *h,
   const uint32_t *F = m->faces + 3 * h->face;
   for (int k = 0; k < 3; k++)
     n[k] = h->bary[0] * vn[3 * F[0] + k] + h->bary[1] * vn[3 * F[1] + k] + h->bary[2] * vn[3 * F[2] + k];
-  double l = sqrt(dot3(n, n));
-  if (l > 0)
-    for (int k = 0; k < 3; k++) n[k] /= l;
-  else
-    mesh_face_normal(m, h->face, n);
+  double l = vec3_norm(n);
+  if (l > 0) vec3_div(n, n, l);
+  else mesh_face_normal(m, h->face, n);
 }
 
 /* Deforms the template into s->def for x. */
@@ -504,7 +484,7 @@ static int correspond(fit_state_t *s, int round, double *fmean, double *fmedian,
     const closest_hit_t *h = s->fh + p;
     double n[3];
     normal_at(tg, s->tnormals, h, n);
-    if (dot3(n, s->dnormals + 3 * p) <= 0 || h->distance > s->reject) continue;
+    if (vec3_dot(n, s->dnormals + 3 * p) <= 0 || h->distance > s->reject) continue;
     c->fp[c->nf] = (uint32_t)p;
     memcpy(c->fc + 3 * c->nf, h->point, sizeof h->point);
     memcpy(c->fn + 3 * c->nf, n, sizeof n);
@@ -528,7 +508,7 @@ static int correspond(fit_state_t *s, int round, double *fmean, double *fmedian,
     const closest_hit_t *h = s->bh + t;
     double n[3];
     normal_at(def, s->dnormals, h, n);
-    if (dot3(n, s->tnormals + 3 * t) <= 0 || h->distance > s->reject) continue;
+    if (vec3_dot(n, s->tnormals + 3 * t) <= 0 || h->distance > s->reject) continue;
     c->bface[c->nb] = h->face;
     memcpy(c->bbary + 3 * c->nb, h->bary, sizeof h->bary);
     memcpy(c->bt + 3 * c->nb, tg->vertices + 3 * t, 3 * sizeof(double));
@@ -550,8 +530,8 @@ static double energy(fit_state_t *s, const double *x, double *lambda_p) {
   for (size_t i = 0; i < c->nf; i++) {
     const double *p = q + 3 * c->fp[i], *n = c->fn + 3 * i, *cc = c->fc + 3 * i;
     double d[3];
-    sub3(p, cc, d);
-    double r = dot3(n, d);
+    vec3_sub(d, p, cc);
+    double r = vec3_dot(n, d);
     ef += rho(s->loss, s->delta, r * r, &d1);
     if (lambda_p)
       for (int k = 0; k < 3; k++) lambda_p[3 * c->fp[i] + k] += wf * 2 * d1 * r * n[k];
@@ -561,7 +541,7 @@ static double energy(fit_state_t *s, const double *x, double *lambda_p) {
     const double *b = c->bbary + 3 * i, *n = c->bn + 3 * i, *t = c->bt + 3 * i;
     double y[3];
     for (int k = 0; k < 3; k++) y[k] = b[0] * q[3 * F[0] + k] + b[1] * q[3 * F[1] + k] + b[2] * q[3 * F[2] + k] - t[k];
-    double r = dot3(n, y);
+    double r = vec3_dot(n, y);
     eb += rho(s->loss, s->delta, r * r, &d1);
     if (lambda_p)
       for (int v = 0; v < 3; v++)
@@ -575,7 +555,7 @@ static double energy(fit_state_t *s, const double *x, double *lambda_p) {
 }
 
 /* One round of the paper's steepest descent; returns the iterations made. */
-static int descent_round(fit_state_t *s, double *x, int iterations, double *frames, double *e_out) {
+static int descent_round(fit_state_t *s, double *x, int iterations, double *frames) {
   size_t nc = s->lat->control->nvertices;
   const double *rest = s->lat->control->vertices;
   double step = 0;
@@ -611,7 +591,6 @@ static int descent_round(fit_state_t *s, double *x, int iterations, double *fram
     if (!accepted) break;
     energy(s, x, s->lambda_p);
   }
-  *e_out = e;
   return it;
 }
 
@@ -626,13 +605,6 @@ static void terms_free(terms_t *t) {
   free(t->normal);
   free(t->target);
   free(t->weight);
-  free(t->pt_loff);
-  free(t->pt_woff);
-  free(t->pt_lin);
-  free(t->pt_wf);
-  free(t->pt_lc);
-  free(t->pt_wc);
-  free(t->pos);
   memset(t, 0, sizeof *t);
 }
 
@@ -653,17 +625,18 @@ static size_t merge_entries(uint32_t *index, double *coef, size_t n, int32_t *po
   return m;
 }
 
-static int point_terms(const tffd_t *map, terms_t *t) {
+/* The terms of every template vertex (pt_*) and pos, from the fit's arena. */
+static int point_terms(const tffd_t *map, terms_t *t, arena_t *ar) {
   size_t np = map->npoints, nnz = map->offsets[np];
-  t->pt_loff = malloc((np + 1) * sizeof *t->pt_loff);
-  t->pt_woff = malloc((np + 1) * sizeof *t->pt_woff);
-  t->pt_lin = malloc((3 * nnz + 1) * sizeof *t->pt_lin);
-  t->pt_lc = malloc((3 * nnz + 1) * sizeof *t->pt_lc);
-  t->pt_wf = malloc((nnz + 1) * sizeof *t->pt_wf);
-  t->pt_wc = malloc((nnz + 1) * sizeof *t->pt_wc);
+  t->pt_loff = arena_alloc(ar, np + 1, sizeof *t->pt_loff);
+  t->pt_woff = arena_alloc(ar, np + 1, sizeof *t->pt_woff);
+  t->pt_lin = arena_alloc(ar, 3 * nnz + 1, sizeof *t->pt_lin);
+  t->pt_lc = arena_alloc(ar, 3 * nnz + 1, sizeof *t->pt_lc);
+  t->pt_wf = arena_alloc(ar, nnz + 1, sizeof *t->pt_wf);
+  t->pt_wc = arena_alloc(ar, nnz + 1, sizeof *t->pt_wc);
   size_t npos = map->ncontrol > map->nfacets ? map->ncontrol : map->nfacets;
-  t->pos = malloc(npos * sizeof *t->pos);
-  if (!t->pt_loff || !t->pt_woff || !t->pt_lin || !t->pt_lc || !t->pt_wf || !t->pt_wc || !t->pos) return -1;
+  t->pos = arena_alloc(ar, npos, sizeof *t->pos);
+  if (ar->failed) return -1;
   for (size_t i = 0; i < npos; i++) t->pos[i] = -1;
   size_t nl = 0, nw = 0;
   t->pt_loff[0] = t->pt_woff[0] = 0;
@@ -687,7 +660,7 @@ static int resize(void **a, size_t n, size_t size) {
 static int build_terms(const fit_state_t *s, terms_t *t, char err[BL_ERRLEN]) {
   const tffd_t *map = s->lat->map;
   const corr_t *c = &s->c;
-  if (!t->pt_loff && point_terms(map, t) != 0) goto oom;
+  if (!t->pt_loff && point_terms(map, t, s->arena) != 0) goto oom;
   size_t n = c->nf + c->nb, lin_n = 0, w_n = 0;
   for (size_t i = 0; i < c->nf; i++) {
     lin_n += t->pt_loff[c->fp[i] + 1] - t->pt_loff[c->fp[i]];
@@ -801,132 +774,137 @@ static int lsq_round(fit_state_t *s, double *x, const lattice_fit_options_t *o, 
   return rc;
 }
 
-static void corr_free(corr_t *c) {
-  free(c->fp);
-  free(c->fc);
-  free(c->fn);
-  free(c->bface);
-  free(c->bbary);
-  free(c->bt);
-  free(c->bn);
-}
-
-int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, double *x,
-                lattice_fit_report_t *r, char err[BL_ERRLEN]) {
-  double t0 = now();
-  memset(r, 0, sizeof *r);
+/* Refuses a target without faces or not aligned with the template: centroids or sizes far apart. */
+static int check_target(const lattice_t *lat, const mesh_t *target, const lattice_fit_options_t *o, double *diag,
+                        char err[BL_ERRLEN]) {
   if (template_unchanged(lat, err) != 0) return -1;
   if (target->nvertices == 0 || target->nfaces == 0) {
     snprintf(err, BL_ERRLEN, "the target has no faces");
     return -1;
   }
   const mesh_t *tm = lat->tmpl;
-  double diag = diagonal(tm), tdiag = diagonal(target), ct[3], cg[3], d[3];
+  double tdiag = diagonal(target), ct[3], cg[3];
+  *diag = diagonal(tm);
   mesh_centroid(tm, ct);
   mesh_centroid(target, cg);
-  sub3(cg, ct, d);
-  double apart = sqrt(dot3(d, d));
-  if (apart > o->far * diag || tdiag > 3 * diag || tdiag < diag / 3) {
+  double apart = vec3_dist(cg, ct);
+  if (apart > o->far * *diag || tdiag > 3 * *diag || tdiag < *diag / 3) {
     snprintf(err, BL_ERRLEN, "the target is far from the template (centroids %.4g mm apart, sizes %.4g and %.4g "
-             "mm): not aligned; align it to the template first", apart, tdiag, diag);
+             "mm): not aligned; align it to the template first", apart, tdiag, *diag);
     return -1;
   }
-  fit_state_t s = {0};
-  int status = -1;
-  size_t np = tm->nvertices, nt = target->nvertices, nc = lat->control->nvertices;
-  s.lat = lat;
-  s.target = target;
-  s.wf = 1;
-  s.wb = o->backward_weight;
-  s.lambda = o->regularize;
-  s.loss = o->loss;
-  s.delta = o->loss_scale > 0 ? o->loss_scale : 0.005 * diag;
-  s.reject = o->reject > 0 ? o->reject : 0.1 * diag;
-  s.samples = o->samples;
-  s.def = mesh_new(np, tm->nfaces);
-  s.tnormals = malloc(3 * nt * sizeof *s.tnormals);
-  s.dnormals = malloc(3 * np * sizeof *s.dnormals);
-  s.fh = malloc(np * sizeof *s.fh);
-  s.bh = malloc(nt * sizeof *s.bh);
-  s.c.fp = malloc(np * sizeof *s.c.fp);
-  s.c.fc = malloc(3 * np * sizeof *s.c.fc);
-  s.c.fn = malloc(3 * np * sizeof *s.c.fn);
-  s.c.bface = malloc(nt * sizeof *s.c.bface);
-  s.c.bbary = malloc(3 * nt * sizeof *s.c.bbary);
-  s.c.bt = malloc(3 * nt * sizeof *s.c.bt);
-  s.c.bn = malloc(3 * nt * sizeof *s.c.bn);
-  s.lambda_p = malloc(3 * np * sizeof *s.lambda_p);
-  s.scratch = malloc(3 * lat->control->nfaces * sizeof *s.scratch);
-  s.grad = malloc(3 * nc * sizeof *s.grad);
-  s.xtry = malloc(3 * nc * sizeof *s.xtry);
-  double *frames = malloc(3 * lat->control->nfaces * sizeof *frames);
-  hd_result_t *hd = NULL;
-  if (!s.def || !s.tnormals || !s.dnormals || !s.fh || !s.bh || !s.c.fp || !s.c.fc || !s.c.fn || !s.c.bface ||
-      !s.c.bbary || !s.c.bt || !s.c.bn || !s.lambda_p || !s.scratch || !s.grad || !s.xtry || !frames) {
+  return 0;
+}
+
+/* The fit's weights and loss from the options, its arrays (from arena a), the target's normals and index. */
+static int fit_state_init(fit_state_t *s, arena_t *a, lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o,
+                          double diag, char err[BL_ERRLEN]) {
+  const mesh_t *tm = lat->tmpl;
+  size_t np = tm->nvertices, nt = target->nvertices, nc = lat->control->nvertices, nfc = lat->control->nfaces;
+  *s = (fit_state_t){0};
+  s->arena = a;
+  s->lat = lat;
+  s->target = target;
+  s->diag = diag;
+  s->wf = 1;
+  s->wb = o->backward_weight;
+  s->lambda = o->regularize;
+  s->loss = o->loss;
+  s->delta = o->loss_scale > 0 ? o->loss_scale : 0.005 * diag;
+  s->reject = o->reject > 0 ? o->reject : 0.1 * diag;
+  s->samples = o->samples;
+  s->def = mesh_new(np, tm->nfaces);
+  s->tnormals = arena_alloc(a, 3 * nt, sizeof *s->tnormals);
+  s->dnormals = arena_alloc(a, 3 * np, sizeof *s->dnormals);
+  s->fh = arena_alloc(a, np, sizeof *s->fh);
+  s->bh = arena_alloc(a, nt, sizeof *s->bh);
+  s->c.fp = arena_alloc(a, np, sizeof *s->c.fp);
+  s->c.fc = arena_alloc(a, 3 * np, sizeof *s->c.fc);
+  s->c.fn = arena_alloc(a, 3 * np, sizeof *s->c.fn);
+  s->c.bface = arena_alloc(a, nt, sizeof *s->c.bface);
+  s->c.bbary = arena_alloc(a, 3 * nt, sizeof *s->c.bbary);
+  s->c.bt = arena_alloc(a, 3 * nt, sizeof *s->c.bt);
+  s->c.bn = arena_alloc(a, 3 * nt, sizeof *s->c.bn);
+  s->lambda_p = arena_alloc(a, 3 * np, sizeof *s->lambda_p);
+  s->scratch = arena_alloc(a, 3 * nfc, sizeof *s->scratch);
+  s->grad = arena_alloc(a, 3 * nc, sizeof *s->grad);
+  s->xtry = arena_alloc(a, 3 * nc, sizeof *s->xtry);
+  s->frames = arena_alloc(a, 3 * nfc, sizeof *s->frames);
+  if (!s->def || a->failed) {
     snprintf(err, BL_ERRLEN, "not enough memory");
-    goto done;
+    return -1;
   }
-  memcpy(s.def->faces, tm->faces, 3 * tm->nfaces * sizeof *tm->faces);
-  mesh_vertex_normals(target, s.tnormals);
-  s.tix = closest_index_get(target, CLOSEST_FACES, err);
-  if (!s.tix) goto done;
-  double fmean = 0, prev = INFINITY, median = 0, e = 0;
+  memcpy(s->def->faces, tm->faces, 3 * tm->nfaces * sizeof *tm->faces);
+  mesh_vertex_normals(target, s->tnormals);
+  s->tix = closest_index_get(target, CLOSEST_FACES, err);
+  return s->tix ? 0 : -1;
+}
+
+/* Rounds of correspondences and a minimisation with them fixed, until a round improves the mean distance by
+ * less than the tolerance; refuses a target whose median distance says it is not aligned. */
+static int fit_rounds(fit_state_t *s, double *x, const lattice_fit_options_t *o, lattice_fit_report_t *r,
+                      char err[BL_ERRLEN]) {
+  double fmean = 0, prev = INFINITY, median = 0;
   for (int round = 0; round < o->rounds; round++) {
-    deform_into(&s, x, frames);
-    double tc = now();
-    if (correspond(&s, round, &fmean, round == 0 ? &median : NULL, err) != 0) goto done;
-    r->correspond_seconds += now() - tc;
+    deform_into(s, x, s->frames);
+    double tc = clock_seconds();
+    if (correspond(s, round, &fmean, round == 0 ? &median : NULL, err) != 0) return -1;
+    r->correspond_seconds += clock_seconds() - tc;
     if (round == 0) {
       r->start_mean = fmean;
-      if (median > 0.1 * diag) {
+      if (median > 0.1 * s->diag) {
         snprintf(err, BL_ERRLEN, "the target is far from the template (median distance %.4g mm, %.0f%% of the "
-                 "template's size): not aligned; align it to the template first", median, 100 * median / diag);
-        goto done;
+                 "template's size): not aligned; align it to the template first", median, 100 * median / s->diag);
+        return -1;
       }
     }
     if (prev - fmean < o->tolerance * prev) break;
     prev = fmean;
-    if (s.c.nf + s.c.nb == 0) {
+    if (s->c.nf + s->c.nb == 0) {
       snprintf(err, BL_ERRLEN, "no correspondences between the template and the target (every pair rejected)");
-      goto done;
+      return -1;
     }
     int its = 0;
-    double ts = now();
-    if (o->method == LATTICE_DESCENT) {
-      its = descent_round(&s, x, o->iterations, frames, &e);
-    } else {
-      if (lsq_round(&s, x, o, &its, err) != 0) goto done;
-    }
-    r->solve_seconds += now() - ts;
+    double ts = clock_seconds();
+    if (o->method == LATTICE_DESCENT) its = descent_round(s, x, o->iterations, s->frames);
+    else if (lsq_round(s, x, o, &its, err) != 0) return -1;
+    r->solve_seconds += clock_seconds() - ts;
     r->iterations += its;
     r->rounds++;
   }
-  deform_into(&s, x, frames);
-  r->energy = energy(&s, x, NULL);
+  return 0;
+}
+
+/* The energy at x and the symmetric deviation (max, mean, 95%) of the deformed template from the target. */
+static int fit_deviation(fit_state_t *s, const double *x, lattice_fit_report_t *r, char err[BL_ERRLEN]) {
+  deform_into(s, x, s->frames);
+  r->energy = energy(s, x, NULL);
   hd_options_t ho;
   hd_options_init(&ho);
-  hd = hd_compute(s.def, target, &ho, err);
-  if (!hd) goto done;
+  hd_result_t *hd = hd_compute(s->def, s->target, &ho, err);
+  if (!hd) return -1;
   const stats_summary_t *sm = hd_summary(hd, HD_SYMMETRIC, 0);
   r->max = sm->max;
   r->mean = sm->mean;
-  if (hd_percentile(hd, HD_SYMMETRIC, 95, &r->p95, err) != 0) goto done;
-  (void)e;
-  status = 0;
-done:
+  int rc = hd_percentile(hd, HD_SYMMETRIC, 95, &r->p95, err);
   hd_result_free(hd);
+  return rc;
+}
+
+int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, double *x,
+                lattice_fit_report_t *r, char err[BL_ERRLEN]) {
+  double t0 = clock_seconds(), diag;
+  memset(r, 0, sizeof *r);
+  if (check_target(lat, target, o, &diag, err) != 0) return -1;
+  arena_t a = ARENA_INIT;
+  fit_state_t s;
+  int status = -1;
+  if (fit_state_init(&s, &a, lat, target, o, diag, err) == 0 && fit_rounds(&s, x, o, r, err) == 0 &&
+      fit_deviation(&s, x, r, err) == 0)
+    status = 0;
   mesh_free(s.def);
-  free(s.tnormals);
-  free(s.dnormals);
-  free(s.fh);
-  free(s.bh);
-  corr_free(&s.c);
   terms_free(&s.terms);
-  free(s.lambda_p);
-  free(s.scratch);
-  free(s.grad);
-  free(s.xtry);
-  free(frames);
-  r->seconds = now() - t0;
+  arena_free(&a);
+  r->seconds = clock_seconds() - t0;
   return status;
 }

@@ -8,6 +8,7 @@
 #include "align_pca.h"
 #include "measure.h"
 #include "mesh_transform.h"
+#include "vec3.h"
 
 const char *const long_bone_param_names[LONG_BONE_NPARAMS + 1] = {
   "length", "head_width", "head_height", "tail_width", "tail_height", "head_angle",
@@ -41,12 +42,11 @@ static void add_crossing(section_t *s, const double *a, const double *b, const d
     n++;
   }
   if (n != 2) return;
-  double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  double nx = e1[1] * e2[2] - e1[2] * e2[1], ny = e1[2] * e2[0] - e1[0] * e2[2];
+  double nf[3];
+  vec3_triangle_normal(nf, a, b, c);
   double dx = pts[1][0] - pts[0][0], dy = pts[1][1] - pts[0][1];
   /* for a counter-clockwise boundary the outward normal in the plane is (dy, -dx) */
-  int flip = dy * nx - dx * ny < 0;
+  int flip = dy * nf[0] - dx * nf[1] < 0;
   const double *p = pts[flip], *q = pts[!flip];
   double cr = p[0] * q[1] - q[0] * p[1];
   s->area2 += cr;
@@ -164,13 +164,11 @@ int measure_long_bone_as_is(const mesh_t *m, long_bone_measurement_t *out, char 
       if (lo < h[k] && hi >= h[k]) add_crossing(&sec[k], a, b, c, h[k]);
     double zc = (a[2] + b[2] + c[2]) / 3;
     if (zc >= z1 - END_BANDS * band || zc <= z0 + END_BANDS * band) {
-      double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-      double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-      double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                     e1[0] * e2[1] - e1[1] * e2[0]};
-      double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      double n[3], u[3];
+      vec3_triangle_normal(n, a, b, c);
+      double nn = vec3_norm(n);
       if (nn > 0) {
-        double u[3] = {n[0] / nn, n[1] / nn, n[2] / nn};
+        vec3_div(u, n, nn);
         add_band(&head, (z1 - zc) / band, u, 0.5 * nn);
         add_band(&tail, (zc - z0) / band, u, 0.5 * nn);
       }
