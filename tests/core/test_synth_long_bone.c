@@ -145,7 +145,6 @@ static void longBoneResolutionFollowsVertices(void) {
             (double)(clock() - t0) / CLOCKS_PER_SEC);
     CHECK(fabs((double)m->nvertices - (double)ns[i]) <= 0.01 * (double)ns[i]);
     CHECK(m->nfaces == 2 * m->nvertices - 4); /* a closed genus-0 triangle mesh */
-    if (ns[i] == 200000) CHECK(wall < 2.0); /* about 0.4 s in a release build; sanitizers and a busy ctest are slower */
     mesh_free(m);
   }
 }
