@@ -116,7 +116,7 @@ do
   checkerr("attempt to use a closed lattice", function() return gone:info() end)
   checkerr("bad argument #1 to 'nvertices' (bonelab.lattice expected, got bonelab.mesh)",
            function() return lattice.nvertices(t) end)
-  checkerr("point 2 must be {x, y, z} of finite numbers", lat.deform, lat, {{0, 0, 0}, {0, 0 / 0, 0},
+  checkerr("bad argument #2 to 'bonelab.lattice.deform' (point 2: item 2 is not a finite number)", lat.deform, lat, {{0, 0, 0}, {0, 0 / 0, 0},
            table.unpack(lat:control():vertices(), 3)})
   checkerr("not aligned", lat.fit, lat, t:copy():translate(500, 0, 0))
   checkerr("(bonelab.mesh expected, got table)", lat.fit, lat, {})
