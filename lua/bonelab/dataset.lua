@@ -17,6 +17,14 @@ meta.__tostring = function(ds) return string.format("dataset: %d samples", #ds) 
 local argcheck = require "bonelab.argcheck"
 local typename = argcheck.typename
 
+-- What is wrong with ds as the 'data' option of an entry point (model.train, experiment.new), or nil: it must
+-- be a dataset with at least one sample.
+function dataset.data_option_problem(ds)
+  if type(ds) ~= "table" or #ds == 0 then return "option 'data': a dataset with samples expected" end
+  local why = dataset.invalid(ds)
+  return why and "option 'data': " .. why
+end
+
 -- What is wrong with ds as a list of samples (a dataset, or a plain list of {name =, mesh =, ...}), or nil:
 -- the functions that take a dataset raise with it, naming their own argument.
 function dataset.invalid(ds)

@@ -137,9 +137,8 @@ end
 function experiment.new(opts)
   argcheck.options(opts, new_options, "new")
   local ds = opts.data
-  if type(ds) ~= "table" or #ds == 0 then bad("option 'data': a dataset with samples expected") end
-  local why = dataset.invalid(ds)
-  if why then bad("option 'data': " .. why) end
+  local why = dataset.data_option_problem(ds)
+  if why then bad(why) end
   local n = #ds
   local template = opts.template or 1
   if math.type(template) ~= "integer" or template < 1 or template > n then

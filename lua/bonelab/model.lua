@@ -194,9 +194,8 @@ end
 function model.train(opts)
   argcheck.options(opts, train_options, "train")
   local ds = opts.data
-  if type(ds) ~= "table" or #ds == 0 then fail("option 'data': a dataset with samples expected") end
-  local why = dataset.invalid(ds)
-  if why then fail("option 'data': " .. why) end
+  local why = dataset.data_option_problem(ds)
+  if why then fail(why) end
   local names = opts.params
   if type(names) ~= "table" or #names == 0 then fail("option 'params': a list of parameter names expected") end
   local seen = {}

@@ -6,8 +6,9 @@ local quote = require("bonelab.store").quote
 
 local plot = {}
 
-local plot_options = {metric = true, models = true, path = true, title = true, evaluate = true, formats = true,
-                      labels = true, ylabel = true, width = true, height = true}
+local argcheck = require "bonelab.argcheck"
+local plot_options = {{"metric", true}, {"models", true}, {"path", true}, {"title", true}, {"evaluate", true},
+                      {"formats", true}, {"labels", true}, {"ylabel", true}, {"width", true}, {"height", true}}
 
 local metric_labels = {max = "maximum deviation (mm)", p95 = "95% deviation (mm)", mean = "mean deviation (mm)",
                        rms = "RMS deviation (mm)"}
@@ -41,10 +42,7 @@ end
 --   -> files | nil, message
 function plot.deviation(ex, opts)
   opts = opts or {}
-  if type(opts) ~= "table" then error("bad argument #1 to 'plot' (options table expected)", 3) end
-  for k in pairs(opts) do
-    if not plot_options[k] then error(string.format("bad argument #1 to 'plot' (unknown option '%s')", tostring(k)), 3) end
-  end
+  argcheck.options(opts, plot_options, "plot")
   if not ex.results then error("the experiment has not been run (ex:run() first)", 3) end
   local metric = opts.metric or "p95"
   if not metric_labels[metric] then error(string.format("bad argument #1 to 'plot' (unknown metric '%s')", tostring(metric)), 3) end

@@ -16,15 +16,14 @@ local marks = {training = "(s)", template = "(t)"}
 local colours = {training = "#c6efce", template = "#ffeb9c"}
 local latex_colours = {training = "green!25", template = "yellow!60"}
 
-local table_options = {metric = true, metrics = true, evaluate = true, models = true, title = true, digits = true}
+local argcheck = require "bonelab.argcheck"
+local table_options = {{"metric", true}, {"metrics", true}, {"evaluate", true}, {"models", true}, {"title", true},
+                       {"digits", true}}
 
 -- report_table.new(ex, {metric = | metrics =, evaluate =, models =, title =, digits = 2}) -> tbl
 function report_table.new(ex, opts)
   opts = opts or {}
-  if type(opts) ~= "table" then error("bad argument #1 to 'table' (options table expected)", 3) end
-  for k in pairs(opts) do
-    if not table_options[k] then error(string.format("bad argument #1 to 'table' (unknown option '%s')", tostring(k)), 3) end
-  end
+  argcheck.options(opts, table_options, "table")
   if not ex.results then error("the experiment has not been run (ex:run() first)", 3) end
   if opts.metric and opts.metrics then error("bad argument #1 to 'table' (give either 'metric' or 'metrics')", 3) end
   local metrics = opts.metrics or {opts.metric or "max"}

@@ -22,6 +22,10 @@ a table, has no name or whose mesh (or clean mesh) is not a mesh.]]},
 nil when ds is a list of samples (a dataset or a plain list of {name =, mesh =, ...}), else what is wrong
 ("sample 2: mesh expected, got number"). The functions that take a dataset (measure.params,
 align.dataset, model.train, experiment.new) raise with this message.]]},
+    {name = "dataset.data_option_problem", usage = "dataset.data_option_problem(ds) -> nil | why",
+     text = [[
+nil when ds can be the data option of model.train or experiment.new (a dataset with at least one valid
+sample), else the message they raise with ("option 'data': a dataset with samples expected").]]},
     {name = "dataset.load", usage = "dataset.load(dir [, mesh_load_opts]) -> ds | nil, message",
      text = [[
 Reads a folder written by ds:save, or any folder of scans with an optional params.csv, in file-name order.
