@@ -1,7 +1,7 @@
 -- experiment_spec: experiment.new's checks, the parameter sets, the result files' text, a tiny grid in this
 -- process (jobs = 0) that a second run reads back without computing, new keys for changed inputs, results,
 -- figures and deviation maps.
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local bl = require "bonelab"
 local experiment, synth = bl.experiment, bl.synth
 local core = require "bonelab.experiment_core"

@@ -1,5 +1,5 @@
 -- synth_spec: synth.long_bone, synth.measure, the scan defects, bonelab.rng and populations.
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local synth = require("bonelab").synth
 
 -- a bone: closed, manifold, outward, and it hits its parameters by the definitions of synth.measure

@@ -1,5 +1,5 @@
 -- render_spec: the bonelab.render module (experiment.render): a PNG of a mesh, axis ticks, and misuse.
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local render = require "bonelab.render"
 local mesh = require "bonelab".mesh
 local checkerr = helper.checkerr

@@ -1,5 +1,5 @@
 -- align_real_spec: every pair of the real left femurs of ../shared/data/femur-ct aligns (skipped without them).
-local h = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local h = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local bonelab = require "bonelab"
 local align, mesh = bonelab.align, bonelab.mesh
 

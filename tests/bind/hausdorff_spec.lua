@@ -1,5 +1,5 @@
 -- hausdorff_spec: hausdorff(a, b [, opts]) from Lua: results, sides, statistics, regions, misuse.
-local t = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local t = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local checkerr, near = t.checkerr, t.near
 local bonelab = require "bonelab"
 local mesh, hausdorff = bonelab.mesh, bonelab.hausdorff

@@ -1,5 +1,5 @@
 -- mesh_real_spec: the checks and repairs on the real bone meshes of ../shared/data, when they are present.
-local t = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local t = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local mesh = require "bonelab".mesh
 
 local ct = t.shared_data("femur-ct/2008_0006_l.stl")

@@ -1,5 +1,5 @@
 -- lattice_spec: the bonelab.lattice object: control meshes, deform, weights, fit, misuse.
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local bonelab = require "bonelab"
 local mesh, lattice = bonelab.mesh, bonelab.lattice
 local checkerr, near = helper.checkerr, helper.near

@@ -1,5 +1,5 @@
 -- dataset_spec: datasets in memory, saved to a folder and loaded back; a folder of plain scans.
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local bonelab = require "bonelab"
 local synth, dataset = bonelab.synth, bonelab.dataset
 

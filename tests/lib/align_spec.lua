@@ -1,5 +1,5 @@
 -- align_spec: align.pca, align.icp and align.dataset on synthetic populations with random poses.
-local h = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local h = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local bonelab = require "bonelab"
 local align, synth, mesh = bonelab.align, bonelab.synth, bonelab.mesh
 

@@ -1,5 +1,5 @@
 -- mesh_spec: the bonelab.mesh object from Lua: construction, queries, changes, checks and misuse.
-local t = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local t = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local checkerr, near = t.checkerr, t.near
 local bonelab = require "bonelab"
 local mesh = bonelab.mesh

@@ -1,6 +1,6 @@
 -- experiment_e2e_spec: a small grid run on two worker processes, every table cell checked against a direct
 -- computation (model.train with a fresh cache, predict, hausdorff), in both evaluations.
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local grid = dofile(arg[0]:match("^(.*/)") .. "experiment_grid.lua")
 local bl = require "bonelab"
 

@@ -1,7 +1,7 @@
 -- experiment_core_spec: the process and folder bindings of the cell runner (src/core/process, fs_tree):
 -- spawn with an environment and a log, wait (blocking and polling), kill, remove_tree, mkdir's messages,
 -- cores; their failures return nil and a message, their misuse raises.
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local core = require "bonelab.experiment_core"
 
 local root = helper.tmpdir()

@@ -1,6 +1,6 @@
 -- report_table_spec: the layouts of Tables 1 and 3, the marks of training samples and the template, the four
 -- formats, saving by extension, and misuse. Runs on a hand-made experiment result (no computation).
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local report_table = require "bonelab.report_table"
 
 -- Two models on four bones; bone 2 the template; model 1 trained on bones 1-2, model 2 on 1-3.

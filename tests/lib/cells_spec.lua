@@ -2,7 +2,7 @@
 -- cell computed once, in phases, whatever the number of workers; jobs = 0 and jobs = 2 give the same
 -- results; a second run reads them back; a run whose workers stop resumes; a failing cell function; a folder
 -- that cannot be written returns nil and a message (the experiment's too); the backend contract; misuse.
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local here = arg[0]:match("^(.*/)")
 local fixture = dofile(here .. "cells_fixture.lua")
 local bl = require "bonelab"

@@ -1,6 +1,6 @@
 -- model_spec: model.train on synthetic metatarsi, leave-one-out against the fit error, the fit cache (shared
 -- between models, kept in a folder), predict, save and load, and every misuse.
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local bl = require "bonelab"
 local model, synth = bl.model, bl.synth
 local checkerr, near = helper.checkerr, helper.near

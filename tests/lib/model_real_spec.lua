@@ -1,7 +1,7 @@
 -- model_real_spec: parametric models of the real femurs of ../shared/data/femur-pca (10 left human femurs,
 -- rigidly registered): leave-one-out prediction errors for 1, 3 and 5 measured parameters, reported (the
 -- numbers of the first paper's Table 3 for this data). Skipped when the shared data is absent.
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local bl = require "bonelab"
 
 local dir = helper.shared_data("femur-pca/femur_train_00.off") and helper.shared_data("femur-pca")

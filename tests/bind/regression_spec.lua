@@ -1,6 +1,6 @@
 -- regression_spec: regression.fit, predict by position and by name, coefficients, leave-one-out, warnings,
 -- state and restore, and every misuse.
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local bl = require "bonelab"
 local regression = bl.regression
 local checkerr, near = helper.checkerr, helper.near

@@ -1,6 +1,6 @@
 -- mesh_io_spec: mesh.load and m:save from Lua: every format both ways, units, fields to PLY and VTP, and the
 -- outside-world failures (nil, message) with their exact wording.
-local t = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local t = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local checkerr, checkfail, near = t.checkerr, t.checkfail, t.near
 local bonelab = require "bonelab"
 local mesh = bonelab.mesh

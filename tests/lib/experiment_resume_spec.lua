@@ -1,7 +1,7 @@
 -- experiment_resume_spec: runs interrupted two ways resume to the same tables as an uninterrupted run:
 -- workers that stop after one cell (BONELAB_EXPERIMENT_STOP), and the whole run killed with SIGKILL midway
 -- (the program and its workers, as a power loss would). Nothing finished is redone.
-local helper = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local helper = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local here = arg[0]:match("^(.*/)")
 local grid = dofile(here .. "experiment_grid.lua")
 local core = require "bonelab.experiment_core"

@@ -1,5 +1,5 @@
 -- measure_spec: measure.long_bone and measure.params against the synthetic ground truth, after alignment.
-local h = dofile(arg[0]:match("^(.*/)") .. "helper.lua")
+local h = dofile(arg[0]:match("^(.*/)") .. "../helper.lua")
 local bonelab = require "bonelab"
 local align, synth, measure, mesh = bonelab.align, bonelab.synth, bonelab.measure, bonelab.mesh
 local synth_core = require "bonelab.synth_core"

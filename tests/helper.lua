@@ -1,4 +1,4 @@
--- helper: what every spec shares. Load with dofile(arg[0]:match("^(.*/)") .. "helper.lua").
+-- helper: what every spec (tests/bind, tests/lib) shares. Load with dofile(arg[0]:match("^(.*/)") .. "../helper.lua").
 local helper = {}
 
 -- Asserts that f(...) raises an error whose message contains msg (plain text, not a pattern).
