@@ -34,6 +34,9 @@ add_library(bonelab_core STATIC
   core/synth_long_bone.c
   core/measure_long_bone.c
   core/synth_scan.c
+  core/synth_femur.c
+  core/measure_femur.c
+  core/fit_primitive.c
   core/closest.c
   core/hausdorff.c
   core/stats.c

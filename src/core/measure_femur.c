@@ -1,0 +1,475 @@
+/* measure_femur: the femur parameters and landmarks by the definitions of measure_femur.h. */
+#include "measure_femur.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "align_pca.h"
+#include "fit_primitive.h"
+#include "surface_sampling.h"
+
+const char *const femur_param_names[FEMUR_NPARAMS + 1] = {
+  "length", "head_diameter", "neck_length", "neck_shaft_angle", "anteversion", "offset", "condyle_width",
+  "medial_condyle_ap", "lateral_condyle_ap", "isthmus_diameter", NULL,
+};
+
+const char *const femur_region_names[FEMUR_NREGIONS + 2] = {
+  "unlabelled", "head", "neck", "greater_trochanter", "lesser_trochanter", "shaft", "medial_condyle",
+  "lateral_condyle", NULL,
+};
+
+const int femur_boundary_pairs[FEMUR_NBOUNDARIES][2] = {
+  {FEMUR_HEAD, FEMUR_NECK},
+  {FEMUR_NECK, FEMUR_GREATER_TROCHANTER},
+  {FEMUR_NECK, FEMUR_SHAFT},
+  {FEMUR_GREATER_TROCHANTER, FEMUR_SHAFT},
+  {FEMUR_LESSER_TROCHANTER, FEMUR_SHAFT},
+  {FEMUR_SHAFT, FEMUR_MEDIAL_CONDYLE},
+  {FEMUR_SHAFT, FEMUR_LATERAL_CONDYLE},
+  {FEMUR_MEDIAL_CONDYLE, FEMUR_LATERAL_CONDYLE},
+};
+
+const char *const femur_landmark_names[FEMUR_NLANDMARKS + 1] = {
+  "centre", "head_top", "greater_trochanter_tip", "lesser_trochanter_tip", "medial_condyle_distal",
+  "lateral_condyle_distal", "medial_epicondyle", "lateral_epicondyle",
+  "head_neck", "neck_greater_trochanter", "neck_shaft", "greater_trochanter_shaft", "lesser_trochanter_shaft",
+  "shaft_medial_condyle", "shaft_lateral_condyle", "medial_condyle_lateral_condyle", NULL,
+};
+
+int femur_param_is_angle(int k) { return k == FEMUR_NECK_SHAFT_ANGLE || k == FEMUR_ANTEVERSION; }
+
+#define DEG (180 / 3.14159265358979323846)
+#define DIAPHYSIS_LO 0.1   /* the window of the diaphysis: rising over [LO, LO + RAMP], falling over */
+#define DIAPHYSIS_HI 0.8   /* [HI - RAMP, HI], as fractions of the extent along the shaft's first axis */
+#define DIAPHYSIS_RAMP 0.1
+
+static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void cross(const double a[3], const double b[3], double r[3]) {
+  r[0] = a[1] * b[2] - a[2] * b[1];
+  r[1] = a[2] * b[0] - a[0] * b[2];
+  r[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static int unit(double v[3]) {
+  double n = sqrt(dot(v, v));
+  if (!(n > 0) || !isfinite(n)) return -1;
+  for (int k = 0; k < 3; k++) v[k] /= n;
+  return 0;
+}
+
+/* ---- regions: centroids and the shaft's principal axis ---- */
+
+typedef struct regions {
+  double weight[FEMUR_NREGIONS + 1];
+  double centroid[FEMUR_NREGIONS + 1][3];
+  size_t count[FEMUR_NREGIONS + 1];
+} regions_t;
+
+static void region_centroids(const mesh_t *m, const int32_t *labels, const double *w, regions_t *r) {
+  memset(r, 0, sizeof *r);
+  for (size_t i = 0; i < m->nvertices; i++) {
+    int l = labels[i];
+    r->count[l]++;
+    r->weight[l] += w[i];
+    for (int k = 0; k < 3; k++) r->centroid[l][k] += w[i] * m->vertices[3 * i + k];
+  }
+  for (int l = 0; l <= FEMUR_NREGIONS; l++)
+    for (int k = 0; k < 3; k++) r->centroid[l][k] = r->weight[l] > 0 ? r->centroid[l][k] / r->weight[l] : 0;
+}
+
+/* h[i] = (v_i - c) . a for every vertex, and their least and greatest. */
+static void heights(const mesh_t *m, const double c[3], const double a[3], double *h, double *lo, double *hi) {
+  *lo = INFINITY, *hi = -INFINITY;
+  for (size_t i = 0; i < m->nvertices; i++) {
+    const double *v = m->vertices + 3 * i;
+    double d[3] = {v[0] - c[0], v[1] - c[1], v[2] - c[2]};
+    h[i] = dot(d, a);
+    *lo = fmin(*lo, h[i]);
+    *hi = fmax(*hi, h[i]);
+  }
+}
+
+/* The principal axis (largest eigenvalue) and centroid of the shaft's vertices weighted by w_i win_i. */
+static void principal_axis(const mesh_t *m, const int32_t *labels, const double *w, const double *win,
+                           double c[3], double axis[3]) {
+  double C[9] = {0}, sw = 0;
+  c[0] = c[1] = c[2] = 0;
+  for (size_t i = 0; i < m->nvertices; i++) {
+    if (labels[i] != FEMUR_SHAFT) continue;
+    double wi = w[i] * (win ? win[i] : 1);
+    sw += wi;
+    for (int k = 0; k < 3; k++) c[k] += wi * m->vertices[3 * i + k];
+  }
+  for (int k = 0; k < 3; k++) c[k] = sw > 0 ? c[k] / sw : 0;
+  for (size_t i = 0; i < m->nvertices; i++) {
+    if (labels[i] != FEMUR_SHAFT) continue;
+    double wi = w[i] * (win ? win[i] : 1);
+    double d[3] = {m->vertices[3 * i] - c[0], m->vertices[3 * i + 1] - c[1], m->vertices[3 * i + 2] - c[2]};
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) C[3 * a + b] += wi * d[a] * d[b];
+  }
+  double values[3], vectors[3][3];
+  align_eigen3(C, values, vectors);
+  for (int k = 0; k < 3; k++) axis[k] = vectors[2][k];
+}
+
+static double smoothstep(double x) { return x <= 0 ? 0 : x >= 1 ? 1 : x * x * (3 - 2 * x); }
+
+/* The shaft axis on the diaphysis (measure_femur.h): the shaft's principal axis a0, then again with the
+ * vertices weighted by a window of their height along a0 (directed toward the head). win is scratch
+ * (nvertices). Returns the diaphysis' weight. */
+static double shaft_axis(const mesh_t *m, const int32_t *labels, const double *w, const double head[3],
+                         double *win, double c[3], double a[3]) {
+  double c0[3], a0[3], lo, hi;
+  principal_axis(m, labels, w, NULL, c0, a0);
+  double ch[3] = {head[0] - c0[0], head[1] - c0[1], head[2] - c0[2]};
+  if (dot(a0, ch) < 0)
+    for (int k = 0; k < 3; k++) a0[k] = -a0[k];
+  heights(m, c0, a0, win, &lo, &hi);
+  double sw = 0;
+  for (size_t i = 0; i < m->nvertices; i++) {
+    double t = (win[i] - lo) / (hi - lo);
+    win[i] = smoothstep((t - DIAPHYSIS_LO) / DIAPHYSIS_RAMP) * smoothstep((DIAPHYSIS_HI - t) / DIAPHYSIS_RAMP);
+    if (labels[i] == FEMUR_SHAFT) sw += w[i] * win[i];
+  }
+  if (sw > 0) principal_axis(m, labels, w, win, c, a);
+  return sw;
+}
+
+static int fit_head(const mesh_t *m, const int32_t *labels, const double *w, size_t count, double h[3], double *r,
+                    char err[BL_ERRLEN]) {
+  double *P = malloc(3 * count * sizeof *P), *W = malloc(count * sizeof *W);
+  if (!P || !W) {
+    free(P), free(W);
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    return -1;
+  }
+  size_t n = 0;
+  for (size_t i = 0; i < m->nvertices; i++) {
+    if (labels[i] != FEMUR_HEAD) continue;
+    memcpy(P + 3 * n, m->vertices + 3 * i, 3 * sizeof *P);
+    W[n++] = w[i];
+  }
+  char why[BL_ERRLEN];
+  int status = fit_sphere(P, W, n, h, r, why);
+  if (status != 0) snprintf(err, BL_ERRLEN, "the head region: %.400s", why);
+  free(P);
+  free(W);
+  return status;
+}
+
+/* The neck base: the centroid of the neck's border with the shaft and the trochanters (measure_femur.h). */
+static int neck_base(const mesh_t *m, const int32_t *labels, double b[3]) {
+  double sum[3] = {0, 0, 0}, total = 0;
+  for (size_t f = 0; f < m->nfaces; f++) {
+    const uint32_t *t = m->faces + 3 * f;
+    int kind[3], necks = 0, others = 0;
+    for (int c = 0; c < 3; c++) {
+      int l = labels[t[c]];
+      kind[c] = l == FEMUR_NECK ? 1 : (l == FEMUR_SHAFT || l == FEMUR_GREATER_TROCHANTER || l == FEMUR_LESSER_TROCHANTER) ? 2 : 0;
+      necks += kind[c] == 1;
+      others += kind[c] == 2;
+    }
+    if (!necks || !others || necks + others != 3) continue;
+    double mid[2][3];
+    int n = 0;
+    for (int c = 0; c < 3; c++) {
+      int d = (c + 1) % 3;
+      if (kind[c] == kind[d]) continue;
+      for (int k = 0; k < 3; k++) mid[n][k] = 0.5 * (m->vertices[3 * t[c] + k] + m->vertices[3 * t[d] + k]);
+      n++;
+    }
+    double len = sqrt((mid[1][0] - mid[0][0]) * (mid[1][0] - mid[0][0]) + (mid[1][1] - mid[0][1]) * (mid[1][1] - mid[0][1]) +
+                      (mid[1][2] - mid[0][2]) * (mid[1][2] - mid[0][2]));
+    for (int k = 0; k < 3; k++) sum[k] += len * 0.5 * (mid[0][k] + mid[1][k]);
+    total += len;
+  }
+  if (!(total > 0)) return -1;
+  for (int k = 0; k < 3; k++) b[k] = sum[k] / total;
+  return 0;
+}
+
+/* ---- the isthmus: sections normal to the shaft axis ---- */
+
+typedef struct sections {
+  const mesh_t *m;
+  const double *h;   /* per vertex: height above the origin along a */
+  const double *a;   /* the axis */
+  const double *ref; /* a point that the areas are taken about (any: the section is a closed curve) */
+  uint32_t *faces;   /* the faces that reach into the band of the sections */
+  size_t nfaces;
+} sections_t;
+
+/* The area enclosed by the section of the (closed, outward) surface by the plane at height t. */
+static double section_area(const sections_t *s, double t) {
+  const double *V = s->m->vertices, *a = s->a;
+  double area = 0;
+  for (size_t q = 0; q < s->nfaces; q++) {
+    const uint32_t *f = s->m->faces + 3 * (size_t)s->faces[q];
+    double pts[2][3];
+    int n = 0;
+    for (int c = 0; c < 3 && n < 2; c++) {
+      uint32_t i = f[c], j = f[(c + 1) % 3];
+      int ui = s->h[i] >= t, uj = s->h[j] >= t;
+      if (ui == uj) continue;
+      double r = (t - s->h[i]) / (s->h[j] - s->h[i]);
+      for (int k = 0; k < 3; k++) pts[n][k] = V[3 * i + k] + r * (V[3 * j + k] - V[3 * i + k]);
+      n++;
+    }
+    if (n != 2) continue;
+    double e1[3], e2[3], nf[3], d[3], dxa[3], cr[3];
+    for (int k = 0; k < 3; k++) {
+      e1[k] = V[3 * f[1] + k] - V[3 * f[0] + k];
+      e2[k] = V[3 * f[2] + k] - V[3 * f[0] + k];
+      d[k] = pts[1][k] - pts[0][k];
+    }
+    cross(e1, e2, nf);
+    cross(d, a, dxa);
+    /* counter-clockwise about a: the outward normal in the plane, d x a, along the face's normal */
+    double sign = dot(dxa, nf) >= 0 ? 1 : -1, p0[3], p1[3];
+    for (int k = 0; k < 3; k++) p0[k] = pts[0][k] - s->ref[k], p1[k] = pts[1][k] - s->ref[k];
+    cross(p0, p1, cr);
+    area += 0.5 * sign * dot(cr, a);
+  }
+  return area;
+}
+
+static double section_diameter(const sections_t *s, double t) {
+  double A = section_area(s, t);
+  return A > 0 ? 2 * sqrt(A / 3.14159265358979323846) : 0;
+}
+
+#define ISTHMUS_LO 0.25
+#define ISTHMUS_HI 0.75
+#define ISTHMUS_STEP 0.025
+
+static int isthmus(const mesh_t *m, const double *h, const double a[3], const double ref[3], double length,
+                   double *diameter, char err[BL_ERRLEN]) {
+  sections_t s = {m, h, a, ref, malloc((m->nfaces ? m->nfaces : 1) * sizeof(uint32_t)), 0};
+  if (!s.faces) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    return -1;
+  }
+  double lo = ISTHMUS_LO * length, hi = ISTHMUS_HI * length;
+  for (size_t f = 0; f < m->nfaces; f++) {
+    const uint32_t *t = m->faces + 3 * f;
+    double h0 = h[t[0]], h1 = h[t[1]], h2 = h[t[2]];
+    double flo = fmin(h0, fmin(h1, h2)), fhi = fmax(h0, fmax(h1, h2));
+    if (fhi >= lo && flo <= hi) s.faces[s.nfaces++] = (uint32_t)f;
+  }
+  int nsteps = (int)lround((ISTHMUS_HI - ISTHMUS_LO) / ISTHMUS_STEP);
+  int best = 0;
+  double best_d = INFINITY;
+  for (int k = 0; k <= nsteps; k++) {
+    double d = section_diameter(&s, (ISTHMUS_LO + k * ISTHMUS_STEP) * length);
+    if (d < best_d) best_d = d, best = k;
+  }
+  /* golden-section search between the neighbours of the least section */
+  double x0 = (ISTHMUS_LO + (best > 0 ? best - 1 : 0) * ISTHMUS_STEP) * length;
+  double x3 = (ISTHMUS_LO + (best < nsteps ? best + 1 : nsteps) * ISTHMUS_STEP) * length;
+  const double g = 0.6180339887498949;
+  double x1 = x3 - g * (x3 - x0), x2 = x0 + g * (x3 - x0);
+  double d1 = section_diameter(&s, x1), d2 = section_diameter(&s, x2);
+  while (x3 - x0 > 1e-6 * length) {
+    if (d1 <= d2) {
+      x3 = x2, x2 = x1, d2 = d1;
+      x1 = x3 - g * (x3 - x0);
+      d1 = section_diameter(&s, x1);
+    } else {
+      x0 = x1, x1 = x2, d1 = d2;
+      x2 = x0 + g * (x3 - x0);
+      d2 = section_diameter(&s, x2);
+    }
+  }
+  free(s.faces);
+  double d = fmin(best_d, fmin(d1, d2));
+  if (!(d > 0)) {
+    snprintf(err, BL_ERRLEN, "the shaft's sections enclose no area (is the mesh closed and outward?)");
+    return -1;
+  }
+  *diameter = d;
+  return 0;
+}
+
+/* ---- the measurement ---- */
+
+static int check_labels(const mesh_t *m, const int32_t *labels, char err[BL_ERRLEN]) {
+  for (size_t i = 0; i < m->nvertices; i++)
+    if (labels[i] < 0 || labels[i] > FEMUR_NREGIONS) {
+      snprintf(err, BL_ERRLEN, "vertex %zu has label %d, which is not a femur region (0 to %d)", i + 1,
+               (int)labels[i], FEMUR_NREGIONS);
+      return -1;
+    }
+  return 0;
+}
+
+static void extent(const mesh_t *m, const int32_t *labels, int r1, int r2, const double e[3], double *lo,
+                   double *hi) {
+  *lo = INFINITY, *hi = -INFINITY;
+  for (size_t i = 0; i < m->nvertices; i++) {
+    if (labels[i] != r1 && labels[i] != r2) continue;
+    double v = dot(m->vertices + 3 * i, e);
+    if (v < *lo) *lo = v;
+    if (v > *hi) *hi = v;
+  }
+}
+
+int measure_femur(const mesh_t *m, const int32_t *labels, femur_measurement_t *out, char err[BL_ERRLEN]) {
+  memset(out, 0, sizeof *out);
+  if (m->nvertices == 0 || m->nfaces == 0) {
+    snprintf(err, BL_ERRLEN, "cannot measure an empty mesh");
+    return -1;
+  }
+  if (check_labels(m, labels, err) != 0) return -1;
+  double *w = malloc(m->nvertices * sizeof *w), *h = malloc(m->nvertices * sizeof *h);
+  if (!w || !h) {
+    free(w), free(h);
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    return -1;
+  }
+  surface_vertex_areas(m, w);
+  regions_t R;
+  region_centroids(m, labels, w, &R);
+  static const int needed[] = {FEMUR_HEAD, FEMUR_NECK, FEMUR_SHAFT, FEMUR_MEDIAL_CONDYLE, FEMUR_LATERAL_CONDYLE};
+  int status = -1;
+  for (size_t k = 0; k < sizeof needed / sizeof *needed; k++)
+    if (!(R.weight[needed[k]] > 0)) {
+      snprintf(err, BL_ERRLEN, "the mesh has no %s region (label %d) with area", femur_region_names[needed[k]],
+               needed[k]);
+      goto done;
+    }
+  double cs[3], a[3], hc[3], r, b[3];
+  if (fit_head(m, labels, w, R.count[FEMUR_HEAD], hc, &r, err) != 0) goto done;
+  if (!(shaft_axis(m, labels, w, hc, h, cs, a) > 0)) {
+    snprintf(err, BL_ERRLEN, "the shaft region does not reach the diaphysis (%g to %g of the length)",
+             DIAPHYSIS_LO + DIAPHYSIS_RAMP, DIAPHYSIS_HI - DIAPHYSIS_RAMP);
+    goto done;
+  }
+  double ch[3] = {hc[0] - cs[0], hc[1] - cs[1], hc[2] - cs[2]};
+  if (dot(a, ch) < 0)
+    for (int k = 0; k < 3; k++) a[k] = -a[k];
+  double kx[3], x[3], y[3];
+  for (int k = 0; k < 3; k++) kx[k] = R.centroid[FEMUR_MEDIAL_CONDYLE][k] - R.centroid[FEMUR_LATERAL_CONDYLE][k];
+  double ka = dot(kx, a);
+  for (int k = 0; k < 3; k++) x[k] = kx[k] - ka * a[k];
+  if (unit(kx) != 0 || unit(x) != 0) {
+    snprintf(err, BL_ERRLEN, "the condyles' centroids lie on the shaft axis: no medio-lateral direction");
+    goto done;
+  }
+  cross(a, x, y);
+  if (neck_base(m, labels, b) != 0) {
+    snprintf(err, BL_ERRLEN, "the neck region borders neither the shaft nor a trochanter");
+    goto done;
+  }
+  /* heights along a, from the most distal vertex */
+  double zmin, zmax;
+  heights(m, cs, a, h, &zmin, &zmax);
+  for (size_t i = 0; i < m->nvertices; i++) h[i] -= zmin;
+  double *P = out->params, origin[3], n[3] = {hc[0] - b[0], hc[1] - b[1], hc[2] - b[2]};
+  for (int k = 0; k < 3; k++) origin[k] = cs[k] + zmin * a[k];
+  P[FEMUR_LENGTH] = zmax - zmin;
+  P[FEMUR_HEAD_DIAMETER] = 2 * r;
+  P[FEMUR_NECK_LENGTH] = sqrt(dot(n, n));
+  if (unit(n) != 0) {
+    snprintf(err, BL_ERRLEN, "the neck base lies at the head centre: no neck axis");
+    goto done;
+  }
+  P[FEMUR_NECK_SHAFT_ANGLE] = acos(fmax(-1, fmin(1, -dot(n, a)))) * DEG;
+  P[FEMUR_ANTEVERSION] = atan2(dot(n, y), dot(n, x)) * DEG;
+  double along = dot(ch, a), off[3] = {ch[0] - along * a[0], ch[1] - along * a[1], ch[2] - along * a[2]};
+  P[FEMUR_OFFSET] = sqrt(dot(off, off));
+  double lo, hi;
+  extent(m, labels, FEMUR_MEDIAL_CONDYLE, FEMUR_LATERAL_CONDYLE, x, &lo, &hi);
+  P[FEMUR_CONDYLE_WIDTH] = hi - lo;
+  extent(m, labels, FEMUR_MEDIAL_CONDYLE, FEMUR_MEDIAL_CONDYLE, y, &lo, &hi);
+  P[FEMUR_MEDIAL_CONDYLE_AP] = hi - lo;
+  extent(m, labels, FEMUR_LATERAL_CONDYLE, FEMUR_LATERAL_CONDYLE, y, &lo, &hi);
+  P[FEMUR_LATERAL_CONDYLE_AP] = hi - lo;
+  if (isthmus(m, h, a, cs, P[FEMUR_LENGTH], &P[FEMUR_ISTHMUS_DIAMETER], err) != 0) goto done;
+  /* the frame: rows x, y, a; the origin to 0 */
+  const double *rows[3] = {x, y, a};
+  for (int i = 0; i < 3; i++) {
+    for (int k = 0; k < 3; k++) out->frame[4 * i + k] = rows[i][k];
+    out->frame[4 * i + 3] = -dot(rows[i], origin);
+  }
+  out->frame[15] = 1;
+  memcpy(out->shaft_centre, cs, sizeof out->shaft_centre);
+  memcpy(out->shaft_axis, a, sizeof out->shaft_axis);
+  memcpy(out->head_centre, hc, sizeof out->head_centre);
+  memcpy(out->neck_base, b, sizeof out->neck_base);
+  memcpy(out->condylar_axis, kx, sizeof out->condylar_axis);
+  status = 0;
+done:
+  free(w);
+  free(h);
+  return status;
+}
+
+/* ---- landmarks ---- */
+
+static double dist2(const double *p, const double *q) {
+  double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+  return dot(d, d);
+}
+
+int measure_femur_landmarks(const mesh_t *m, const int32_t *labels, const femur_measurement_t *ms,
+                            uint32_t L[FEMUR_NLANDMARKS], char err[BL_ERRLEN]) {
+  (void)err;
+  const double *V = m->vertices;
+  for (int k = 0; k < FEMUR_NLANDMARKS; k++) L[k] = FEMUR_NO_LANDMARK;
+  if (m->nvertices == 0) return 0;
+  double mean[3] = {0, 0, 0};
+  for (size_t i = 0; i < m->nvertices; i++)
+    for (int k = 0; k < 3; k++) mean[k] += V[3 * i + k];
+  for (int k = 0; k < 3; k++) mean[k] /= (double)m->nvertices;
+  double best = INFINITY;
+  for (size_t i = 0; i < m->nvertices; i++) {
+    double d = dist2(V + 3 * i, mean);
+    if (d < best) best = d, L[FEMUR_LM_CENTRE] = (uint32_t)i;
+  }
+  const double *c = V + 3 * (size_t)L[FEMUR_LM_CENTRE], *a = ms->shaft_axis, *cs = ms->shaft_centre;
+  const double x[3] = {ms->frame[0], ms->frame[1], ms->frame[2]};
+  static const int far_from_centre[][2] = {
+    {FEMUR_LM_HEAD_TOP, FEMUR_HEAD},
+    {FEMUR_LM_GREATER_TROCHANTER_TIP, FEMUR_GREATER_TROCHANTER},
+    {FEMUR_LM_MEDIAL_CONDYLE_DISTAL, FEMUR_MEDIAL_CONDYLE},
+    {FEMUR_LM_LATERAL_CONDYLE_DISTAL, FEMUR_LATERAL_CONDYLE},
+  };
+  double score[FEMUR_NLANDMARKS];
+  for (int k = 0; k < FEMUR_NLANDMARKS; k++) score[k] = -INFINITY;
+  for (size_t i = 0; i < m->nvertices; i++) {
+    const double *v = V + 3 * i;
+    int l = labels[i];
+    for (size_t q = 0; q < sizeof far_from_centre / sizeof *far_from_centre; q++)
+      if (l == far_from_centre[q][1]) {
+        double d = dist2(v, c);
+        if (d > score[far_from_centre[q][0]]) score[far_from_centre[q][0]] = d, L[far_from_centre[q][0]] = (uint32_t)i;
+      }
+    if (l == FEMUR_LESSER_TROCHANTER) {
+      double d[3] = {v[0] - cs[0], v[1] - cs[1], v[2] - cs[2]}, t = dot(d, a);
+      double off = dot(d, d) - t * t;
+      if (off > score[FEMUR_LM_LESSER_TROCHANTER_TIP]) score[FEMUR_LM_LESSER_TROCHANTER_TIP] = off, L[FEMUR_LM_LESSER_TROCHANTER_TIP] = (uint32_t)i;
+    }
+    if (l == FEMUR_MEDIAL_CONDYLE || l == FEMUR_LATERAL_CONDYLE) {
+      double vx = dot(v, x);
+      if (vx > score[FEMUR_LM_MEDIAL_EPICONDYLE]) score[FEMUR_LM_MEDIAL_EPICONDYLE] = vx, L[FEMUR_LM_MEDIAL_EPICONDYLE] = (uint32_t)i;
+      if (-vx > score[FEMUR_LM_LATERAL_EPICONDYLE]) score[FEMUR_LM_LATERAL_EPICONDYLE] = -vx, L[FEMUR_LM_LATERAL_EPICONDYLE] = (uint32_t)i;
+    }
+  }
+  /* boundary points: over the edges of the faces, the first region's end of an edge into the second */
+  for (size_t f = 0; f < m->nfaces; f++)
+    for (int e = 0; e < 3; e++) {
+      uint32_t i = m->faces[3 * f + e], j = m->faces[3 * f + (e + 1) % 3];
+      for (int q = 0; q < FEMUR_NBOUNDARIES; q++) {
+        int r1 = femur_boundary_pairs[q][0], r2 = femur_boundary_pairs[q][1];
+        uint32_t v = labels[i] == r1 && labels[j] == r2 ? i : labels[j] == r1 && labels[i] == r2 ? j : FEMUR_NO_LANDMARK;
+        if (v == FEMUR_NO_LANDMARK) continue;
+        double d = dist2(V + 3 * (size_t)v, c);
+        if (d > score[FEMUR_LM_BOUNDARIES + q]) score[FEMUR_LM_BOUNDARIES + q] = d, L[FEMUR_LM_BOUNDARIES + q] = v;
+      }
+    }
+  return 0;
+}

@@ -1,0 +1,142 @@
+/* measure_femur: the morphological parameters of a human femur (the second paper's Table 1), measured on
+ * a mesh whose vertices carry region labels, by primitives fitted to the regions and by feature points.
+ * This file owns their names and definitions: the synthetic femur (synth_femur.h) is made to hit them and
+ * real femurs are measured by them, through a segmentation's labels.
+ *
+ * Regions (femur_region_t): 1 head, 2 neck, 3 greater_trochanter, 4 lesser_trochanter, 5 shaft,
+ * 6 medial_condyle, 7 lateral_condyle; 0 is "unlabelled" (such vertices count only where all vertices do).
+ * The bone is a LEFT femur (mirror a right one first: the sign of the anteversion depends on it).
+ *
+ * Definitions. Every quantity is a property of the labelled surface, whatever its pose:
+ *   w_i          the area of vertex i: a third of the area of its faces.
+ *   c(R)         the centroid of the vertices of region R weighted by w_i.
+ *   axis(W), centre(W)  of vertex weights W_i over the shaft's vertices: the eigenvector of the largest
+ *                eigenvalue of sum W_i (v_i - c)(v_i - c)^T and the weighted centroid c.
+ *   shaft axis a the line through s = centre(w_i phi_i) along axis(w_i phi_i), directed toward the head
+ *                centre: the axis of the diaphysis. phi_i is a window of the height t_i of vertex i along
+ *                a0 = axis(w_i), as a fraction of the extent of all vertices along a0 (0 at the most distal):
+ *                0 below 0.1, rising (3x^2 - 2x^3) to 1 at 0.2, 1 up to 0.7, falling to 0 at 0.8.
+ *   head centre h, radius r: the sphere that minimises sum w_i (|v_i - h| - r)^2 over the head's vertices.
+ *   condylar axis k = c(medial_condyle) - c(lateral_condyle).
+ *   femur frame  z = a; x = the unit component of k normal to a (medial); y = z cross x (anterior, for a
+ *                left femur); the origin on the shaft axis level with the most distal vertex (the least
+ *                v . a over all vertices). measure_femur gives the rigid map into it.
+ *   neck base b  the centroid of the border of the neck with the shaft and the trochanters: in every face
+ *                whose corners are neck and shaft or trochanter vertices (both kinds), the segment that joins
+ *                the midpoints of its two edges from a neck vertex to another, weighted by its length.
+ *   neck axis n  (h - b) / |h - b|.
+ * The parameters (mm, degrees):
+ *   length              the extent of all vertices along a: max - min of v . a.
+ *   head_diameter       2 r.
+ *   neck_length         |h - b|: from the head centre to the neck base.
+ *   neck_shaft_angle    the angle between n and -a (the shaft axis pointing distally).
+ *   anteversion         the angle about a from x to the component of n normal to a, positive toward +y
+ *                       (the neck pointing forward): atan2(n . y, n . x).
+ *   offset              the distance from h to the shaft axis (the line through s along a).
+ *   condyle_width       the extent along x of the vertices of both condyles.
+ *   medial_condyle_ap   the extent along y of the medial condyle's vertices; lateral_condyle_ap likewise.
+ *   isthmus_diameter    the least, over the planes normal to a at a height f * length above the origin with
+ *                       f in [0.25, 0.75], of 2 sqrt(A / pi), A the area that the plane's section of the
+ *                       surface encloses (the diameter of the circle of that area). Found by sections at
+ *                       f = 0.25, 0.275, ..., 0.75 and a golden-section search, to 1e-6 of the length,
+ *                       between the neighbours of the least. The surface must be closed.
+ * Landmarks (femur_landmark_t), vertex indices, the paper's feature points:
+ *   centre              the vertex nearest the mean of all vertices (the paper's centre point).
+ *   salient points      head_top, greater_trochanter_tip, medial_condyle_distal, lateral_condyle_distal:
+ *                       the vertex of the region farthest from the centre point (the paper's rule);
+ *                       lesser_trochanter_tip: the lesser trochanter's vertex farthest from the shaft axis;
+ *                       medial_epicondyle, lateral_epicondyle: the condyles' vertices of greatest and least
+ *                       v . x (the ends of the condyle width).
+ *   boundary points     for each pair of regions in femur_boundary_pairs: among the vertices of the first
+ *                       region with a neighbour in the second, the one farthest from the centre point.
+ * A landmark of a region or border that the mesh does not have is FEMUR_NO_LANDMARK. */
+#ifndef BONELAB_MEASURE_FEMUR_H
+#define BONELAB_MEASURE_FEMUR_H
+
+#include <stdint.h>
+
+#include "mesh.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum {
+  FEMUR_LENGTH,
+  FEMUR_HEAD_DIAMETER,
+  FEMUR_NECK_LENGTH,
+  FEMUR_NECK_SHAFT_ANGLE,
+  FEMUR_ANTEVERSION,
+  FEMUR_OFFSET,
+  FEMUR_CONDYLE_WIDTH,
+  FEMUR_MEDIAL_CONDYLE_AP,
+  FEMUR_LATERAL_CONDYLE_AP,
+  FEMUR_ISTHMUS_DIAMETER,
+  FEMUR_NPARAMS
+};
+
+/* The parameter names in the order of the enum, NULL-terminated; femur_param_is_angle(k) for the two in
+ * degrees. */
+extern const char *const femur_param_names[FEMUR_NPARAMS + 1];
+int femur_param_is_angle(int k);
+
+typedef enum femur_region {
+  FEMUR_UNLABELLED = 0,
+  FEMUR_HEAD = 1,
+  FEMUR_NECK,
+  FEMUR_GREATER_TROCHANTER,
+  FEMUR_LESSER_TROCHANTER,
+  FEMUR_SHAFT,
+  FEMUR_MEDIAL_CONDYLE,
+  FEMUR_LATERAL_CONDYLE,
+  FEMUR_NREGIONS = FEMUR_LATERAL_CONDYLE
+} femur_region_t;
+
+/* The region names by value (index 0 is "unlabelled"), NULL-terminated. */
+extern const char *const femur_region_names[FEMUR_NREGIONS + 2];
+
+enum {
+  FEMUR_LM_CENTRE,
+  FEMUR_LM_HEAD_TOP,
+  FEMUR_LM_GREATER_TROCHANTER_TIP,
+  FEMUR_LM_LESSER_TROCHANTER_TIP,
+  FEMUR_LM_MEDIAL_CONDYLE_DISTAL,
+  FEMUR_LM_LATERAL_CONDYLE_DISTAL,
+  FEMUR_LM_MEDIAL_EPICONDYLE,
+  FEMUR_LM_LATERAL_EPICONDYLE,
+  FEMUR_LM_BOUNDARIES, /* the first boundary point; FEMUR_NBOUNDARIES of them follow in pair order */
+  FEMUR_NBOUNDARIES = 8,
+  FEMUR_NLANDMARKS = FEMUR_LM_BOUNDARIES + FEMUR_NBOUNDARIES
+};
+
+#define FEMUR_NO_LANDMARK UINT32_MAX
+
+/* The landmark names in the order of the enum ("centre", "head_top", ..., "head_neck", ...),
+ * NULL-terminated, and the region pairs whose border points are the boundary landmarks. */
+extern const char *const femur_landmark_names[FEMUR_NLANDMARKS + 1];
+extern const int femur_boundary_pairs[FEMUR_NBOUNDARIES][2];
+
+typedef struct femur_measurement {
+  double params[FEMUR_NPARAMS]; /* mm and degrees */
+  double frame[16];             /* row-major rigid map into the femur frame */
+  double shaft_centre[3];       /* c(shaft) */
+  double shaft_axis[3];         /* a, unit */
+  double head_centre[3];        /* h */
+  double neck_base[3];          /* b */
+  double condylar_axis[3];      /* k, unit */
+} femur_measurement_t;
+
+/* Measures m (closed) with labels (m->nvertices values of femur_region_t). Returns 0, or -1 with a message
+ * for a label out of range, a region without vertices (head, neck, shaft, either condyle), a neck that
+ * borders neither the shaft nor a trochanter, a head too flat to fit a sphere, or a section without area. */
+int measure_femur(const mesh_t *m, const int32_t *labels, femur_measurement_t *out, char err[BL_ERRLEN]);
+
+/* The landmarks of m (vertex indices, FEMUR_NO_LANDMARK where absent), using ms from measure_femur. 0, or -1
+ * when out of memory. */
+int measure_femur_landmarks(const mesh_t *m, const int32_t *labels, const femur_measurement_t *ms,
+                            uint32_t landmarks[FEMUR_NLANDMARKS], char err[BL_ERRLEN]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
