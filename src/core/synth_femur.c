@@ -45,7 +45,10 @@ typedef struct shape {
   double isthmus;    /* shaft radius at its narrowest */
 } shape_t;
 
-#define BEND 2.0         /* the length of spine over which it turns from +z to the neck, over the head radius */
+/* The length of spine over which it turns from +z to the neck: BEND_BASE + BEND_TILT tilt head radii, so
+ * that the curvature, and so the fold check below, hardly depends on the neck-shaft angle. */
+#define BEND_BASE 1.2
+#define BEND_TILT 1.0
 #define SHIFT_SPAN 1.0   /* the length of the shift's ramp, in bend lengths below the bend */
 #define NECK_SI 0.76     /* the neck's semi-axes over the head radius: supero-inferior, antero-posterior */
 #define NECK_AP 0.62
@@ -185,7 +188,7 @@ typedef struct geom {
   double head[3];      /* the head centre */
   double rsi, rap;     /* the neck's semi-axes */
   double rtop;         /* the shaft's radius at the top of the shaft part */
-  double bend;         /* BEND head radii */
+  double bend;         /* the length of the turn (BEND_BASE, BEND_TILT) */
 } geom_t;
 
 /* 8-point Gauss-Legendre nodes and weights on [-1, 1] (positive half) */
@@ -242,7 +245,7 @@ static void geom_init(geom_t *g, const shape_t *s) {
   memset(g, 0, sizeof *g);
   g->s = *s;
   g->depth = CAP_DEPTH * (s->ap_med + s->ap_lat);
-  g->bend = BEND * s->head_r;
+  g->bend = (BEND_BASE + BEND_TILT * s->tilt) * s->head_r;
   g->sd = DISTAL_SPAN * s->half_width;
   g->sb0 = s->shaft;
   g->st = g->sb0 - TROCH_STRAIGHT * g->bend;
@@ -390,7 +393,7 @@ static int build(const geom_t *g, const layout_t *l, const double *eps, double *
     V[3 * v + 1] += bow * sn * sn;
   }
   if (folded) {
-    snprintf(err, BL_ERRLEN, "the trochanteric bend would fold over itself (too short for the offset)");
+    snprintf(err, BL_ERRLEN, "the trochanteric bend would fold over itself");
     return -1;
   }
   return 0;
@@ -534,7 +537,11 @@ static int jacobian(work_t *w, fit_t *f, char err[BL_ERRLEN]) {
  * worst residual, or -1 when not even the start could be built. */
 static double newton(work_t *w, fit_t *f, double tol, int maxit, int *which, char err[BL_ERRLEN]) {
   femur_measurement_t ms;
-  if (evaluate(w, f->x, &ms, f->r, err) != 0) return -1;
+  char why[BL_ERRLEN];
+  if (evaluate(w, f->x, &ms, f->r, why) != 0) {
+    snprintf(err, BL_ERRLEN, "cannot make a femur with these parameters (%.400s)", why);
+    return -1;
+  }
   for (int it = 0; it < maxit && worst(f->r, which) > tol; it++) {
     if (!f->have_j && jacobian(w, f, err) != 0) break;
     double A[NX * NX], d[NX];
@@ -610,6 +617,11 @@ int synth_femur_validate(const double P[FEMUR_NPARAMS], const synth_femur_option
       return -1;
     }
   }
+  if (P[FEMUR_CONDYLE_WIDTH] < 2.2 * P[FEMUR_ISTHMUS_DIAMETER]) {
+    snprintf(err, BL_ERRLEN, "parameter 'condyle_width' (%g mm) must be at least 2.2 times 'isthmus_diameter' "
+             "(%g mm): the condyles are wider than the shaft", P[FEMUR_CONDYLE_WIDTH], P[FEMUR_ISTHMUS_DIAMETER]);
+    return -1;
+  }
   if (o->vertices < 2000 || o->vertices > 1000000) {
     snprintf(err, BL_ERRLEN, "option 'vertices' must be between 2000 and 1000000 (got %zu)", o->vertices);
     return -1;
@@ -625,7 +637,7 @@ static void first_guess(const double P[NX], shape_t *s) {
   s->head_r = P[FEMUR_HEAD_DIAMETER] / 2;
   s->tilt = (180 - P[FEMUR_NECK_SHAFT_ANGLE]) * RAD;
   s->azimuth = P[FEMUR_ANTEVERSION] * RAD;
-  double bend = BEND * s->head_r, reach, rise;
+  double bend = (BEND_BASE + BEND_TILT * s->tilt) * s->head_r, reach, rise;
   s->neck = fmax(P[FEMUR_NECK_LENGTH] - 0.3 * bend, (0.62 + 0.3) * s->head_r);
   bend_integral(s, bend, bend, &reach, &rise);
   s->shift = P[FEMUR_OFFSET] - reach - s->neck * sin(s->tilt);
