@@ -112,13 +112,18 @@ static void stick_free(stick_t *s) {
   free(s->labels);
 }
 
+/* The stick femur measured: 0, or -1 with the message in err. */
+static int measured_stick(stick_t *s, double b[3], double h[3], femur_measurement_t *ms, char err[BL_ERRLEN]) {
+  stick_femur(s, b, h);
+  return measure_femur(s->m, s->labels, ms, err);
+}
+
 static void measureFemurGivesTheKnownParameters(void) {
   stick_t s;
   double b[3], h[3];
-  stick_femur(&s, b, h);
   femur_measurement_t ms;
   char err[BL_ERRLEN] = "";
-  CHECK(measure_femur(s.m, s.labels, &ms, err) == 0);
+  CHECK(measured_stick(&s, b, h, &ms, err) == 0);
   double *P = ms.params, zlo = INFINITY, zhi = -INFINITY;
   for (size_t i = 0; i < s.m->nvertices; i++) zlo = fmin(zlo, s.m->vertices[3 * i + 2]), zhi = fmax(zhi, s.m->vertices[3 * i + 2]);
   CHECK_NEAR(P[FEMUR_LENGTH], zhi - zlo, 1e-9);
@@ -163,10 +168,9 @@ static void measureFemurAnteversionIsSigned(void) {
 static void measureFemurIsInvariantUnderRigidMotions(void) {
   stick_t s;
   double b[3], h[3];
-  stick_femur(&s, b, h);
   femur_measurement_t a, c;
   char err[BL_ERRLEN] = "";
-  CHECK(measure_femur(s.m, s.labels, &a, err) == 0);
+  CHECK(measured_stick(&s, b, h, &a, err) == 0);
   double axis[3] = {0.3, -0.8, 0.52}, len = sqrt(0.09 + 0.64 + 0.2704), M[16];
   for (int k = 0; k < 3; k++) axis[k] /= len;
   mesh_rotation_matrix(axis, 71, NULL, M);
@@ -185,11 +189,10 @@ static void measureFemurIsInvariantUnderRigidMotions(void) {
 static void measureFemurLandmarksFollowTheirDefinitions(void) {
   stick_t s;
   double b[3], h[3];
-  stick_femur(&s, b, h);
   femur_measurement_t ms;
   uint32_t L[FEMUR_NLANDMARKS];
   char err[BL_ERRLEN] = "";
-  CHECK(measure_femur(s.m, s.labels, &ms, err) == 0);
+  CHECK(measured_stick(&s, b, h, &ms, err) == 0);
   CHECK(measure_femur_landmarks(s.m, s.labels, &ms, L, err) == 0);
   const double *V = s.m->vertices;
   /* the centre: no vertex is nearer the mean */

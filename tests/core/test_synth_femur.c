@@ -22,8 +22,10 @@ static int make(const double *P, size_t vertices, double variation, uint64_t see
   return status;
 }
 
-/* Parameters drawn about the typical femur, independently, each within about its population's spread. */
-static void random_params(rng_t *r, double P[FEMUR_NPARAMS]) {
+/* A femur of parameters drawn about the typical one, independently, each within about its population's
+ * spread; P receives them. 0, or -1 (said on stderr). */
+static int random_femur(rng_t *r, size_t vertices, double variation, uint64_t seed, double P[FEMUR_NPARAMS],
+                        synth_femur_t *f) {
   static const double sd[FEMUR_NPARAMS] = {25, 3, 3.5, 4.5, 7, 4.5, 5, 3.5, 3.5, 1.8};
   synth_femur_defaults(440, P);
   for (int k = 0; k < FEMUR_NPARAMS; k++) {
@@ -31,21 +33,21 @@ static void random_params(rng_t *r, double P[FEMUR_NPARAMS]) {
     synth_femur_range(k, &lo, &hi);
     P[k] = fmin(hi, fmax(lo, P[k] + sd[k] * rng_normal(r)));
   }
+  return make(P, vertices, variation, seed, f);
 }
 
+/* Closed, oriented outward, manifold, one piece, without degenerate faces or duplicate vertices. */
 static void check_valid(const mesh_t *m) {
   mesh_report_t r;
   char err[BL_ERRLEN];
   CHECK(mesh_check(m, &r, err) == 0);
-  CHECK(r.closed);
-  CHECK(r.oriented);
-  CHECK(r.outward);
-  CHECK(r.nonmanifold_edges == 0);
-  CHECK(r.nonmanifold_vertices == 0);
-  CHECK(r.degenerate_faces == 0);
-  CHECK(r.duplicate_vertices == 0);
-  CHECK(r.components == 1);
-  CHECK(r.nonfinite == 0);
+  int valid = r.closed && r.oriented && r.outward && !r.nonmanifold_edges && !r.nonmanifold_vertices &&
+              !r.degenerate_faces && !r.duplicate_vertices && r.components == 1 && !r.nonfinite;
+  if (!valid)
+    fprintf(stderr, "closed %d oriented %d outward %d nonmanifold %zu/%zu degenerate %zu duplicates %zu "
+            "components %zu\n", r.closed, r.oriented, r.outward, r.nonmanifold_edges, r.nonmanifold_vertices,
+            r.degenerate_faces, r.duplicate_vertices, r.components);
+  CHECK(valid);
 }
 
 /* ---- does the surface cross itself? Every edge against the faces near it that it does not touch ---- */
@@ -144,9 +146,8 @@ static void femurIsClosedManifoldOutward(void) {
   rng_seed(&r, 11);
   for (int trial = 0; trial < 4; trial++) {
     double P[FEMUR_NPARAMS];
-    random_params(&r, P);
     synth_femur_t f;
-    if (make(P, 6000 + 4000 * (size_t)trial, trial % 2 ? 0.04 : 0, (uint64_t)trial + 1, &f) != 0) {
+    if (random_femur(&r, 6000 + 4000 * (size_t)trial, trial % 2 ? 0.04 : 0, (uint64_t)trial + 1, P, &f) != 0) {
       CHECK(0);
       continue;
     }
@@ -192,10 +193,9 @@ static void femurHitsItsParameters(void) {
   int n = 24, made = 0;
   for (int trial = 0; trial < n; trial++) {
     double P[FEMUR_NPARAMS];
-    random_params(&r, P);
     synth_femur_t f;
     clock_t t0 = clock();
-    if (make(P, trial % 4 ? 8000 : 16000, trial % 2 ? 0.03 : 0, (uint64_t)trial + 100, &f) != 0) {
+    if (random_femur(&r, trial % 4 ? 8000 : 16000, trial % 2 ? 0.03 : 0, (uint64_t)trial + 100, P, &f) != 0) {
       CHECK(0);
       continue;
     }
@@ -268,9 +268,8 @@ static void femurLabelsCoverEveryVertexInConnectedRegions(void) {
   rng_seed(&r, 5);
   for (int trial = 0; trial < 3; trial++) {
     double P[FEMUR_NPARAMS];
-    random_params(&r, P);
     synth_femur_t f;
-    if (make(P, trial ? 4000 : 16000, 0.02, 3, &f) != 0) {
+    if (random_femur(&r, trial ? 4000 : 16000, 0.02, 3, P, &f) != 0) {
       CHECK(0);
       continue;
     }
