@@ -1,6 +1,7 @@
--- synth: synthetic long bones and populations of them with known ground truth. The generator, its
--- measurement, the scan defects and the random generator are C (bonelab.synth_core); this file draws
--- populations: parameters from a multivariate normal, individual shape variation, scan-like defects.
+-- synth: synthetic long bones and populations of them with known ground truth. The generators (long bones,
+-- the human femur), their measurement, the scan defects and the random generator are C
+-- (bonelab.synth_core); this file draws populations: parameters from a multivariate normal, individual
+-- shape variation, scan-like defects.
 local core = require "bonelab.synth_core"
 local dataset = require "bonelab.dataset"
 
@@ -30,10 +31,42 @@ synth.presets = {
     sd = {length = 12, head_width = 3.5, head_height = 2, tail_width = 3, tail_height = 3.2, head_angle = 2.5,
           tail_angle = 2, body_angle = 2, twist_angle = 3, shaft_width = 1.6, shaft_height = 1.7},
   },
+  -- Adult left human femurs, the second paper's parameters (measure_femur.h). Means and spreads of the order
+  -- that morphometric studies report (approximately: length 440 +- 25 mm as the femurs of ../shared/data,
+  -- 408-465 mm; head diameter about 0.105 of the length, 46 +- 3.5 mm; neck-shaft angle 128 +- 5 and
+  -- anteversion 12 +- 8 degrees (Toogood et al., Clin Orthop Relat Res 2009: 129 +- 7 and 10 +- 9 over 375
+  -- femurs); offset 42 +- 5 mm (Lecerf et al., Orthop Traumatol Surg Res 2009: about 41-44); bicondylar width
+  -- 80 +- 5 mm and condyle depths near 58-60 mm (Mahfouz et al., Clin Orthop Relat Res 2012); an external
+  -- isthmus of 26 +- 2 mm). The neck length is this project's definition, head centre to neck base.
+  -- The correlations (factors, below) follow what the paper says anatomy shows: length goes with head
+  -- diameter, condyle width and neck length; offset goes with head diameter and against the neck-shaft angle.
+  ["human-femur"] = {
+    generator = "femur", n = 10,
+    mean = {length = 440, head_diameter = 46, neck_length = 44, neck_shaft_angle = 128, anteversion = 12,
+            offset = 42, condyle_width = 80, medial_condyle_ap = 58, lateral_condyle_ap = 60, isthmus_diameter = 26},
+    sd = {length = 25, head_diameter = 3.5, neck_length = 4, neck_shaft_angle = 5, anteversion = 8, offset = 5,
+          condyle_width = 5, medial_condyle_ap = 3.5, lateral_condyle_ap = 3.5, isthmus_diameter = 2},
+    -- loadings on three independent factors: size, condyle depth, neck inclination. The correlation of two
+    -- parameters is the sum over factors of the products of their loadings (a loading below 1 in all: each
+    -- parameter keeps its own variance too), so the covariance is positive definite by construction:
+    -- length-head 0.72, length-condyle width 0.72, length-neck 0.54, medial-lateral depth 0.85,
+    -- offset-head 0.40, offset-neck-shaft angle -0.40.
+    factors = {
+      size = {length = 0.9, head_diameter = 0.8, neck_length = 0.6, offset = 0.5, condyle_width = 0.8,
+              medial_condyle_ap = 0.75, lateral_condyle_ap = 0.75, isthmus_diameter = 0.65},
+      depth = {medial_condyle_ap = 0.53, lateral_condyle_ap = 0.53},
+      inclination = {offset = 0.5, neck_shaft_angle = -0.8},
+    },
+  },
 }
 
-local function correlation(a, b)
+local function correlation(preset, a, b)
   if a == b then return 1 end
+  if preset.factors then
+    local r = 0
+    for _, loading in pairs(preset.factors) do r = r + (loading[a] or 0) * (loading[b] or 0) end
+    return r
+  end
   if not (sizes[a] and sizes[b]) then return 0 end
   if a == "length" or b == "length" then return 0.8 end
   return 0.7
@@ -61,7 +94,7 @@ local function cholesky(C, n)
   return L
 end
 
-local function draw_params(preset, rng, L)
+local function draw_params(preset, names, rng, L)
   local n = #names
   local z = {}
   for i = 1, n do z[i] = rng:normal() end
@@ -74,10 +107,33 @@ local function draw_params(preset, rng, L)
   return p
 end
 
-local function valid(p)
-  return p.shaft_width < math.min(p.head_width, p.tail_width) and
-         p.shaft_height < math.min(p.head_height, p.tail_height)
-end
+-- What a preset's generator needs: its parameter names, which draws it takes, how it makes a clean bone
+-- (the bone, and for the femur its labels and landmarks), the radius of its scans' holes.
+local kinds = {
+  long_bone = {
+    names = names,
+    valid = function(p)
+      return p.shaft_width < math.min(p.head_width, p.tail_width) and
+             p.shaft_height < math.min(p.head_height, p.tail_height)
+    end,
+    make = function(preset, p, o)
+      return core.long_bone(p, {style = preset.style, vertices = o.vertices, variation = o.variation, seed = o.seed})
+    end,
+    hole_radius = function(p) return 0.04 * p.tail_width end,
+  },
+  femur = {
+    names = core.femur_names,
+    valid = function(p)
+      for k, v in pairs(p) do
+        local r = core.femur_ranges[k]
+        if v < r[1] or v > r[2] then return false end
+      end
+      return p.condyle_width >= 2.2 * p.isthmus_diameter
+    end,
+    make = function(_, p, o) return core.femur(p, o) end,
+    hole_radius = function(p) return 0.04 * p.condyle_width end,
+  },
+}
 
 -- A rotation uniform over directions (axis from a normal vector, angle uniform) and a shift of up to 50 mm.
 local function random_pose(rng)
@@ -109,14 +165,18 @@ local function range_of(v, what)
   error(string.format("bad option '%s' to 'population' (integer or {min, max} of integers expected)", what), 3)
 end
 
+local function preset_list()
+  local list = {}
+  for k in pairs(synth.presets) do list[#list + 1] = k end
+  table.sort(list)
+  return table.concat(list, ", ")
+end
+
 -- synth.population(preset [, opts]) -> dataset
 function synth.population(preset_name, opts)
   local preset = synth.presets[preset_name]
   if not preset then
-    local list = {}
-    for k in pairs(synth.presets) do list[#list + 1] = k end
-    table.sort(list)
-    error(string.format("unknown preset '%s' (known: %s)", tostring(preset_name), table.concat(list, ", ")), 2)
+    error(string.format("unknown preset '%s' (known: %s)", tostring(preset_name), preset_list()), 2)
   end
   opts = opts or {}
   if type(opts) ~= "table" then error("bad argument #2 to 'population' (options table expected, got " .. type(opts) .. ")", 2) end
@@ -147,11 +207,13 @@ function synth.population(preset_name, opts)
     end
   end
 
+  local kind = kinds[preset.generator or "long_bone"]
+  local names = kind.names
   local C = {}
   for i = 1, #names do
     C[i] = {}
     for j = 1, #names do
-      C[i][j] = correlation(names[i], names[j]) * preset.sd[names[i]] * preset.sd[names[j]]
+      C[i][j] = correlation(preset, names[i], names[j]) * preset.sd[names[i]] * preset.sd[names[j]]
     end
   end
   local L = cholesky(C, #names)
@@ -161,15 +223,15 @@ function synth.population(preset_name, opts)
   for i = 1, n do
     local p
     for _ = 1, 1000 do
-      p = draw_params(preset, rng, L)
-      if valid(p) then break end
+      p = draw_params(preset, names, rng, L)
+      if kind.valid(p) then break end
     end
     local nv = vlo == vhi and vlo or rng:integer(vlo, vhi)
-    local clean = core.long_bone(p, {style = preset.style, vertices = nv, variation = variation, seed = rng:seed()})
+    local clean, labels, landmarks = kind.make(preset, p, {vertices = nv, variation = variation, seed = rng:seed()})
     local m = clean:copy()
     if noise > 0 then core.noise(m, noise, rng:seed()) end
     if holes then
-      local radius = holes.radius or 0.04 * p.tail_width
+      local radius = holes.radius or kind.hole_radius(p)
       m = core.holes(m, {count = holes.count or 3, radius = radius, seed = rng:seed()})
     end
     local pose = identity
@@ -178,9 +240,30 @@ function synth.population(preset_name, opts)
       m:transform(pose)
     end
     samples[i] = {name = string.format("%s-%0" .. width .. "d", preset_name, i), mesh = m, clean = clean,
-                  pose = pose, params = p}
+                  pose = pose, params = p, labels = labels, landmarks = landmarks}
   end
   return dataset.new(samples)
+end
+
+-- synth.femur(params [, {vertices =, variation =, seed =}]) -> m, labels, landmarks: the human femur
+synth.femur = core.femur
+
+-- synth.long_bone(params [, opts]), or synth.long_bone(preset, params [, opts]) for a preset's bone: the
+-- human femur (synth.femur) or the long bone of a preset's style.
+function synth.long_bone(what, ...)
+  if type(what) ~= "string" then return (core.long_bone(what, ...)) end
+  local preset = synth.presets[what]
+  if not preset then
+    error(string.format("bad argument #1 to 'long_bone' (unknown preset '%s' (known: %s))", what, preset_list()), 2)
+  end
+  local params, opts = ...
+  if preset.generator == "femur" then return core.femur(params or {}, opts) end
+  local o = opts
+  if opts == nil or type(opts) == "table" then
+    o = {style = preset.style}
+    for k, v in pairs(opts or {}) do o[k] = v end
+  end
+  return (core.long_bone(params or {}, o))
 end
 
 return synth

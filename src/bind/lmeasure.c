@@ -1,5 +1,6 @@
 /* lmeasure: the bonelab.measure_core C module: long-bone parameters of a mesh in a bone frame
- * (src/core/measure_long_bone.h, with the checks of measure.h). measure.params is Lua (measure.lua). */
+ * (src/core/measure_long_bone.h, with the checks of measure.h) and the human femur's parameters of a
+ * labelled mesh (measure_femur.h). measure.params is Lua (measure.lua). */
 #include <lauxlib.h>
 #include <lua.h>
 #include <string.h>
@@ -8,6 +9,7 @@
 #include "lmesh.h"
 #include "lmeasure.h"
 #include "measure.h"
+#include "measure_femur.h"
 #include "measure_long_bone.h"
 
 /* Reads the names argument (nil: all; a string; a list of strings) into want[]. */
@@ -53,9 +55,58 @@ static int l_measure_check(lua_State *L) {
   return 1;
 }
 
+/* ---- the human femur (measure_femur.h) ---- */
+
+/* The labels of measure.femur: a list of #m region values at arg. */
+static const int32_t *check_femur_labels(lua_State *L, int arg, const mesh_t *m) {
+  luaL_checktype(L, arg, LUA_TTABLE);
+  lua_Integer n = (lua_Integer)luaL_len(L, arg);
+  if (n != (lua_Integer)m->nvertices)
+    luaL_argerror(L, arg, lua_pushfstring(L, "%I labels for a mesh of %I vertices", n, (lua_Integer)m->nvertices));
+  int32_t *labels = bl_scratch(L, m->nvertices, sizeof *labels);
+  for (lua_Integer i = 1; i <= n; i++) {
+    int isint;
+    lua_Integer v = (lua_geti(L, arg, i), lua_tointegerx(L, -1, &isint));
+    if (!isint) luaL_argerror(L, arg, lua_pushfstring(L, "label %I is not an integer", i));
+    if (v < INT32_MIN || v > INT32_MAX) v = -1; /* out of range: measure_femur says so */
+    labels[i - 1] = (int32_t)v;
+    lua_pop(L, 1);
+  }
+  return labels;
+}
+
+/* measure.femur(m, labels) -> params, {frame =, landmarks =, head_centre =, neck_base =, shaft_centre =,
+ * shaft_axis =, condylar_axis =} | nil, message. labels: a list of #m region values (0 to 7). */
+static int l_measure_femur(lua_State *L) {
+  mesh_t *m = lmesh_check(L, 1);
+  const int32_t *labels = check_femur_labels(L, 2, m);
+  femur_measurement_t ms;
+  uint32_t lm[FEMUR_NLANDMARKS];
+  char err[BL_ERRLEN];
+  if (measure_femur(m, labels, &ms, err) != 0 || measure_femur_landmarks(m, labels, &ms, lm, err) != 0)
+    return bl_fail(L, err);
+  lua_createtable(L, 0, FEMUR_NPARAMS);
+  for (int k = 0; k < FEMUR_NPARAMS; k++) bl_setnumber(L, femur_param_names[k], ms.params[k]);
+  lua_createtable(L, 0, 7);
+  bl_pushmatrix4(L, ms.frame);
+  lua_setfield(L, -2, "frame");
+  lua_createtable(L, 0, FEMUR_NLANDMARKS);
+  for (int k = 0; k < FEMUR_NLANDMARKS; k++)
+    if (lm[k] != FEMUR_NO_LANDMARK) bl_setinteger(L, femur_landmark_names[k], (lua_Integer)lm[k] + 1);
+  lua_setfield(L, -2, "landmarks");
+  static const char *const points[] = {"head_centre", "neck_base", "shaft_centre", "shaft_axis", "condylar_axis"};
+  const double *values[] = {ms.head_centre, ms.neck_base, ms.shaft_centre, ms.shaft_axis, ms.condylar_axis};
+  for (int k = 0; k < 5; k++) {
+    bl_pushpoint(L, values[k]);
+    lua_setfield(L, -2, points[k]);
+  }
+  return 2;
+}
+
 static const luaL_Reg functions[] = {
   {"long_bone", l_measure_long_bone},
   {"check", l_measure_check},
+  {"femur", l_measure_femur},
   {NULL, NULL},
 };
 

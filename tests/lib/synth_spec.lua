@@ -121,7 +121,7 @@ assert(scans[1].clean:check().closed)
 -- same seed, same population
 local again = synth.population("pig-femur", {n = 2, seed = 4, vertices = 5000, pose = true, noise = 0.1, holes = 3})
 assert(again[2].params.length == scans[2].params.length and again[2].mesh:nvertices() == scans[2].mesh:nvertices())
-helper.checkerr("unknown preset 'cow' (known: chicken-metatarsus, pig-femur)", synth.population, "cow")
+helper.checkerr("unknown preset 'cow' (known: chicken-metatarsus, human-femur, pig-femur)", synth.population, "cow")
 helper.checkerr("unknown option 'size'", synth.population, "pig-femur", {size = 3})
 -- misuse raised library errors ("for iterator", "bad argument #1 to 'integer'"), named the internal
 -- long_bone, or was accepted (noise = NaN added no noise, holes = {bogus = 1} was ignored)

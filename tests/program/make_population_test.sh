@@ -24,7 +24,7 @@ assert(r.closed and r.outward, "the clean bone is closed and outward")
 LUA
 "$SRC/scripts/make-population" dog "$dir/x" > "$dir/out" 2>&1
 [ $? -eq 2 ] || fail "an unknown preset should exit 2"
-grep -q "unknown preset dog (known: chicken-metatarsus, pig-femur)" "$dir/out" || fail "message: $(cat "$dir/out")"
+grep -q "unknown preset dog (known: chicken-metatarsus, human-femur, pig-femur)" "$dir/out" || fail "message: $(cat "$dir/out")"
 "$SRC/scripts/make-population" pig-femur "$dir/y" -3 > "$dir/out" 2>&1
 [ $? -eq 2 ] || fail "a negative count should exit 2"
 grep -q "n must be a positive integer, got -3" "$dir/out" || fail "message: $(cat "$dir/out")"

@@ -53,5 +53,53 @@ so that the message names the line that trained the model).]]},
      text = [[Whether measure.long_bone can measure m, and if not why.]]},
     {name = "measure.names", usage = "measure.names",
      text = [[The list of the long-bone parameter names, in the generator's order.]]},
+    {name = "measure.femur", usage = "measure.femur(m, labels) -> params, info | nil, message",
+     text = [[
+The second paper's morphological parameters of a human LEFT femur (mirror a right one first), measured on
+the regions that labels gives its vertices (a list of #m integers: 1 head, 2 neck, 3 greater_trochanter,
+4 lesser_trochanter, 5 shaft, 6 medial_condyle, 7 lateral_condyle; 0 unlabelled), by primitives fitted to
+the regions and by feature points. Every definition is a property of the labelled surface, whatever its
+pose; m must be closed (the isthmus is a section). These are the definitions that synth.femur is made to
+hit, and that real femurs are measured by through a segmentation's labels:
+
+  w_i             the area of vertex i: a third of the area of its faces; c(R) the centroid of region R's
+                  vertices weighted by w_i.
+  shaft axis a    the principal axis (of the largest eigenvalue of sum W_i (v_i - c)(v_i - c)^T) of the
+                  diaphysis, through its weighted centroid s, directed toward the head centre: the shaft's
+                  vertices weighted by w_i times a window of their height along the shaft's own principal
+                  axis a0, as a fraction of the extent of all vertices along a0 (0 below 0.1, rising
+                  smoothly to 1 at 0.2, 1 up to 0.7, falling to 0 at 0.8).
+  head centre h   and radius r: the sphere of least sum w_i (|v_i - h| - r)^2 over the head's vertices.
+  condylar axis k c(medial_condyle) - c(lateral_condyle).
+  femur frame     z = a; x = the unit part of k normal to a (medial); y = z cross x (anterior for a left
+                  femur); the origin on the shaft axis level with the most distal vertex.
+  neck base b     the centroid of the neck's border with the shaft and the trochanters: the curve through
+                  the midpoints of the edges from a neck vertex to a shaft or trochanter vertex (a segment
+                  per face), weighted by length. The neck axis n = (h - b) / |h - b|.
+  length          the extent of all vertices along a.
+  head_diameter   2 r.
+  neck_length     |h - b|.
+  neck_shaft_angle  the angle between n and -a, degrees.
+  anteversion     the angle about a from x to the part of n normal to a, positive toward +y (the neck
+                  forward): atan2(n . y, n . x), degrees.
+  offset          the distance from h to the shaft axis.
+  condyle_width   the extent along x of both condyles' vertices.
+  medial_condyle_ap, lateral_condyle_ap   the extent along y of each condyle's vertices.
+  isthmus_diameter  the least, over the planes normal to a at heights f length, f in [0.25, 0.75], of
+                  2 sqrt(A / pi), A the area the plane's section encloses: sections every 0.025 length,
+                  then a golden-section search, to 1e-6 length, about the least.
+
+info holds frame (the 4x4 rigid map into the femur frame), head_centre, neck_base, shaft_centre (s),
+shaft_axis (a) and condylar_axis (k), and landmarks {name = vertex index}, the paper's feature points:
+centre (the vertex nearest the mean of all vertices); head_top, greater_trochanter_tip,
+medial_condyle_distal, lateral_condyle_distal (the vertex of the region farthest from the centre point);
+lesser_trochanter_tip (its vertex farthest from the shaft axis); medial_epicondyle, lateral_epicondyle (the
+condyles' vertices of greatest and least x); and a boundary point per pair of neighbouring regions
+(head_neck, neck_greater_trochanter, neck_shaft, greater_trochanter_shaft, lesser_trochanter_shaft,
+shaft_medial_condyle, shaft_lateral_condyle, medial_condyle_lateral_condyle: of the first region's vertices
+with a neighbour in the second, the one farthest from the centre point), left out where the mesh has no
+such border. nil and a message for a label out of range, a missing region (head, neck, shaft or a condyle),
+a neck without a border, a head too flat for a sphere or a shaft without sections; misuse (a labels list
+of the wrong length, a label that is not an integer) raises.]]},
   },
 }

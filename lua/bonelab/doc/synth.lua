@@ -1,7 +1,7 @@
 -- Documentation of the synth module: the source of help(synth) and of the man page's SYNTH section.
 return {
   name = "synth",
-  summary = "synthetic long bones and populations with known ground-truth parameters",
+  summary = "synthetic long bones, human femurs and populations with known ground truth",
   text = [[
 synth makes the project's own data: closed, manifold, outward-oriented meshes of long bones from named
 parameters, and populations of them like the first paper's 13 chicken metatarsi and 10 pig femurs, with
@@ -54,11 +54,31 @@ caps that are graphs over their end sections (trochleae, cotylae, condyles and a
 and two poles. Then a twist about z and shears in x and y that depend on z only, and a rigid motion and a
 stretch along z into the canonical frame: one-to-one maps of space, so the bone cannot intersect itself.
 The femoral head is a simplification: no section can be wider at the
-head than at its neck in y.]],
+head than at its neck in y.
+
+The human femur (synth.femur, preset "human-femur") is the second paper's bone, a LEFT femur in the femur
+frame of measure.femur: z the shaft axis (proximal up, the most distal point at z = 0), +x medial (the
+head's side), +y anterior. Its parameters are the paper's morphological parameters, as measure.femur
+defines and measures them: length, head_diameter, neck_length, neck_shaft_angle, anteversion, offset,
+condyle_width, medial_condyle_ap, lateral_condyle_ap, isthmus_diameter. Beyond them it knows its anatomy:
+a region per vertex (head, neck, greater_trochanter, lesser_trochanter, shaft, medial_condyle,
+lateral_condyle, each one connected piece) and the paper's feature points as vertex indices. All femurs of
+one vertex count share one vertex layout (the same faces, the same labels): vertex i is the same
+anatomical place on every clean femur, a correspondence that registration can be tested against.
+Construction: a tube about a spine that runs up the shaft and turns, in the trochanteric region, into the
+neck, whose end is the head, a sphere; sections star-shaped about the spine in the planes normal to it,
+with lobes for the condyles and the notch between them, the trochlear groove, the linea aspera and both
+trochanters; the distal end a cap that is a graph over its end section; then a shear that bows the shaft
+forward. It cannot cross itself while the sections are smaller, on the bend's inner side, than the
+spine's radius of curvature (checked). Ten shape numbers are corrected by Newton steps until
+measure.femur gives every parameter within 0.01 mm or degree (accepted to 0.05): measured back over 24
+random femurs, the worst error was 0.0094 mm and 0.001 degree.]],
   entries = {
-    {name = "synth.long_bone", usage = "synth.long_bone(params [, {vertices =, style =, variation =, seed =}]) -> m",
+    {name = "synth.long_bone", usage = "synth.long_bone([preset,] params [, {vertices =, style =, variation =, seed =}]) -> m",
      text = [[
-A bone with the given parameters (a table by name; unknown names raise). Missing parameters take the
+A bone with the given parameters (a table by name; unknown names raise). With a preset's name first, the
+bone of that preset: synth.long_bone("human-femur", params, opts) is synth.femur(params, opts) (and
+returns its three results), synth.long_bone("pig-femur", params) the long bone of style "femur". Missing parameters take the
 style's typical bone scaled to the given length (synth.defaults). vertices (default 20000, 500 to
 4000000) is met within 1%. style is "metatarsus" (default: chicken tarsometatarsus) or "femur" (pig).
 variation (default 0, at most 0.2) is the standard deviation, relative to the local radius, of a smooth
@@ -87,8 +107,13 @@ Raises on an argument that is not finite, an empty interval (b < a), an interval
 negative sd.]=]},
     {name = "synth.population", usage = "synth.population(preset [, {n =, seed =, vertices =, variation =, pose =, noise =, holes =}]) -> ds",
      text = [[
-A dataset of n bones of a preset: "chicken-metatarsus" (13 by default, length 80 +- 5 mm) or "pig-femur"
-(10, 205 +- 12 mm). Parameters are drawn from a multivariate normal (synth.presets[preset].mean and .sd;
+A dataset of n bones of a preset: "chicken-metatarsus" (13 by default, length 80 +- 5 mm), "pig-femur"
+(10, 205 +- 12 mm) or "human-femur" (10, 440 +- 25 mm; its samples also have labels, the region of each
+vertex of ds[i].clean, and landmarks, {name = vertex index of ds[i].clean}; its covariance is documented in
+synth.presets["human-femur"]: means and spreads of the order that morphometric studies report, and
+correlations from three factors: size (length with head diameter 0.72, with condyle width 0.72, with neck
+length 0.54), condyle depth (medial with lateral 0.85), neck inclination (offset with neck-shaft angle
+-0.4, with head diameter 0.4 through size)). Parameters are drawn from a multivariate normal (synth.presets[preset].mean and .sd;
 sizes correlate 0.8 with length and 0.7 with each other, angles are independent), each bone gets its own
 smooth shape variation (variation, default 0.03). vertices is an integer or a range {min, max} of integers (samples
 not in correspondence). pose = true gives each mesh a random rigid pose (ds[i].pose maps clean to mesh);
@@ -96,5 +121,29 @@ noise = sigma adds surface noise; holes = true, a count or {count =, radius =} p
 is always the noise-free canonical mesh, and ds[i].params its ground truth. From the shell,
 scripts/make-population PRESET DIR [n] [seed] writes such a population (posed, 0.05 mm noise, holes) as a
 folder that dataset.load reads back.]]},
+    {name = "synth.femur", usage = "synth.femur(params [, {vertices =, variation =, seed =}]) -> m, labels, landmarks",
+     text = [[
+A human femur with the given parameters (a table by name, see measure.femur for their definitions;
+missing ones take the typical femur scaled to the given length, synth.femur_defaults). labels is a list of
+#m region values (1 head, 2 neck, 3 greater_trochanter, 4 lesser_trochanter, 5 shaft, 6 medial_condyle, 7
+lateral_condyle; synth.femur_regions names them), landmarks a table {name = vertex index} of
+synth.femur_landmarks (measure.femur says how each is found). vertices (default 16000, 2000 to 1000000)
+is met within 2%; variation (default 0, at most 0.1) is the standard deviation of a smooth random radial
+variation drawn from seed (default 1); the parameters are still hit. Raises on a parameter out of its
+range (synth.femur_ranges), a condyle width under 2.2 times the isthmus, unknown names or options, and
+parameters that cannot be reached together. A 16000-vertex femur takes about 0.2 s.]]},
+    {name = "synth.femur_defaults", usage = "synth.femur_defaults([length]) -> params",
+     text = [[The typical adult femur (440 mm, synth.presets["human-femur"].mean) scaled to length; angles unscaled.]]},
+    {name = "synth.femur_names", usage = "synth.femur_names",
+     text = [[The femur's parameter names, in order: length, head_diameter, ..., isthmus_diameter.]]},
+    {name = "synth.femur_regions", usage = "synth.femur_regions",
+     text = [[The region names by label value: femur_regions[1] is "head", ..., femur_regions[7] "lateral_condyle".]]},
+    {name = "synth.femur_landmarks", usage = "synth.femur_landmarks",
+     text = [[The landmark names: centre, head_top, ..., then the boundary points head_neck, ....]]},
+    {name = "synth.femur_ranges", usage = "synth.femur_ranges",
+     text = [[
+{name = {min, max}} of every femur parameter (mm, degrees): length 300-600, head_diameter 30-70,
+neck_length 28-80, neck_shaft_angle 110-150, anteversion -25-45, offset 15-80, condyle_width 50-120,
+medial_condyle_ap and lateral_condyle_ap 35-90, isthmus_diameter 14-45.]]},
   },
 }
