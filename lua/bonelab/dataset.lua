@@ -77,6 +77,31 @@ end
 
 local function fmt(x) return string.format("%.17g", x) end
 
+-- landmarks.csv: a row per landmark of the samples that have them (ds[i].landmarks, {name = vertex}): the
+-- vertex of the clean mesh (1-based) and its coordinates there. The femur's landmarks come in their own
+-- order (synth.femur_landmarks), any others after them by name. nil when no sample has landmarks.
+local function landmark_rows(ds)
+  local ok, core = pcall(require, "bonelab.synth_core")
+  local order = {}
+  for i, k in ipairs(ok and core.femur_landmarks or {}) do order[k] = i end
+  local rows = {"name,landmark,vertex,x,y,z"}
+  for i = 1, #ds do
+    local s, names = ds[i], {}
+    for k in pairs(s.landmarks or {}) do names[#names + 1] = k end
+    table.sort(names, function(a, b)
+      if order[a] and order[b] then return order[a] < order[b] end
+      if order[a] or order[b] then return order[a] ~= nil end
+      return a < b
+    end)
+    for _, k in ipairs(names) do
+      local v = s.landmarks[k]
+      local x, y, z = (s.clean or s.mesh):vertex(v)
+      rows[#rows + 1] = table.concat({s.name, k, string.format("%d", v), fmt(x), fmt(y), fmt(z)}, ",")
+    end
+  end
+  return #rows > 1 and rows or nil
+end
+
 -- ds:save(dir) -> true, or nil and a message. Every file is written atomically, the meshes first and the
 -- two tables last, so a save that fails half-way leaves the tables of the folder's previous contents whole.
 function methods.save(ds, dir)
@@ -108,7 +133,9 @@ function methods.save(ds, dir)
     end
     params[#params + 1] = table.concat(row, ",")
   end
-  for _, t in ipairs({{"params.csv", params}, {"manifest.csv", manifest}}) do
+  local tables, landmarks = {{"params.csv", params}, {"manifest.csv", manifest}}, landmark_rows(ds)
+  if landmarks then tables[3] = {"landmarks.csv", landmarks} end
+  for _, t in ipairs(tables) do
     local ok, err = store.write_atomic(dir .. "/" .. t[1], table.concat(t[2], "\n") .. "\n")
     if not ok then return nil, err end
   end
@@ -150,6 +177,29 @@ local function read_params(path)
         byname[row[1]] = p
         byname[(row[1]:gsub("%.%w+$", ""))] = p
       end
+    end
+  end
+  f:close()
+  return byname
+end
+
+-- landmarks.csv (see landmark_rows): {sample name = {landmark = vertex}}, {} without the file.
+local function read_landmarks(path)
+  local f = io.open(path, "r")
+  if not f then return {} end
+  local byname, lineno = {}, 0
+  for line in f:lines() do
+    lineno = lineno + 1
+    line = line:gsub("\r$", "")
+    if lineno > 1 and line ~= "" then
+      local row = split(line)
+      local v = row[3] and row[3]:find("^%d+$") and math.tointeger(tonumber(row[3]))
+      if not v or v < 1 or not row[2] or row[2] == "" then
+        f:close()
+        return nil, string.format("%s:%d: a landmark needs a name and a vertex number, got '%s'", path, lineno, line)
+      end
+      byname[row[1]] = byname[row[1]] or {}
+      byname[row[1]][row[2]] = v
     end
   end
   f:close()
@@ -202,6 +252,8 @@ function dataset.load(dir, opts)
   if why then return nil, string.format("cannot load dataset '%s': %s", dir, why) end
   local params, perr = read_params(dir .. "/params.csv")
   if not params then return nil, perr end
+  local landmarks, lerr = read_landmarks(dir .. "/landmarks.csv")
+  if not landmarks then return nil, lerr end
   local samples = {}
   local mf = io.open(dir .. "/manifest.csv", "r")
   if mf then
@@ -222,7 +274,8 @@ function dataset.load(dir, opts)
         for x in (row[4] or ""):gmatch("%S+") do v[#v + 1] = tonumber(x) end
         local pose
         if #v == 16 then pose = {{v[1], v[2], v[3], v[4]}, {v[5], v[6], v[7], v[8]}, {v[9], v[10], v[11], v[12]}, {v[13], v[14], v[15], v[16]}} end
-        samples[#samples + 1] = {name = row[1], mesh = m, clean = clean, pose = pose, params = params[row[1]] or {}}
+        samples[#samples + 1] = {name = row[1], mesh = m, clean = clean, pose = pose, params = params[row[1]] or {},
+                                 landmarks = landmarks[row[1]]}
       end
     end
     mf:close()

@@ -54,7 +54,7 @@ synth.presets = {
     factors = {
       size = {length = 0.9, head_diameter = 0.8, neck_length = 0.6, offset = 0.5, condyle_width = 0.8,
               medial_condyle_ap = 0.75, lateral_condyle_ap = 0.75, isthmus_diameter = 0.65},
-      depth = {medial_condyle_ap = 0.53, lateral_condyle_ap = 0.53},
+      depth = {medial_condyle_ap = 0.54, lateral_condyle_ap = 0.54},
       inclination = {offset = 0.5, neck_shaft_angle = -0.8},
     },
   },
@@ -243,27 +243,6 @@ function synth.population(preset_name, opts)
                   pose = pose, params = p, labels = labels, landmarks = landmarks}
   end
   return dataset.new(samples)
-end
-
--- synth.femur(params [, {vertices =, variation =, seed =}]) -> m, labels, landmarks: the human femur
-synth.femur = core.femur
-
--- synth.long_bone(params [, opts]), or synth.long_bone(preset, params [, opts]) for a preset's bone: the
--- human femur (synth.femur) or the long bone of a preset's style.
-function synth.long_bone(what, ...)
-  if type(what) ~= "string" then return (core.long_bone(what, ...)) end
-  local preset = synth.presets[what]
-  if not preset then
-    error(string.format("bad argument #1 to 'long_bone' (unknown preset '%s' (known: %s))", what, preset_list()), 2)
-  end
-  local params, opts = ...
-  if preset.generator == "femur" then return core.femur(params or {}, opts) end
-  local o = opts
-  if opts == nil or type(opts) == "table" then
-    o = {style = preset.style}
-    for k, v in pairs(opts or {}) do o[k] = v end
-  end
-  return (core.long_bone(params or {}, o))
 end
 
 return synth

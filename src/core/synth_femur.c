@@ -589,7 +589,7 @@ static double newton(work_t *w, fit_t *f, double tol, int maxit, int *which, cha
 
 /* The typical adult femur as fractions of a 440 mm length (angles in degrees), see synth.lua's preset for
  * the sources. */
-static const double typical[NX] = {440, 46, 44, 127, 12, 42, 80, 58, 60, 26};
+static const double typical[NX] = {440, 46, 44, 128, 12, 42, 80, 58, 60, 26};
 static const double lo_range[NX] = {300, 30, 28, 110, -25, 15, 50, 35, 35, 14};
 static const double hi_range[NX] = {600, 70, 80, 150, 45, 80, 120, 90, 90, 45};
 
@@ -613,7 +613,7 @@ int synth_femur_validate(const double P[FEMUR_NPARAMS], const synth_femur_option
     const char *unit = femur_param_is_angle(k) ? "degrees" : "mm";
     if (!isfinite(P[k]) || P[k] < lo_range[k] || P[k] > hi_range[k]) {
       snprintf(err, BL_ERRLEN, "parameter '%s' must be between %g and %g %s (got %g)", femur_param_names[k],
-               lo_range[k], hi_range[k], unit, P[k]);
+               lo_range[k], hi_range[k], unit, isnan(P[k]) ? fabs(P[k]) : P[k]); /* "nan", not "-nan" */
       return -1;
     }
   }
