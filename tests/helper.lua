@@ -57,6 +57,16 @@ function helper.skip(why)
   os.exit(77)
 end
 
+-- The sample correlation of two parameters over a dataset's samples (ds[i].params).
+function helper.correlation(ds, a, b)
+  local n, sa, sb, saa, sbb, sab = #ds, 0, 0, 0, 0, 0
+  for i = 1, n do
+    local x, y = ds[i].params[a], ds[i].params[b]
+    sa, sb, saa, sbb, sab = sa + x, sb + y, saa + x * x, sbb + y * y, sab + x * y
+  end
+  return (sab - sa * sb / n) / math.sqrt((saa - sa * sa / n) * (sbb - sb * sb / n))
+end
+
 helper.data = os.getenv("BONELAB_TEST_DATA") or "tests/data"
 
 return helper

@@ -57,14 +57,7 @@ for _, t in ipairs({1, 1000, #f1}) do assert(f1[t][1] == f3[t][1] and f1[t][2] =
 for i = 1, #labels do assert(labels[i] == labels3[i]) end
 
 -- the population: ten femurs with their labels and landmarks, the correlations as documented
-local function corr(ds, a, b)
-  local n, sa, sb, saa, sbb, sab = #ds, 0, 0, 0, 0, 0
-  for i = 1, n do
-    local x, y = ds[i].params[a], ds[i].params[b]
-    sa, sb, saa, sbb, sab = sa + x, sb + y, saa + x * x, sbb + y * y, sab + x * y
-  end
-  return (sab - sa * sb / n) / math.sqrt((saa - sa * sa / n) * (sbb - sb * sb / n))
-end
+local corr = helper.correlation
 -- documented in synth.presets["human-femur"] (its factor loadings): correlation and tolerance at n = 10
 local documented = {
   {"length", "head_diameter", 0.72}, {"length", "condyle_width", 0.72}, {"length", "neck_length", 0.54},

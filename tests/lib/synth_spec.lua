@@ -104,14 +104,7 @@ end
 local full = synth.population("chicken-metatarsus", {seed = 1, vertices = 5000})
 assert(#full == 13 and full[1].name == "chicken-metatarsus-01")
 -- widths grow with length
-local function corr(ds, a, b)
-  local n, sa, sb, saa, sbb, sab = #ds, 0, 0, 0, 0, 0
-  for i = 1, n do
-    local x, y = ds[i].params[a], ds[i].params[b]
-    sa, sb, saa, sbb, sab = sa + x, sb + y, saa + x * x, sbb + y * y, sab + x * y
-  end
-  return (sab - sa * sb / n) / math.sqrt((saa - sa * sa / n) * (sbb - sb * sb / n))
-end
+local corr = helper.correlation
 assert(corr(full, "length", "head_width") > 0.3)
 -- a scan-like population: posed, noisy, holed
 local scans = synth.population("pig-femur", {n = 2, seed = 4, vertices = 5000, pose = true, noise = 0.1, holes = 3})
