@@ -55,7 +55,7 @@ typedef struct shape {
 #define NECK_FLARE 1.25  /* the neck's base over its waist */
 #define HEAD_JUNCTION (128 * RAD) /* polar angle, from the head's pole, of the head's border with the neck */
 #define DISTAL_SPAN 2.5  /* the distal part of the spine over the condyles' half width */
-#define CAP_DEPTH 0.19   /* the distal cap's depth over the sum of the condyles' depths */
+#define CAP_DEPTH 0.23   /* the distal cap's depth over the sum of the condyles' depths */
 #define BOW 0.022        /* the anterior bow of the shaft (sagitta) over its length */
 #define GT_AMP 1.60      /* greater trochanter: relative amplitude, direction (neck frame), width, peak */
 #define GT_ANGLE (PI + 0.30)
@@ -277,7 +277,7 @@ static double distal_radius(const geom_t *g, double u, double th) {
   double Ba = w * 0.36 * side + (1 - w) * r0, Bp = wp * 0.64 * side + (1 - wp) * r0;
   double B = Ba * 0.5 * (1 + sin(th)) + Bp * 0.5 * (1 - sin(th));
   double rho = superellipse(th, A, B, 2 + 0.9 * w);
-  double notch = 0.50 * (1 - smooth(u / 0.4)) * lobe(th, -PI / 2, 5);
+  double notch = 0.62 * (1 - smooth(u / 0.5)) * lobe(th, -PI / 2, 4);
   double groove = 0.06 * w * lobe(th, PI / 2, 20);
   return rho * (1 - notch - groove);
 }
@@ -303,11 +303,13 @@ static double troch_radius(const geom_t *g, double u, double th) {
 /* The neck, widening into the head sphere: a smooth maximum of the two, all sphere at the junction. sg is
  * the spine station. */
 static double neck_radius(const geom_t *g, double sg, double th) {
-  double R = g->s.head_r, d = g->sh - sg, dj = g->sh - g->sj, df = dj + 0.55 * (g->s.neck - dj), delta = 0.2 * R;
+  double R = g->s.head_r, d = g->sh - sg, dj = g->sh - g->sj, df = dj + 0.55 * (g->s.neck - dj), k = 0.35 * R;
   /* the neck is narrowest two thirds of the way from its base to the head */
   double flare = 1 + (NECK_FLARE - 1) * (1 - smooth((g->s.neck - d) / (0.67 * (g->s.neck - dj))));
   double sphere = d < R ? sqrt(R * R - d * d) : 0, neck = flare * superellipse(th, g->rsi, g->rap, 2);
-  double smax = 0.5 * (sphere + neck + sqrt((sphere - neck) * (sphere - neck) + delta * delta));
+  /* a smooth maximum that is the maximum where the two differ by k or more (so the neck's base is the
+   * trochanteric part's end exactly) */
+  double h = fmax(k - fabs(sphere - neck), 0) / k, smax = fmax(sphere, neck) + 0.25 * k * h * h;
   double w = smooth((df - d) / (df - dj));
   return (1 - w) * smax + w * sphere;
 }
@@ -318,10 +320,10 @@ static double cap_depth(const geom_t *g, double x, double y) {
   const shape_t *s = &g->s;
   double b = 0.5 * (s->ap_med + s->ap_lat), gx = x / (0.28 * s->half_width);
   double behind = 0.35 + 0.65 * smooth((0.25 - y / b) / 0.6);
-  return 1 - 0.55 * exp(-gx * gx) * behind + 0.12 * x / s->half_width;
+  return 1 - 0.70 * exp(-gx * gx) * behind + 0.12 * x / s->half_width;
 }
 
-#define CAP_Q 2.2 /* the cap's profile: 2 is elliptical, larger is flatter */
+#define CAP_Q 2.0 /* the cap's profile: 2 is elliptical, larger is flatter */
 
 /* Fills V (nvertices by 3) with the bone of g on layout l, eps the relative variation at each vertex
  * (nvertices values, or NULL). -1 with a message when the trochanteric bend would fold over itself. */
