@@ -436,10 +436,22 @@ static void work_free(work_t *w) {
   memset(w, 0, sizeof *w);
 }
 
-/* The point on a reference capsule that the variation field is taken at: fixed per vertex of the layout. */
-static void noise_point(const layout_t *l, size_t i, double th, double q[3]) {
-  double t = ((double)i + 1) / ((double)l->K + 1);
-  q[0] = 0.35 * cos(th), q[1] = 0.35 * sin(th), q[2] = 3 * t;
+/* The point of a reference capsule (radius 0.35, length 3) that the variation field is taken at for ring i
+ * (-1 for the distal pole, K for the head's), column angle th: fixed per vertex of the layout, and closing
+ * over the two caps as they do, so that the rings about a pole vary alike and the poles stay smooth. */
+static void noise_point(const layout_t *l, long i, double th, double q[3]) {
+  long first = 0, last = (long)l->K - 1; /* the first and last rings of the tube */
+  while (l->part[first] == PART_CAP) first++;
+  while (l->part[last] == PART_HEAD) last--;
+  double K = (double)l->K, r = 0.35, z = 3.0 * (double)i / K;
+  if (i < first) { /* the distal cap, by its angle from the rim */
+    double psi = i < 0 ? PI / 2 : PI / 2 * (1 - l->u[i]);
+    r *= cos(psi), z = 3.0 * (double)first / K - 0.35 * sin(psi);
+  } else if (i > last) { /* the head, by its angle from the pole */
+    double phi = i >= (long)l->K ? 0 : PI / 2 * (1 - l->u[i]);
+    r *= sin(phi), z = 3.0 * (double)last / K + 0.35 * cos(phi);
+  }
+  q[0] = r * cos(th), q[1] = r * sin(th), q[2] = z;
 }
 
 static int work_init(work_t *w, size_t n, const synth_femur_options_t *o, const double *target) {
@@ -459,12 +471,12 @@ static int work_init(work_t *w, size_t n, const synth_femur_options_t *o, const 
     double q[3];
     for (size_t i = 0; i < K; i++)
       for (size_t j = 0; j < M; j++) {
-        noise_point(&w->l, i, column_angle(&w->l, j), q);
+        noise_point(&w->l, (long)i, column_angle(&w->l, j), q);
         w->eps[1 + i * M + j] = o->variation * smooth_noise_eval(&nz, q);
       }
-    q[0] = q[1] = 0, q[2] = -0.35;
+    noise_point(&w->l, -1, 0, q);
     w->eps[0] = o->variation * smooth_noise_eval(&nz, q);
-    q[2] = 3.35;
+    noise_point(&w->l, (long)K, 0, q);
     w->eps[nv - 1] = o->variation * smooth_noise_eval(&nz, q);
   }
   return 0;
