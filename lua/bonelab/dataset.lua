@@ -119,7 +119,8 @@ function methods.save(ds, dir)
     if not ok then return nil, err end
     local clean = ""
     if s.clean then
-      clean = "clean/" .. file
+      -- a clean mesh with label sets (a femur's regions) goes to PLY, which keeps them (STL cannot)
+      clean = "clean/" .. (#s.clean:label_sets() > 0 and s.name .. ".ply" or file)
       ok, err = s.clean:save(dir .. "/" .. clean)
       if not ok then return nil, err end
     end
@@ -275,7 +276,7 @@ function dataset.load(dir, opts)
         local pose
         if #v == 16 then pose = {{v[1], v[2], v[3], v[4]}, {v[5], v[6], v[7], v[8]}, {v[9], v[10], v[11], v[12]}, {v[13], v[14], v[15], v[16]}} end
         samples[#samples + 1] = {name = row[1], mesh = m, clean = clean, pose = pose, params = params[row[1]] or {},
-                                 landmarks = landmarks[row[1]]}
+                                 landmarks = landmarks[row[1]], labels = clean and (clean:labels("regions"))}
       end
     end
     mf:close()

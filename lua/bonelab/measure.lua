@@ -7,7 +7,7 @@ local dataset = require "bonelab.dataset"
 
 local measure = {long_bone = core.long_bone, check = core.check, names = core.names}
 
--- measure.femur(m, labels) -> params, info | nil, message: the human femur's parameters (measure_femur.h)
+-- measure.femur(m [, labels]) -> params, info | nil, message: the human femur's parameters (measure_femur.h)
 measure.femur = core.femur
 
 local known = {}

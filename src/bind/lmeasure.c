@@ -57,8 +57,15 @@ static int l_measure_check(lua_State *L) {
 
 /* ---- the human femur (measure_femur.h) ---- */
 
-/* The labels of measure.femur: a list of #m region values at arg. */
+/* The labels of measure.femur: a list of #m region values at arg, or the name of a label set of m (default
+ * "regions"). NULL, with the message pushed, when m has no such set. */
 static const int32_t *check_femur_labels(lua_State *L, int arg, const mesh_t *m) {
+  if (lua_isnoneornil(L, arg) || lua_type(L, arg) == LUA_TSTRING) {
+    const char *name = luaL_optstring(L, arg, FEMUR_LABELS);
+    const mesh_labels_t *set = mesh_get_labels(m, name);
+    if (!set) lua_pushfstring(L, "the mesh has no label set '%s' (give the labels, or set them with m:set_labels)", name);
+    return set ? set->values : NULL;
+  }
   luaL_checktype(L, arg, LUA_TTABLE);
   lua_Integer n = (lua_Integer)luaL_len(L, arg);
   if (n != (lua_Integer)m->nvertices)
@@ -75,11 +82,13 @@ static const int32_t *check_femur_labels(lua_State *L, int arg, const mesh_t *m)
   return labels;
 }
 
-/* measure.femur(m, labels) -> params, {frame =, landmarks =, head_centre =, neck_base =, shaft_centre =,
- * shaft_axis =, condylar_axis =} | nil, message. labels: a list of #m region values (0 to 7). */
+/* measure.femur(m [, labels]) -> params, {frame =, landmarks =, head_centre =, neck_base =, shaft_centre =,
+ * shaft_axis =, condylar_axis =} | nil, message. labels: a list of #m region values (0 to 7), or the name of
+ * a label set of m (default "regions"). */
 static int l_measure_femur(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
   const int32_t *labels = check_femur_labels(L, 2, m);
+  if (!labels) return bl_fail(L, lua_tostring(L, -1));
   femur_measurement_t ms;
   uint32_t lm[FEMUR_NLANDMARKS];
   char err[BL_ERRLEN];

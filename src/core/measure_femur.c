@@ -40,6 +40,15 @@ const char *const femur_landmark_names[FEMUR_NLANDMARKS + 1] = {
 
 int femur_param_is_angle(int k) { return k == FEMUR_NECK_SHAFT_ANGLE || k == FEMUR_ANTEVERSION; }
 
+int femur_set_labels(mesh_t *m, const int32_t *labels, char err[BL_ERRLEN]) {
+  mesh_label_name_t names[FEMUR_NREGIONS];
+  for (int r = 0; r < FEMUR_NREGIONS; r++) {
+    names[r].value = r + 1;
+    names[r].name = (char *)femur_region_names[r + 1]; /* copied by mesh_set_labels */
+  }
+  return mesh_set_labels(m, FEMUR_LABELS, labels, names, FEMUR_NREGIONS, err);
+}
+
 #define DEG (180 / 3.14159265358979323846)
 #define DIAPHYSIS_LO 0.1   /* the window of the diaphysis: rising over [LO, LO + RAMP], falling over */
 #define DIAPHYSIS_HI 0.8   /* [HI - RAMP, HI], as fractions of the extent along the shaft's first axis */

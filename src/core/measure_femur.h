@@ -95,6 +95,13 @@ typedef enum femur_region {
 /* The region names by value (index 0 is "unlabelled"), NULL-terminated. */
 extern const char *const femur_region_names[FEMUR_NREGIONS + 2];
 
+/* The label set of a mesh that holds a femur's regions (mesh.h), its values named by femur_region_names. */
+#define FEMUR_LABELS "regions"
+
+/* Sets labels (m->nvertices region values) on m as the label set FEMUR_LABELS with the regions' names.
+ * 0, or -1 with a message (out of memory). */
+int femur_set_labels(mesh_t *m, const int32_t *labels, char err[BL_ERRLEN]);
+
 enum {
   FEMUR_LM_CENTRE,
   FEMUR_LM_HEAD_TOP,

@@ -719,7 +719,8 @@ int synth_femur(const double P[FEMUR_NPARAMS], const synth_femur_options_t *o, s
   }
   mesh_transform(w.m, ms.frame);
   if (measure_femur(w.m, w.labels, &ms, err) != 0 ||
-      measure_femur_landmarks(w.m, w.labels, &ms, out->landmarks, err) != 0) {
+      measure_femur_landmarks(w.m, w.labels, &ms, out->landmarks, err) != 0 ||
+      femur_set_labels(w.m, w.labels, err) != 0) {
     work_free(&w);
     return -1;
   }

@@ -63,7 +63,7 @@ int synth_femur_validate(const double params[FEMUR_NPARAMS], const synth_femur_o
                          char err[BL_ERRLEN]);
 
 typedef struct synth_femur {
-  mesh_t *mesh;       /* owned */
+  mesh_t *mesh;       /* owned; with the labels as its label set FEMUR_LABELS ("regions") */
   int32_t *labels;    /* mesh->nvertices region values (femur_region_t), owned */
   uint32_t landmarks[FEMUR_NLANDMARKS]; /* 0-based vertex indices (measure_femur_landmarks) */
   double params[FEMUR_NPARAMS];         /* as measured on the mesh by measure_femur */

@@ -17,7 +17,8 @@ int synth_add_noise(mesh_t *m, double sigma, uint64_t seed, char err[BL_ERRLEN])
 
 /* A copy of m without the faces whose centroid lies within `radius` of one of `count` centres, drawn where a
  * scanner turning the bone about z cannot see: by area, weighted towards faces facing along z (the ends)
- * and towards hollows (see synth_scan.c); vertices left without faces are dropped, fields are not kept.
+ * and towards hollows (see synth_scan.c); vertices left without faces are dropped, label sets follow the
+ * vertices kept, fields are not kept.
  * NULL with a message when out of memory or when the holes would remove every face. */
 mesh_t *synth_punch_holes(const mesh_t *m, int count, double radius, uint64_t seed, char err[BL_ERRLEN]);
 

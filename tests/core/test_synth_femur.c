@@ -274,6 +274,10 @@ static void femurLabelsCoverEveryVertexInConnectedRegions(void) {
       continue;
     }
     for (size_t i = 0; i < f.mesh->nvertices; i++) CHECK(f.labels[i] >= FEMUR_HEAD && f.labels[i] <= FEMUR_NREGIONS);
+    /* the mesh carries them as its label set, the regions named */
+    const mesh_labels_t *set = mesh_get_labels(f.mesh, FEMUR_LABELS);
+    CHECK(set && memcmp(set->values, f.labels, f.mesh->nvertices * sizeof *f.labels) == 0);
+    CHECK(set && set->nnames == FEMUR_NREGIONS && strcmp(mesh_label_name(set, FEMUR_LESSER_TROCHANTER), "lesser_trochanter") == 0);
     for (int32_t g = FEMUR_HEAD; g <= FEMUR_NREGIONS; g++) {
       int ok = region_connected(f.mesh, f.labels, g);
       if (!ok) fprintf(stderr, "region %s is not connected\n", femur_region_names[g]);

@@ -1,5 +1,6 @@
 /* test_synth_scan: the defects of a scan: noise along the normals, reproducible from its seed; holes that
- * open the mesh where a scanner cannot see, and the holes that would leave nothing. */
+ * open the mesh where a scanner cannot see, and the holes that would leave nothing; the label sets that holes
+ * keep. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -119,6 +120,29 @@ static void noiseMovesAlongTheNormalsBySeed(void) {
 }
 
 /* No hole: a copy with every face; m itself is never changed. */
+/* A label set follows the vertices that holes leave: each kept vertex keeps its label, and the names stay. */
+static void holesKeepLabelSets(void) {
+  mesh_t *m = bone(SYNTH_STYLE_FEMUR, 200, 6000, 0, 1);
+  CHECK(m != NULL);
+  if (!m) return;
+  int32_t *values = malloc(m->nvertices * sizeof *values);
+  for (size_t i = 0; i < m->nvertices; i++) values[i] = m->vertices[3 * i + 2] > 100 ? 1 : 2;
+  mesh_label_name_t names[2] = {{1, "top"}, {2, "bottom"}};
+  char err[BL_ERRLEN];
+  CHECK(mesh_set_labels(m, "halves", values, names, 2, err) == 0);
+  mesh_t *h = synth_punch_holes(m, 8, 6.0, 3, err);
+  CHECK(h != NULL);
+  const mesh_labels_t *l = h ? mesh_get_labels(h, "halves") : NULL;
+  CHECK(l != NULL && h->nvertices < m->nvertices);
+  if (l) {
+    for (size_t i = 0; i < h->nvertices; i++) CHECK(l->values[i] == (h->vertices[3 * i + 2] > 100 ? 1 : 2));
+    CHECK(l->nnames == 2 && strcmp(mesh_label_name(l, 2), "bottom") == 0);
+  }
+  mesh_free(h);
+  free(values);
+  mesh_free(m);
+}
+
 static void noHolesIsACopy(void) {
   mesh_t *m = mesh_icosphere(10, 2), *before = mesh_copy(m);
   char err[BL_ERRLEN];
@@ -142,5 +166,6 @@ int main(void) {
   RUN(holesFavourTheEnds);
   RUN(noiseMovesAlongTheNormalsBySeed);
   RUN(noHolesIsACopy);
+  RUN(holesKeepLabelSets);
   return TEST_SUMMARY();
 }

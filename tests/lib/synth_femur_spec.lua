@@ -35,6 +35,13 @@ for _, k in ipairs(synth.femur_names) do helper.near(got[k], p[k] or synth.femur
 for k, v in pairs(landmarks) do assert(info.landmarks[k] == v, k) end
 assert(labels[landmarks.head_top] == 1 and labels[landmarks.greater_trochanter_tip] == 3)
 assert(labels[landmarks.lesser_trochanter_tip] == 4 and labels[landmarks.centre] == 5)
+-- the labels are also the mesh's label set "regions", with the regions' names, which measure.femur reads
+local values, names = m:labels("regions")
+for i = 1, #labels do assert(values[i] == labels[i]) end
+for v = 1, 7 do assert(names[v] == synth.femur_regions[v]) end
+local by_set = measure.femur(m)
+for _, k in ipairs(synth.femur_names) do assert(by_set[k] == got[k], k) end
+assert(measure.femur(m, "regions").offset == got.offset)
 -- in the femur frame: the frame is the identity, the head medial (+x) and on top
 for r = 1, 4 do for c = 1, 4 do helper.near(info.frame[r][c], r == c and 1 or 0, 1e-9) end end
 local hx, _, hz = m:vertex(landmarks.head_top)
@@ -96,16 +103,27 @@ end
 local scans = synth.population("human-femur", {n = 2, seed = 5, vertices = 5000, pose = true, noise = 0.05, holes = 4})
 assert(not scans[1].mesh:check().closed and scans[1].clean:check().closed)
 assert(#scans[1].labels == #scans[1].clean and #scans[1].mesh < #scans[1].clean)
+-- the scan keeps the regions of the vertices it kept
+local scan_regions = assert(scans[1].mesh:labels("regions"))
+assert(#scan_regions == #scans[1].mesh)
+local seen = {}
+for _, v in ipairs(scan_regions) do seen[v] = true end
+for v = 1, 7 do assert(seen[v], synth.femur_regions[v]) end
 local again = synth.population("human-femur", {n = 2, seed = 5, vertices = 5000, pose = true, noise = 0.05, holes = 4})
 assert(again[2].params.offset == scans[2].params.offset and #again[2].mesh == #scans[2].mesh)
 
--- saved and loaded back: params and landmarks
+-- saved and loaded back: params, landmarks, and the labels (the clean femurs as PLY, a label set each)
 local dir = helper.tmpdir()
 assert(scans:save(dir))
+assert(io.open(dir .. "/clean/human-femur-1.ply")):close()
 local back = assert(dataset.load(dir))
 for i = 1, 2 do
   for _, k in ipairs(synth.femur_names) do helper.near(back[i].params[k], scans[i].params[k], 1e-12) end
   for k, v in pairs(scans[i].landmarks) do assert(back[i].landmarks[k] == v, k) end
+  assert(#back[i].labels == #scans[i].labels)
+  for j = 1, #back[i].labels do assert(back[i].labels[j] == scans[i].labels[j]) end
+  local q = assert(measure.femur(back[i].clean)) -- the PLY's float coordinates: within 1e-4 mm
+  for _, k in ipairs(synth.femur_names) do helper.near(q[k], scans[i].params[k], 0.1) end
 end
 local csv = helper.read(dir .. "/landmarks.csv")
 assert(csv:find("^name,landmark,vertex,x,y,z\nhuman%-femur%-1,centre,%d+,"))
@@ -152,4 +170,7 @@ bad[7] = 12
 helper.checkfail("vertex 7 has label 12, which is not a femur region (0 to 7)", measure.femur(m, bad))
 for i = 1, #labels do bad[i] = labels[i] == 1 and 0 or labels[i] end
 helper.checkfail("the mesh has no head region (label 1) with area", measure.femur(m, bad))
+helper.checkfail("the mesh has no label set 'regions' (give the labels, or set them with m:set_labels)",
+                 measure.femur(bonelab.mesh.box(1, 1, 1)))
+helper.checkfail("the mesh has no label set 'parts'", measure.femur(m, "parts"))
 print("ok")

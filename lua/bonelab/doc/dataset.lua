@@ -7,11 +7,13 @@ A dataset is a list of samples: #ds, and for each ds[i].name, ds[i].mesh (the sc
 ds[i].clean (the noise-free mesh in the canonical frame, when known), ds[i].pose (the 4x4 that maps
 clean to mesh, when known) and ds[i].params (a table by parameter name; empty when unknown). A human
 femur's sample also has ds[i].landmarks ({name = vertex index} of ds[i].clean, see measure.femur) and
-ds[i].labels (the region of each vertex of ds[i].clean, see synth.femur).
+ds[i].labels (the region of each vertex of ds[i].clean, its label set "regions", see synth.femur).
 
 On disk a dataset is a folder: NAME.stl for each mesh, clean/NAME.stl, params.csv (first column the name,
-then one column per parameter) and manifest.csv (name, file, clean file, the pose as 16 numbers); with
-landmarks, landmarks.csv (name, landmark, vertex of the clean mesh, its x, y, z there). Any folder
+then one column per parameter) and manifest.csv (name, file, clean file, the pose as 16 numbers); a clean
+mesh with label sets is clean/NAME.ply instead, an int vertex property per set (the regions of a femur,
+read back as ds[i].labels); with landmarks, landmarks.csv (name, landmark, vertex of the clean mesh, its
+x, y, z there). Any folder
 of scans (.stl, .ply, .obj, .off) with an optional params.csv loads as a dataset too: that is how real data
 comes in. In params.csv the first column may give the file name with or without its extension, and an empty
 cell is an unknown value.]],
@@ -36,8 +38,8 @@ Fails, returning nil and a message, on a missing, unreadable or empty folder, a 
 ("cannot load dataset 'dir': not a folder"), a mesh that does not load, a params.csv cell that is not
 a number, or a landmarks.csv row without a landmark name or vertex number. Raises, before reading any file, on options that mesh.load refuses.]]},
     {name = "ds:save", usage = "ds:save(dir) -> true | nil, message",
-     text = [[Writes the meshes as binary STL (single precision), params.csv and manifest.csv (and landmarks.csv
-when samples have landmarks) into dir (created).
+     text = [[Writes the meshes as binary STL (single precision; clean meshes with label sets as binary PLY),
+params.csv and manifest.csv (and landmarks.csv when samples have landmarks) into dir (created).
 Each file is written atomically, the meshes first and the two tables last, so a save that fails half-way
 (a full disk) returns nil and a message naming the file, and leaves the tables of the folder as they were.]]},
     {name = "ds:column", usage = "ds:column(name) -> values",

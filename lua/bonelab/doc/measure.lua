@@ -53,12 +53,13 @@ so that the message names the line that trained the model).]]},
      text = [[Whether measure.long_bone can measure m, and if not why.]]},
     {name = "measure.names", usage = "measure.names",
      text = [[The list of the long-bone parameter names, in the generator's order.]]},
-    {name = "measure.femur", usage = "measure.femur(m, labels) -> params, info | nil, message",
+    {name = "measure.femur", usage = "measure.femur(m [, labels]) -> params, info | nil, message",
      text = [[
 The second paper's morphological parameters of a human LEFT femur (mirror a right one first), measured on
 the regions that labels gives its vertices (a list of #m integers: 1 head, 2 neck, 3 greater_trochanter,
-4 lesser_trochanter, 5 shaft, 6 medial_condyle, 7 lateral_condyle; 0 unlabelled), by primitives fitted to
-the regions and by feature points. Every definition is a property of the labelled surface, whatever its
+4 lesser_trochanter, 5 shaft, 6 medial_condyle, 7 lateral_condyle; 0 unlabelled; or the name of a label
+set of m, by default "regions", which synth.femur's meshes carry), by primitives fitted to the regions
+and by feature points. Every definition is a property of the labelled surface, whatever its
 pose; m must be closed (the isthmus is a section). These are the definitions that synth.femur is made to
 hit, and that real femurs are measured by through a segmentation's labels:
 
@@ -98,7 +99,7 @@ condyles' vertices of greatest and least x); and a boundary point per pair of ne
 (head_neck, neck_greater_trochanter, neck_shaft, greater_trochanter_shaft, lesser_trochanter_shaft,
 shaft_medial_condyle, shaft_lateral_condyle, medial_condyle_lateral_condyle: of the first region's vertices
 with a neighbour in the second, the one farthest from the centre point), left out where the mesh has no
-such border. nil and a message for a label out of range, a missing region (head, neck, shaft or a condyle),
+such border. nil and a message for a mesh without the label set named, a label out of range, a missing region (head, neck, shaft or a condyle),
 a neck without a border, a head too flat for a sphere or a shaft without sections; misuse (a labels list
 of the wrong length, a label that is not an integer) raises.]]},
   },

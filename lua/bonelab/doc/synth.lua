@@ -126,7 +126,9 @@ folder that dataset.load reads back.]]},
 A human femur with the given parameters (a table by name, see measure.femur for their definitions;
 missing ones take the typical femur scaled to the given length, synth.femur_defaults). labels is a list of
 #m region values (1 head, 2 neck, 3 greater_trochanter, 4 lesser_trochanter, 5 shaft, 6 medial_condyle, 7
-lateral_condyle; synth.femur_regions names them), landmarks a table {name = vertex index} of
+lateral_condyle; synth.femur_regions names them), which m also carries as its label set "regions" (with
+the names; m:labels("regions"), written to PLY by m:save, kept by m:copy, synth.noise and synth.holes),
+landmarks a table {name = vertex index} of
 synth.femur_landmarks (measure.femur says how each is found). vertices (default 16000, 2000 to 1000000)
 is met within 2%; variation (default 0, at most 0.1) is the standard deviation of a smooth random radial
 variation drawn from seed (default 1); the parameters are still hit. Raises on a parameter out of its
