@@ -25,7 +25,9 @@ LUA
 # the human femur: its anatomy (landmarks.csv, and the labels of the clean bones) beside params.csv
 "$SRC/scripts/make-population" human-femur "$dir/femur" 2 3 > "$dir/out" 2>&1 || fail "exit $?: $(cat "$dir/out")"
 grep -q "2 human-femur bones written to $dir/femur" "$dir/out" || fail "unexpected output: $(cat "$dir/out")"
-[ -s "$dir/femur/landmarks.csv" ] || fail "missing landmarks.csv"
+for f in landmarks.csv clean/human-femur-1.ply human-femur-1.stl; do
+  [ -s "$dir/femur/$f" ] || fail "missing femur/$f"
+done
 "$BONELAB" - "$dir/femur" <<'LUA' || fail "the femur folder does not load back"
 local ds = assert(dataset.load(...))
 assert(#ds == 2 and ds[2].name == "human-femur-2", "two femurs by name")
@@ -33,6 +35,7 @@ local L = ds[1].params.length
 assert(L > 330 and L < 550, "a human femur length: " .. tostring(L))
 local v = ds[1].landmarks.head_top
 assert(v and v >= 1 and v <= #ds[1].clean, "the head top is a vertex of the clean femur")
+assert(ds[1].labels and #ds[1].labels == #ds[1].clean and ds[1].labels[v] == 1, "the regions, the head top's the head")
 LUA
 "$SRC/scripts/make-population" dog "$dir/x" > "$dir/out" 2>&1
 [ $? -eq 2 ] || fail "an unknown preset should exit 2"
