@@ -24,9 +24,10 @@
  * trochanter on the outer side of the bend and the lesser trochanter posteromedially below it. The tube is
  * one-to-one while every section is smaller, on the inner side of the bend, than the spine's radius of
  * curvature (checked); then a shear y += f(z) bows the shaft anteriorly (one-to-one for any f). A smooth
- * random field (options.variation) varies every radius. Ten shape numbers are corrected by Newton steps
- * (a finite-difference Jacobian, then Broyden updates) until measure_femur gives the wanted parameters
- * within SYNTH_FEMUR_TOLERANCE (mm or degrees), on the mesh as made. */
+ * random field (options.variation) varies every radius. Ten shape numbers, one per parameter, are
+ * corrected by Newton steps (a finite-difference Jacobian, then Broyden updates; most on a coarse layout of
+ * the same shape) until measure_femur gives every wanted parameter within SYNTH_FEMUR_TOLERANCE on the mesh
+ * as made; the generator fails when it cannot come within 5 times that. */
 #ifndef BONELAB_SYNTH_FEMUR_H
 #define BONELAB_SYNTH_FEMUR_H
 
@@ -39,7 +40,7 @@
 extern "C" {
 #endif
 
-#define SYNTH_FEMUR_TOLERANCE 0.01 /* mm and degrees: the fit's worst error over the parameters */
+#define SYNTH_FEMUR_TOLERANCE 0.01 /* mm or degrees: the fit's aim for the worst error over the parameters */
 
 typedef struct synth_femur_options {
   size_t vertices;  /* wanted vertex count (2000 to 1000000), met within 2% */
