@@ -45,10 +45,13 @@ typedef struct shape {
   double isthmus;    /* shaft radius at its narrowest */
 } shape_t;
 
-/* The length of spine over which it turns from +z to the neck: BEND_BASE + BEND_TILT tilt head radii, so
- * that the curvature, and so the fold check below, hardly depends on the neck-shaft angle. */
+/* The length of spine over which it turns from +z to the neck: (BEND_BASE + BEND_TILT tilt) times a size
+ * of the region (half the head radius and BEND_SHAFT of the shaft's top radius, that is the head radius
+ * for the typical femur), so that the curvature over the sections' size, and so the fold check below,
+ * hardly depends on the neck-shaft angle or on the shaft's thickness. */
 #define BEND_BASE 1.2
 #define BEND_TILT 1.0
+#define BEND_SHAFT 0.62
 #define SHIFT_SPAN 1.0   /* the length of the shift's ramp, in bend lengths below the bend */
 #define NECK_SI 0.76     /* the neck's semi-axes over the head radius: supero-inferior, antero-posterior */
 #define NECK_AP 0.62
@@ -188,7 +191,7 @@ typedef struct geom {
   double head[3];      /* the head centre */
   double rsi, rap;     /* the neck's semi-axes */
   double rtop;         /* the shaft's radius at the top of the shaft part */
-  double bend;         /* the length of the turn (BEND_BASE, BEND_TILT) */
+  double bend;         /* the length of the turn (bend_length) */
 } geom_t;
 
 /* 8-point Gauss-Legendre nodes and weights on [-1, 1] (positive half) */
@@ -241,11 +244,15 @@ static double shaft_radius(const shape_t *s, double u) {
   return s->isthmus * (1 + 0.50 * d * d + 0.45 * p * p);
 }
 
+static double bend_length(const shape_t *s) {
+  return (BEND_BASE + BEND_TILT * s->tilt) * (0.5 * s->head_r + BEND_SHAFT * shaft_radius(s, 1));
+}
+
 static void geom_init(geom_t *g, const shape_t *s) {
   memset(g, 0, sizeof *g);
   g->s = *s;
   g->depth = CAP_DEPTH * (s->ap_med + s->ap_lat);
-  g->bend = (BEND_BASE + BEND_TILT * s->tilt) * s->head_r;
+  g->bend = bend_length(s);
   g->sd = DISTAL_SPAN * s->half_width;
   g->sb0 = s->shaft;
   g->st = g->sb0 - TROCH_STRAIGHT * g->bend;
@@ -648,17 +655,17 @@ int synth_femur_validate(const double P[FEMUR_NPARAMS], const synth_femur_option
 }
 
 static void first_guess(const double P[NX], shape_t *s) {
+  s->isthmus = 0.5 * P[FEMUR_ISTHMUS_DIAMETER] / 1.02;
   s->head_r = P[FEMUR_HEAD_DIAMETER] / 2;
   s->tilt = (180 - P[FEMUR_NECK_SHAFT_ANGLE]) * RAD;
   s->azimuth = P[FEMUR_ANTEVERSION] * RAD;
-  double bend = (BEND_BASE + BEND_TILT * s->tilt) * s->head_r, reach, rise;
+  double bend = bend_length(s), reach, rise;
   s->neck = fmax(P[FEMUR_NECK_LENGTH] - 0.3 * bend, (0.62 + 0.3) * s->head_r);
   bend_integral(s, bend, bend, &reach, &rise);
   s->shift = P[FEMUR_OFFSET] - reach - s->neck * sin(s->tilt);
   s->half_width = 0.5 * P[FEMUR_CONDYLE_WIDTH];
   s->ap_med = P[FEMUR_MEDIAL_CONDYLE_AP];
   s->ap_lat = P[FEMUR_LATERAL_CONDYLE_AP];
-  s->isthmus = 0.5 * P[FEMUR_ISTHMUS_DIAMETER] / 1.02;
   double depth = CAP_DEPTH * (s->ap_med + s->ap_lat);
   s->shaft = P[FEMUR_LENGTH] - depth - rise - s->neck * cos(s->tilt) - s->head_r;
 }
