@@ -94,7 +94,8 @@ local function cholesky(C, n)
   return L
 end
 
-local function draw_params(preset, names, rng, L)
+-- A draw of the parameters names from the normal of mean (by name) and covariance L L^T.
+local function draw_params(mean, names, rng, L)
   local n = #names
   local z = {}
   for i = 1, n do z[i] = rng:normal() end
@@ -102,9 +103,61 @@ local function draw_params(preset, names, rng, L)
   for i = 1, n do
     local s = 0
     for k = 1, i do s = s + L[i][k] * z[k] end
-    p[names[i]] = preset.mean[names[i]] + s
+    p[names[i]] = mean[names[i]] + s
   end
   return p
+end
+
+-- x solving L L^T x = b, for L lower-triangular (n by n) and b a list.
+local function cholesky_solve(L, b, n)
+  local y, x = {}, {}
+  for i = 1, n do
+    local s = b[i]
+    for k = 1, i - 1 do s = s - L[i][k] * y[k] end
+    y[i] = s / L[i][i]
+  end
+  for i = n, 1, -1 do
+    local s = y[i]
+    for k = i + 1, n do s = s - L[k][i] * x[k] end
+    x[i] = s / L[i][i]
+  end
+  return x
+end
+
+-- The normal of the parameters not in given (a table by name), conditional on those in it, from the normal
+-- of mean preset.mean and covariance C over names: its names, mean (by name) and covariance's Cholesky
+-- factor. mu_F + C_FG C_GG^-1 (x_G - mu_G) and C_FF - C_FG C_GG^-1 C_GF.
+local function conditional(preset, names, C, given)
+  local g, f = {}, {}
+  for i, k in ipairs(names) do
+    if given[k] ~= nil then g[#g + 1] = i else f[#f + 1] = i end
+  end
+  local CGG = {}
+  for a, i in ipairs(g) do
+    CGG[a] = {}
+    for b, j in ipairs(g) do CGG[a][b] = C[i][j] end
+  end
+  local LG = cholesky(CGG, #g)
+  local dx = {}
+  for a, i in ipairs(g) do dx[a] = given[names[i]] - preset.mean[names[i]] end
+  local w = cholesky_solve(LG, dx, #g) -- C_GG^-1 (x_G - mu_G)
+  local free, mean, cov = {}, {}, {}
+  for a, i in ipairs(f) do
+    free[a] = names[i]
+    local m = preset.mean[names[i]]
+    for b, j in ipairs(g) do m = m + C[i][j] * w[b] end
+    mean[names[i]] = m
+    local cgf = {}
+    for b, j in ipairs(g) do cgf[b] = C[j][i] end
+    local x = cholesky_solve(LG, cgf, #g) -- C_GG^-1 C_Gi
+    cov[a] = {}
+    for c, k in ipairs(f) do
+      local v = C[k][i]
+      for b, j in ipairs(g) do v = v - C[k][j] * x[b] end
+      cov[a][c] = v
+    end
+  end
+  return free, mean, cholesky(cov, #f)
 end
 
 -- What a preset's generator needs: its parameter names, which draws it takes, how it makes a clean bone
@@ -155,7 +208,8 @@ end
 
 local identity = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}
 
-local known = {n = true, seed = true, vertices = true, variation = true, pose = true, noise = true, holes = true}
+local known = {n = true, seed = true, vertices = true, variation = true, pose = true, noise = true, holes = true,
+               params = true}
 
 local function range_of(v, what)
   local n = math.tointeger(v)
@@ -183,8 +237,31 @@ function synth.population(preset_name, opts)
   for k in pairs(opts) do
     if not known[k] then error(string.format("bad option to 'population' (unknown option '%s')", tostring(k)), 2) end
   end
-  local n = opts.n or preset.n
+  local kind = kinds[preset.generator or "long_bone"]
+  local names = kind.names
+  -- given parameters: one table for every bone, or a list of tables, one per bone
+  local given = opts.params
+  if given ~= nil and type(given) ~= "table" then
+    error("bad option 'params' to 'population' (a table of parameters, or a list of them, expected)", 2)
+  end
+  local per_bone = given ~= nil and #given > 0
+  for _, t in ipairs(per_bone and given or {given}) do
+    if type(t) ~= "table" then error("bad option 'params' to 'population' (a list of tables of parameters expected)", 2) end
+    for k, v in pairs(t) do
+      if type(k) ~= "string" or preset.mean[k] == nil then
+        error(string.format("bad option 'params' to 'population' (unknown parameter '%s' (known: %s))", tostring(k),
+                            table.concat(names, ", ")), 2)
+      end
+      if type(v) ~= "number" or v ~= v then
+        error(string.format("bad option 'params' to 'population' (parameter '%s': number expected)", k), 2)
+      end
+    end
+  end
+  local n = opts.n or (per_bone and #given) or preset.n
   if math.type(n) ~= "integer" or n < 1 then error("bad option 'n' to 'population' (positive integer expected)", 2) end
+  if per_bone and n ~= #given then
+    error(string.format("bad option 'params' to 'population' (%d tables of parameters for %d bones)", #given, n), 2)
+  end
   local seed = opts.seed or 1
   if math.type(seed) ~= "integer" then error("bad option 'seed' to 'population' (integer expected)", 2) end
   local vlo, vhi = range_of(opts.vertices or 20000, "vertices")
@@ -207,8 +284,6 @@ function synth.population(preset_name, opts)
     end
   end
 
-  local kind = kinds[preset.generator or "long_bone"]
-  local names = kind.names
   local C = {}
   for i = 1, #names do
     C[i] = {}
@@ -222,8 +297,12 @@ function synth.population(preset_name, opts)
   local width = #tostring(n)
   for i = 1, n do
     local p
+    local fixed = per_bone and given[i] or given
+    local free, mean, Lf = names, preset.mean, L
+    if fixed and next(fixed) then free, mean, Lf = conditional(preset, names, C, fixed) end
     for _ = 1, 1000 do
-      p = draw_params(preset, names, rng, L)
+      p = draw_params(mean, free, rng, Lf)
+      for k, v in pairs(fixed or {}) do p[k] = v end
       if kind.valid(p) then break end
     end
     local nv = vlo == vhi and vlo or rng:integer(vlo, vhi)

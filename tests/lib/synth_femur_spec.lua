@@ -99,6 +99,27 @@ for _, c in ipairs(documented) do
   assert(math.abs(r - c[3]) < 0.25, string.format("%s with %s: %.2f in 50 femurs, %.2f documented", c[1], c[2], r, c[3]))
 end
 
+-- given parameters: the others drawn from the normal conditional on them (the regression of each on the
+-- given): with the length at 480 mm, head diameters about 46 + 0.72 (3.5 / 25) 40 = 50.0 mm, spread
+-- 3.5 sqrt(1 - 0.72^2) = 2.4 mm; and one table per bone
+local tall = synth.population("human-femur", {n = 30, seed = 3, vertices = 2000, params = {length = 480}})
+local sum, sum2 = 0, 0
+for i = 1, #tall do
+  assert(tall[i].params.length == 480)
+  sum, sum2 = sum + tall[i].params.head_diameter, sum2 + tall[i].params.head_diameter ^ 2
+end
+local mean = sum / #tall
+helper.near(mean, 46 + 0.72 * 3.5 / 25 * 40, 1.3)
+helper.near(math.sqrt(sum2 / #tall - mean * mean), 3.5 * math.sqrt(1 - 0.72 ^ 2), 0.9)
+local two = synth.population("human-femur", {seed = 3, vertices = 2000, params = {{length = 400, anteversion = 5}, {offset = 48}}})
+assert(#two == 2 and two[1].params.length == 400 and two[1].params.anteversion == 5 and two[2].params.offset == 48)
+helper.checkerr("bad option 'params' to 'population' (unknown parameter 'height'", synth.population, "human-femur",
+                {params = {height = 1}})
+helper.checkerr("bad option 'params' to 'population' (2 tables of parameters for 3 bones)", synth.population,
+                "human-femur", {n = 3, params = {{}, {}}})
+helper.checkerr("bad option 'params' to 'population' (parameter 'offset': number expected)", synth.population,
+                "human-femur", {params = {offset = "40"}})
+
 -- scans: posed, noisy, holed; the labels and landmarks belong to the clean bone
 local scans = synth.population("human-femur", {n = 2, seed = 5, vertices = 5000, pose = true, noise = 0.05, holes = 4})
 assert(not scans[1].mesh:check().closed and scans[1].clean:check().closed)

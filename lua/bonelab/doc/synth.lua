@@ -105,7 +105,7 @@ A reproducible random generator (xoshiro256** seeded by splitmix64: the same num
 r:uniform([a, b]), r:normal([mean [, sd]]), r:integer([a,] b), r:seed() (a fresh seed for a sub-stream).
 Raises on an argument that is not finite, an empty interval (b < a), an interval too wide for b - a, or a
 negative sd.]=]},
-    {name = "synth.population", usage = "synth.population(preset [, {n =, seed =, vertices =, variation =, pose =, noise =, holes =}]) -> ds",
+    {name = "synth.population", usage = "synth.population(preset [, {n =, seed =, params =, vertices =, variation =, pose =, noise =, holes =}]) -> ds",
      text = [[
 A dataset of n bones of a preset: "chicken-metatarsus" (13 by default, length 80 +- 5 mm), "pig-femur"
 (10, 205 +- 12 mm) or "human-femur" (10, 440 +- 25 mm; its samples also have labels, the region of each
@@ -113,7 +113,10 @@ vertex of ds[i].clean, and landmarks, {name = vertex index of ds[i].clean}; its 
 synth.presets["human-femur"]: means and spreads of the order that morphometric studies report, and
 correlations from three factors: size (length with head diameter 0.72, with condyle width 0.72, with neck
 length 0.54), condyle depth (medial with lateral 0.85), neck inclination (offset with neck-shaft angle
--0.4, with head diameter 0.4 through size)). Parameters are drawn from a multivariate normal (synth.presets[preset].mean and .sd;
+-0.4, with head diameter 0.4 through size)). params gives parameters instead of drawing them: a table by
+name for every bone, or a list of such tables, one per bone (n is then their number); the parameters it
+does not give are drawn from the normal conditional on those it gives (so a population of 480 mm femurs has
+heads of 50.0 +- 2.4 mm, not 46 +- 3.5). Parameters are drawn from a multivariate normal (synth.presets[preset].mean and .sd;
 sizes correlate 0.8 with length and 0.7 with each other, angles are independent), each bone gets its own
 smooth shape variation (variation, default 0.03). vertices is an integer or a range {min, max} of integers (samples
 not in correspondence). pose = true gives each mesh a random rigid pose (ds[i].pose maps clean to mesh);
