@@ -9,11 +9,17 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "make_population_test: $*" >&2; exit 1; }
 export BONELAB
-"$SRC/scripts/make-population" pig-femur "$dir/pig" 2 7 > "$dir/out" 2>&1 || fail "exit $?: $(cat "$dir/out")"
-grep -q "2 pig-femur bones written to $dir/pig" "$dir/out" || fail "unexpected output: $(cat "$dir/out")"
-for f in pig-femur-1.stl pig-femur-2.stl clean/pig-femur-1.stl params.csv manifest.csv; do
-  [ -s "$dir/pig/$f" ] || fail "missing $f"
-done
+# make PRESET FOLDER SEED FILE...: two bones written, as the script says, with each FILE in FOLDER
+make() {
+  preset=$1 to=$2 seed=$3
+  shift 3
+  "$SRC/scripts/make-population" "$preset" "$to" 2 "$seed" > "$dir/out" 2>&1 || fail "exit $?: $(cat "$dir/out")"
+  grep -q "2 $preset bones written to $to" "$dir/out" || fail "unexpected output: $(cat "$dir/out")"
+  for f in "$@"; do
+    [ -s "$to/$f" ] || fail "missing $f in $to"
+  done
+}
+make pig-femur "$dir/pig" 7 pig-femur-1.stl pig-femur-2.stl clean/pig-femur-1.stl params.csv manifest.csv
 "$BONELAB" - "$dir/pig" <<'LUA' || fail "the folder does not load back"
 local ds = assert(dataset.load(...))
 assert(#ds == 2 and ds[1].name == "pig-femur-1", "two samples by name")
@@ -23,11 +29,7 @@ local r = ds[1].clean:check()
 assert(r.closed and r.outward, "the clean bone is closed and outward")
 LUA
 # the human femur: its anatomy (landmarks.csv, and the labels of the clean bones) beside params.csv
-"$SRC/scripts/make-population" human-femur "$dir/femur" 2 3 > "$dir/out" 2>&1 || fail "exit $?: $(cat "$dir/out")"
-grep -q "2 human-femur bones written to $dir/femur" "$dir/out" || fail "unexpected output: $(cat "$dir/out")"
-for f in landmarks.csv clean/human-femur-1.ply human-femur-1.stl; do
-  [ -s "$dir/femur/$f" ] || fail "missing femur/$f"
-done
+make human-femur "$dir/femur" 3 landmarks.csv clean/human-femur-1.ply human-femur-1.stl params.csv
 "$BONELAB" - "$dir/femur" <<'LUA' || fail "the femur folder does not load back"
 local ds = assert(dataset.load(...))
 assert(#ds == 2 and ds[2].name == "human-femur-2", "two femurs by name")
