@@ -5,6 +5,8 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "vec3.h"
+
 /* Solves the 4 by 4 symmetric positive definite system A x = b in place (x in b); -1 when singular. */
 static int solve4(double A[16], double b[4]) {
   double scale = A[0] + A[5] + A[10] + A[15];
@@ -37,8 +39,9 @@ int fit_sphere(const double *P, const double *W, size_t n, double centre[3], dou
   for (size_t i = 0; i < n; i++) {
     double w = W ? W[i] : 1;
     if (!(w > 0)) continue;
-    double q[3] = {P[3 * i] - m[0], P[3 * i + 1] - m[1], P[3 * i + 2] - m[2]};
-    double r[4] = {2 * q[0], 2 * q[1], 2 * q[2], 1}, q2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+    double q[3];
+    vec3_sub(q, P + 3 * i, m);
+    double r[4] = {2 * q[0], 2 * q[1], 2 * q[2], 1}, q2 = vec3_dot(q, q);
     spread += w * q2;
     for (int a = 0; a < 4; a++) {
       b[a] += w * r[a] * q2;
@@ -47,12 +50,12 @@ int fit_sphere(const double *P, const double *W, size_t n, double centre[3], dou
   }
   spread = sqrt(spread / sw);
   double c[3], r;
-  if (!(spread > 0) || solve4(A, b) != 0 || !(b[3] + b[0] * b[0] + b[1] * b[1] + b[2] * b[2] > 0)) {
+  if (!(spread > 0) || solve4(A, b) != 0 || !(b[3] + vec3_dot(b, b) > 0)) {
     snprintf(err, BL_ERRLEN, "cannot fit a sphere: the points lie on a plane or a line");
     return -1;
   }
   for (int k = 0; k < 3; k++) c[k] = b[k];
-  r = sqrt(b[3] + c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  r = sqrt(b[3] + vec3_dot(c, c));
   if (!(r < 1e6 * spread)) {
     snprintf(err, BL_ERRLEN, "cannot fit a sphere: the points lie on a plane or a line");
     return -1;
@@ -63,8 +66,10 @@ int fit_sphere(const double *P, const double *W, size_t n, double centre[3], dou
     for (size_t i = 0; i < n; i++) {
       double w = W ? W[i] : 1;
       if (!(w > 0)) continue;
-      double d[3] = {P[3 * i] - m[0] - c[0], P[3 * i + 1] - m[1] - c[1], P[3 * i + 2] - m[2] - c[2]};
-      double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      double d[3];
+      vec3_sub(d, P + 3 * i, m);
+      vec3_sub(d, d, c);
+      double len = vec3_norm(d);
       if (!(len > 0)) continue;
       double row[4] = {-d[0] / len, -d[1] / len, -d[2] / len, -1}, e = len - r;
       for (int a = 0; a < 4; a++) {

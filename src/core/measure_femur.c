@@ -9,6 +9,7 @@
 #include "align_pca.h"
 #include "fit_primitive.h"
 #include "surface_sampling.h"
+#include "vec3.h"
 
 const char *const femur_param_names[FEMUR_NPARAMS + 1] = {
   "length", "head_diameter", "neck_length", "neck_shaft_angle", "anteversion", "offset", "condyle_width",
@@ -54,18 +55,11 @@ int femur_set_labels(mesh_t *m, const int32_t *labels, char err[BL_ERRLEN]) {
 #define DIAPHYSIS_HI 0.8   /* [HI - RAMP, HI], as fractions of the extent along the shaft's first axis */
 #define DIAPHYSIS_RAMP 0.1
 
-static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-static void cross(const double a[3], const double b[3], double r[3]) {
-  r[0] = a[1] * b[2] - a[2] * b[1];
-  r[1] = a[2] * b[0] - a[0] * b[2];
-  r[2] = a[0] * b[1] - a[1] * b[0];
-}
-
+/* v / |v| in place; -1 when v has no direction. */
 static int unit(double v[3]) {
-  double n = sqrt(dot(v, v));
+  double n = vec3_norm(v);
   if (!(n > 0) || !isfinite(n)) return -1;
-  for (int k = 0; k < 3; k++) v[k] /= n;
+  vec3_div(v, v, n);
   return 0;
 }
 
@@ -94,8 +88,9 @@ static void heights(const mesh_t *m, const double c[3], const double a[3], doubl
   *lo = INFINITY, *hi = -INFINITY;
   for (size_t i = 0; i < m->nvertices; i++) {
     const double *v = m->vertices + 3 * i;
-    double d[3] = {v[0] - c[0], v[1] - c[1], v[2] - c[2]};
-    h[i] = dot(d, a);
+    double d[3];
+    vec3_sub(d, v, c);
+    h[i] = vec3_dot(d, a);
     *lo = fmin(*lo, h[i]);
     *hi = fmax(*hi, h[i]);
   }
@@ -116,7 +111,8 @@ static void principal_axis(const mesh_t *m, const int32_t *labels, const double 
   for (size_t i = 0; i < m->nvertices; i++) {
     if (labels[i] != FEMUR_SHAFT) continue;
     double wi = w[i] * (win ? win[i] : 1);
-    double d[3] = {m->vertices[3 * i] - c[0], m->vertices[3 * i + 1] - c[1], m->vertices[3 * i + 2] - c[2]};
+    double d[3];
+    vec3_sub(d, m->vertices + 3 * i, c);
     for (int a = 0; a < 3; a++)
       for (int b = 0; b < 3; b++) C[3 * a + b] += wi * d[a] * d[b];
   }
@@ -134,8 +130,9 @@ static double shaft_axis(const mesh_t *m, const int32_t *labels, const double *w
                          double *win, double c[3], double a[3]) {
   double c0[3], a0[3], lo, hi;
   principal_axis(m, labels, w, NULL, c0, a0);
-  double ch[3] = {head[0] - c0[0], head[1] - c0[1], head[2] - c0[2]};
-  if (dot(a0, ch) < 0)
+  double ch[3];
+  vec3_sub(ch, head, c0);
+  if (vec3_dot(a0, ch) < 0)
     for (int k = 0; k < 3; k++) a0[k] = -a0[k];
   heights(m, c0, a0, win, &lo, &hi);
   double sw = 0;
@@ -191,8 +188,7 @@ static int neck_base(const mesh_t *m, const int32_t *labels, double b[3]) {
       for (int k = 0; k < 3; k++) mid[n][k] = 0.5 * (m->vertices[3 * t[c] + k] + m->vertices[3 * t[d] + k]);
       n++;
     }
-    double len = sqrt((mid[1][0] - mid[0][0]) * (mid[1][0] - mid[0][0]) + (mid[1][1] - mid[0][1]) * (mid[1][1] - mid[0][1]) +
-                      (mid[1][2] - mid[0][2]) * (mid[1][2] - mid[0][2]));
+    double len = vec3_dist(mid[1], mid[0]);
     for (int k = 0; k < 3; k++) sum[k] += len * 0.5 * (mid[0][k] + mid[1][k]);
     total += len;
   }
@@ -229,19 +225,16 @@ static double section_area(const sections_t *s, double t) {
       n++;
     }
     if (n != 2) continue;
-    double e1[3], e2[3], nf[3], d[3], dxa[3], cr[3];
-    for (int k = 0; k < 3; k++) {
-      e1[k] = V[3 * f[1] + k] - V[3 * f[0] + k];
-      e2[k] = V[3 * f[2] + k] - V[3 * f[0] + k];
-      d[k] = pts[1][k] - pts[0][k];
-    }
-    cross(e1, e2, nf);
-    cross(d, a, dxa);
+    double nf[3], d[3], dxa[3], cr[3];
+    vec3_triangle_normal(nf, V + 3 * f[0], V + 3 * f[1], V + 3 * f[2]);
+    vec3_sub(d, pts[1], pts[0]);
+    vec3_cross(dxa, d, a);
     /* counter-clockwise about a: the outward normal in the plane, d x a, along the face's normal */
-    double sign = dot(dxa, nf) >= 0 ? 1 : -1, p0[3], p1[3];
-    for (int k = 0; k < 3; k++) p0[k] = pts[0][k] - s->ref[k], p1[k] = pts[1][k] - s->ref[k];
-    cross(p0, p1, cr);
-    area += 0.5 * sign * dot(cr, a);
+    double sign = vec3_dot(dxa, nf) >= 0 ? 1 : -1, p0[3], p1[3];
+    vec3_sub(p0, pts[0], s->ref);
+    vec3_sub(p1, pts[1], s->ref);
+    vec3_cross(cr, p0, p1);
+    area += 0.5 * sign * vec3_dot(cr, a);
   }
   return area;
 }
@@ -320,7 +313,7 @@ static void extent(const mesh_t *m, const int32_t *labels, int r1, int r2, const
   *lo = INFINITY, *hi = -INFINITY;
   for (size_t i = 0; i < m->nvertices; i++) {
     if (labels[i] != r1 && labels[i] != r2) continue;
-    double v = dot(m->vertices + 3 * i, e);
+    double v = vec3_dot(m->vertices + 3 * i, e);
     if (v < *lo) *lo = v;
     if (v > *hi) *hi = v;
   }
@@ -357,18 +350,19 @@ int measure_femur(const mesh_t *m, const int32_t *labels, femur_measurement_t *o
              DIAPHYSIS_LO + DIAPHYSIS_RAMP, DIAPHYSIS_HI - DIAPHYSIS_RAMP);
     goto done;
   }
-  double ch[3] = {hc[0] - cs[0], hc[1] - cs[1], hc[2] - cs[2]};
-  if (dot(a, ch) < 0)
+  double ch[3];
+  vec3_sub(ch, hc, cs);
+  if (vec3_dot(a, ch) < 0)
     for (int k = 0; k < 3; k++) a[k] = -a[k];
   double kx[3], x[3], y[3];
   for (int k = 0; k < 3; k++) kx[k] = R.centroid[FEMUR_MEDIAL_CONDYLE][k] - R.centroid[FEMUR_LATERAL_CONDYLE][k];
-  double ka = dot(kx, a);
+  double ka = vec3_dot(kx, a);
   for (int k = 0; k < 3; k++) x[k] = kx[k] - ka * a[k];
   if (unit(kx) != 0 || unit(x) != 0) {
     snprintf(err, BL_ERRLEN, "the condyles' centroids lie on the shaft axis: no medio-lateral direction");
     goto done;
   }
-  cross(a, x, y);
+  vec3_cross(y, a, x);
   if (neck_base(m, labels, b) != 0) {
     snprintf(err, BL_ERRLEN, "the neck region borders neither the shaft nor a trochanter");
     goto done;
@@ -377,19 +371,20 @@ int measure_femur(const mesh_t *m, const int32_t *labels, femur_measurement_t *o
   double zmin, zmax;
   heights(m, cs, a, h, &zmin, &zmax);
   for (size_t i = 0; i < m->nvertices; i++) h[i] -= zmin;
-  double *P = out->params, origin[3], n[3] = {hc[0] - b[0], hc[1] - b[1], hc[2] - b[2]};
+  double *P = out->params, origin[3], n[3];
+  vec3_sub(n, hc, b);
   for (int k = 0; k < 3; k++) origin[k] = cs[k] + zmin * a[k];
   P[FEMUR_LENGTH] = zmax - zmin;
   P[FEMUR_HEAD_DIAMETER] = 2 * r;
-  P[FEMUR_NECK_LENGTH] = sqrt(dot(n, n));
+  P[FEMUR_NECK_LENGTH] = vec3_norm(n);
   if (unit(n) != 0) {
     snprintf(err, BL_ERRLEN, "the neck base lies at the head centre: no neck axis");
     goto done;
   }
-  P[FEMUR_NECK_SHAFT_ANGLE] = acos(fmax(-1, fmin(1, -dot(n, a)))) * DEG;
-  P[FEMUR_ANTEVERSION] = atan2(dot(n, y), dot(n, x)) * DEG;
-  double along = dot(ch, a), off[3] = {ch[0] - along * a[0], ch[1] - along * a[1], ch[2] - along * a[2]};
-  P[FEMUR_OFFSET] = sqrt(dot(off, off));
+  P[FEMUR_NECK_SHAFT_ANGLE] = acos(fmax(-1, fmin(1, -vec3_dot(n, a)))) * DEG;
+  P[FEMUR_ANTEVERSION] = atan2(vec3_dot(n, y), vec3_dot(n, x)) * DEG;
+  double along = vec3_dot(ch, a), off[3] = {ch[0] - along * a[0], ch[1] - along * a[1], ch[2] - along * a[2]};
+  P[FEMUR_OFFSET] = vec3_norm(off);
   double lo, hi;
   extent(m, labels, FEMUR_MEDIAL_CONDYLE, FEMUR_LATERAL_CONDYLE, x, &lo, &hi);
   P[FEMUR_CONDYLE_WIDTH] = hi - lo;
@@ -402,7 +397,7 @@ int measure_femur(const mesh_t *m, const int32_t *labels, femur_measurement_t *o
   const double *rows[3] = {x, y, a};
   for (int i = 0; i < 3; i++) {
     for (int k = 0; k < 3; k++) out->frame[4 * i + k] = rows[i][k];
-    out->frame[4 * i + 3] = -dot(rows[i], origin);
+    out->frame[4 * i + 3] = -vec3_dot(rows[i], origin);
   }
   out->frame[15] = 1;
   memcpy(out->shaft_centre, cs, sizeof out->shaft_centre);
@@ -419,11 +414,6 @@ done:
 
 /* ---- landmarks ---- */
 
-static double dist2(const double *p, const double *q) {
-  double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
-  return dot(d, d);
-}
-
 int measure_femur_landmarks(const mesh_t *m, const int32_t *labels, const femur_measurement_t *ms,
                             uint32_t L[FEMUR_NLANDMARKS], char err[BL_ERRLEN]) {
   (void)err;
@@ -436,7 +426,7 @@ int measure_femur_landmarks(const mesh_t *m, const int32_t *labels, const femur_
   for (int k = 0; k < 3; k++) mean[k] /= (double)m->nvertices;
   double best = INFINITY;
   for (size_t i = 0; i < m->nvertices; i++) {
-    double d = dist2(V + 3 * i, mean);
+    double d = vec3_dist2(V + 3 * i, mean);
     if (d < best) best = d, L[FEMUR_LM_CENTRE] = (uint32_t)i;
   }
   const double *c = V + 3 * (size_t)L[FEMUR_LM_CENTRE], *a = ms->shaft_axis, *cs = ms->shaft_centre;
@@ -454,16 +444,18 @@ int measure_femur_landmarks(const mesh_t *m, const int32_t *labels, const femur_
     int l = labels[i];
     for (size_t q = 0; q < sizeof far_from_centre / sizeof *far_from_centre; q++)
       if (l == far_from_centre[q][1]) {
-        double d = dist2(v, c);
+        double d = vec3_dist2(v, c);
         if (d > score[far_from_centre[q][0]]) score[far_from_centre[q][0]] = d, L[far_from_centre[q][0]] = (uint32_t)i;
       }
     if (l == FEMUR_LESSER_TROCHANTER) {
-      double d[3] = {v[0] - cs[0], v[1] - cs[1], v[2] - cs[2]}, t = dot(d, a);
-      double off = dot(d, d) - t * t;
+      double d[3];
+      vec3_sub(d, v, cs);
+      double t = vec3_dot(d, a);
+      double off = vec3_dot(d, d) - t * t;
       if (off > score[FEMUR_LM_LESSER_TROCHANTER_TIP]) score[FEMUR_LM_LESSER_TROCHANTER_TIP] = off, L[FEMUR_LM_LESSER_TROCHANTER_TIP] = (uint32_t)i;
     }
     if (l == FEMUR_MEDIAL_CONDYLE || l == FEMUR_LATERAL_CONDYLE) {
-      double vx = dot(v, x);
+      double vx = vec3_dot(v, x);
       if (vx > score[FEMUR_LM_MEDIAL_EPICONDYLE]) score[FEMUR_LM_MEDIAL_EPICONDYLE] = vx, L[FEMUR_LM_MEDIAL_EPICONDYLE] = (uint32_t)i;
       if (-vx > score[FEMUR_LM_LATERAL_EPICONDYLE]) score[FEMUR_LM_LATERAL_EPICONDYLE] = -vx, L[FEMUR_LM_LATERAL_EPICONDYLE] = (uint32_t)i;
     }
@@ -476,7 +468,7 @@ int measure_femur_landmarks(const mesh_t *m, const int32_t *labels, const femur_
         int r1 = femur_boundary_pairs[q][0], r2 = femur_boundary_pairs[q][1];
         uint32_t v = labels[i] == r1 && labels[j] == r2 ? i : labels[j] == r1 && labels[i] == r2 ? j : FEMUR_NO_LANDMARK;
         if (v == FEMUR_NO_LANDMARK) continue;
-        double d = dist2(V + 3 * (size_t)v, c);
+        double d = vec3_dist2(V + 3 * (size_t)v, c);
         if (d > score[FEMUR_LM_BOUNDARIES + q]) score[FEMUR_LM_BOUNDARIES + q] = d, L[FEMUR_LM_BOUNDARIES + q] = v;
       }
     }

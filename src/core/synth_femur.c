@@ -9,6 +9,7 @@
 
 #include "mesh_transform.h"
 #include "smooth_noise.h"
+#include "vec3.h"
 
 #define PI 3.14159265358979323846
 #define RAD (PI / 180)
@@ -232,8 +233,8 @@ static void spine(const geom_t *g, double sg, double C[3], double *psi) {
 
 /* v turned by psi about the unit axis b (Rodrigues), into r. */
 static void turn(const double b[3], double psi, const double v[3], double r[3]) {
-  double c = cos(psi), sn = sin(psi), bv = b[0] * v[0] + b[1] * v[1] + b[2] * v[2];
-  double bxv[3] = {b[1] * v[2] - b[2] * v[1], b[2] * v[0] - b[0] * v[2], b[0] * v[1] - b[1] * v[0]};
+  double c = cos(psi), sn = sin(psi), bv = vec3_dot(b, v), bxv[3];
+  vec3_cross(bxv, b, v);
   for (int k = 0; k < 3; k++) r[k] = v[k] * c + bxv[k] * sn + b[k] * bv * (1 - c);
 }
 

@@ -154,17 +154,12 @@ mesh_t *synth_punch_holes(const mesh_t *m, int count, double radius, uint64_t se
       g++;
     }
   /* label sets follow the vertices kept (a region stays the region it was); fields describe a surface */
+  int32_t *values = arena_alloc(&a, used, sizeof *values);
   for (size_t s = 0; s < m->nlabels; s++) {
     const mesh_labels_t *l = m->labels + s;
-    int32_t *values = malloc((used ? used : 1) * sizeof *values);
-    int status = values ? 0 : -1;
-    if (values) {
-      for (size_t i = 0; i < nv; i++)
-        if (remap[i] != UINT32_MAX) values[remap[i]] = l->values[i];
-      status = mesh_set_labels(out, l->name, values, l->names, l->nnames, err);
-    }
-    free(values);
-    if (status != 0) {
+    for (size_t i = 0; values && i < nv; i++)
+      if (remap[i] != UINT32_MAX) values[remap[i]] = l->values[i];
+    if (!values || mesh_set_labels(out, l->name, values, l->names, l->nnames, err) != 0) {
       snprintf(err, BL_ERRLEN, "not enough memory");
       mesh_free(out);
       out = NULL;

@@ -9,6 +9,7 @@
 #include "rng.h"
 #include "synth_femur.h"
 #include "test.h"
+#include "vec3.h"
 
 static int make(const double *P, size_t vertices, double variation, uint64_t seed, synth_femur_t *f) {
   synth_femur_options_t o;
@@ -52,18 +53,22 @@ static void check_valid(const mesh_t *m) {
 
 /* ---- does the surface cross itself? Every edge against the faces near it that it does not touch ---- */
 
+/* Whether the segment pq crosses the triangle abc strictly inside it (Moeller and Trumbore). */
 static int segment_hits_triangle(const double *p, const double *q, const double *a, const double *b, const double *c) {
   double e1[3], e2[3], d[3], s[3], h[3], qv[3];
-  for (int k = 0; k < 3; k++) e1[k] = b[k] - a[k], e2[k] = c[k] - a[k], d[k] = q[k] - p[k], s[k] = p[k] - a[k];
-  h[0] = d[1] * e2[2] - d[2] * e2[1], h[1] = d[2] * e2[0] - d[0] * e2[2], h[2] = d[0] * e2[1] - d[1] * e2[0];
-  double det = e1[0] * h[0] + e1[1] * h[1] + e1[2] * h[2];
+  vec3_sub(e1, b, a);
+  vec3_sub(e2, c, a);
+  vec3_sub(d, q, p);
+  vec3_sub(s, p, a);
+  vec3_cross(h, d, e2);
+  double det = vec3_dot(e1, h);
   if (fabs(det) < 1e-14) return 0;
-  double u = (s[0] * h[0] + s[1] * h[1] + s[2] * h[2]) / det;
+  double u = vec3_dot(s, h) / det;
   if (u < 0 || u > 1) return 0;
-  qv[0] = s[1] * e1[2] - s[2] * e1[1], qv[1] = s[2] * e1[0] - s[0] * e1[2], qv[2] = s[0] * e1[1] - s[1] * e1[0];
-  double v = (d[0] * qv[0] + d[1] * qv[1] + d[2] * qv[2]) / det;
+  vec3_cross(qv, s, e1);
+  double v = vec3_dot(d, qv) / det;
   if (v < 0 || u + v > 1) return 0;
-  double t = (e2[0] * qv[0] + e2[1] * qv[1] + e2[2] * qv[2]) / det;
+  double t = vec3_dot(e2, qv) / det;
   return t > 0 && t < 1;
 }
 
