@@ -66,20 +66,7 @@ static const int32_t *check_femur_labels(lua_State *L, int arg, const mesh_t *m)
     if (!set) lua_pushfstring(L, "the mesh has no label set '%s' (give the labels, or set them with m:set_labels)", name);
     return set ? set->values : NULL;
   }
-  luaL_checktype(L, arg, LUA_TTABLE);
-  lua_Integer n = (lua_Integer)luaL_len(L, arg);
-  if (n != (lua_Integer)m->nvertices)
-    luaL_argerror(L, arg, lua_pushfstring(L, "%I labels for a mesh of %I vertices", n, (lua_Integer)m->nvertices));
-  int32_t *labels = bl_scratch(L, m->nvertices, sizeof *labels);
-  for (lua_Integer i = 1; i <= n; i++) {
-    int isint;
-    lua_Integer v = (lua_geti(L, arg, i), lua_tointegerx(L, -1, &isint));
-    if (!isint) luaL_argerror(L, arg, lua_pushfstring(L, "label %I is not an integer", i));
-    if (v < INT32_MIN || v > INT32_MAX) v = -1; /* out of range: measure_femur says so */
-    labels[i - 1] = (int32_t)v;
-    lua_pop(L, 1);
-  }
-  return labels;
+  return lmesh_checklabels(L, arg, m);
 }
 
 /* measure.femur(m [, labels]) -> params, {frame =, landmarks =, head_centre =, neck_base =, shaft_centre =,

@@ -474,6 +474,16 @@ static int32_t checklabel(lua_State *L, int arg, lua_Integer i) {
   return (int32_t)x;
 }
 
+int32_t *lmesh_checklabels(lua_State *L, int arg, const mesh_t *m) {
+  size_t n = checklength(L, arg, "values");
+  if (n != m->nvertices)
+    luaL_argerror(L, arg, lua_pushfstring(L, "%I labels expected (one per vertex), got %I",
+                                          (lua_Integer)m->nvertices, (lua_Integer)n));
+  int32_t *v = bl_scratch(L, n, sizeof *v);
+  for (size_t i = 0; i < n; i++) v[i] = checklabel(L, arg, (lua_Integer)i + 1);
+  return v;
+}
+
 /* The names table {[label] = "name"} at arg into a scratch array on the stack; returns their count. The
  * names point into the table, which stays on the stack. */
 static size_t checklabelnames(lua_State *L, int arg, mesh_label_name_t **names) {
@@ -508,13 +518,9 @@ static int l_mesh_set_labels(lua_State *L) {
   size_t len;
   const char *name = luaL_checklstring(L, 2, &len);
   luaL_argcheck(L, *name && strlen(name) == len, 2, "label set name must be a non-empty string without NUL");
-  size_t n = checklength(L, 3, "values");
+  luaL_checktype(L, 3, LUA_TTABLE);
   lua_settop(L, 4); /* the scratch arrays go above the arguments */
-  if (n != m->nvertices)
-    luaL_argerror(L, 3, lua_pushfstring(L, "%I labels expected (one per vertex), got %I",
-                                        (lua_Integer)m->nvertices, (lua_Integer)n));
-  int32_t *v = bl_scratch(L, n, sizeof *v);
-  for (size_t i = 0; i < n; i++) v[i] = checklabel(L, 3, (lua_Integer)i + 1);
+  int32_t *v = lmesh_checklabels(L, 3, m);
   mesh_label_name_t *names;
   size_t nnames = checklabelnames(L, 4, &names);
   char err[BL_ERRLEN];

@@ -82,7 +82,24 @@ int fit_sphere(const double *P, const double *W, size_t n, double centre[3], dou
     r += g[3];
     if (fabs(g[0]) + fabs(g[1]) + fabs(g[2]) + fabs(g[3]) <= 1e-13 * r) break;
   }
+  if (!(r > 0) || !isfinite(r) || !isfinite(c[0] + c[1] + c[2])) {
+    snprintf(err, BL_ERRLEN, "cannot fit a sphere: the fit did not converge");
+    return -1;
+  }
   for (int k = 0; k < 3; k++) centre[k] = m[k] + c[k];
   *radius = r;
   return 0;
+}
+
+double fit_sphere_rms(const double *P, const double *W, size_t n, const double centre[3], double radius) {
+  double sw = 0, se = 0;
+  for (size_t i = 0; i < n; i++) {
+    double w = W ? W[i] : 1;
+    if (!(w > 0)) continue;
+    double d[3];
+    vec3_sub(d, P + 3 * i, centre);
+    double e = vec3_norm(d) - radius;
+    sw += w, se += w * e * e;
+  }
+  return sw > 0 ? sqrt(se / sw) : 0;
 }

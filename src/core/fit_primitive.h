@@ -1,5 +1,8 @@
-/* fit_primitive: least-squares primitives fitted to weighted points (the second paper fits them to the
- * regions of a segmented femur: a sphere to the head). */
+/* fit_primitive: least-squares geometric primitives fitted to weighted 3-D points (n by 3, row by row), for
+ * any stage that needs one: the second paper fits a sphere to a femur's head region (measure_femur.h).
+ * Weights are n values, those not positive leaving their points out, or NULL for all 1. Each fit minimises
+ * the sum of weighted squared distances from the points to the primitive's surface (the geometric fit, not
+ * an algebraic stand-in), and fails with a message on too few or degenerate points. */
 #ifndef BONELAB_FIT_PRIMITIVE_H
 #define BONELAB_FIT_PRIMITIVE_H
 
@@ -17,6 +20,10 @@ extern "C" {
  * message when there are fewer than 4 points of positive weight or they lie on a plane or a line. */
 int fit_sphere(const double *points, const double *weights, size_t n, double centre[3], double *radius,
                char err[BL_ERRLEN]);
+
+/* The weighted root mean square of |p_i - centre| - radius over the points of positive weight (0 when there
+ * are none): how far the points are from the sphere, for a caller that accepts or rejects a fit. */
+double fit_sphere_rms(const double *points, const double *weights, size_t n, const double centre[3], double radius);
 
 #ifdef __cplusplus
 }

@@ -1,4 +1,5 @@
-/* test_fit_primitive: the least-squares sphere. */
+/* test_fit_primitive: the least-squares sphere and its residual. */
+#include <math.h>
 #include <stdlib.h>
 
 #include "fit_primitive.h"
@@ -52,6 +53,7 @@ static void fitSphereAveragesNoise(void) {
   char err[BL_ERRLEN];
   CHECK(fit_sphere(s->vertices, NULL, s->nvertices, c, &r, err) == 0);
   CHECK_NEAR(r, 25, 0.01);
+  CHECK_NEAR(fit_sphere_rms(s->vertices, NULL, s->nvertices, c, r), 0.1, 0.01); /* the noise's sigma */
   mesh_free(s);
 }
 
@@ -66,6 +68,22 @@ static void fitSphereIgnoresZeroWeights(void) {
   char err[BL_ERRLEN];
   CHECK(fit_sphere(s->vertices, W, s->nvertices, c, &r, err) == 0);
   CHECK_NEAR(r, 10, 1e-9);
+  free(W);
+  mesh_free(s);
+}
+
+/* The residual: 0 on the sphere, the offset of points all off it by the same amount, weights respected. */
+static void fitSphereRmsMeasuresTheDistanceToTheSphere(void) {
+  mesh_t *s = mesh_icosphere(10, 2);
+  double c[3] = {0, 0, 0};
+  CHECK_NEAR(fit_sphere_rms(s->vertices, NULL, s->nvertices, c, 10), 0, 1e-12);
+  CHECK_NEAR(fit_sphere_rms(s->vertices, NULL, s->nvertices, c, 9.5), 0.5, 1e-12);
+  double *W = calloc(s->nvertices, sizeof *W);
+  for (int k = 0; k < 3; k++) s->vertices[k] *= 2; /* vertex 0 at radius 20: 10 from the sphere */
+  CHECK_NEAR(fit_sphere_rms(s->vertices, W, s->nvertices, c, 10), 0, 1e-12); /* no weight: 0 */
+  W[0] = 1, W[1] = 3;
+  CHECK_NEAR(fit_sphere_rms(s->vertices, W, s->nvertices, c, 10), sqrt(100.0 / 4), 1e-12);
+  CHECK(fit_sphere_rms(s->vertices, NULL, s->nvertices, c, 10) > 0.1);
   free(W);
   mesh_free(s);
 }
@@ -89,6 +107,7 @@ int main(void) {
   RUN(fitSphereIsExactOnACap);
   RUN(fitSphereAveragesNoise);
   RUN(fitSphereIgnoresZeroWeights);
+  RUN(fitSphereRmsMeasuresTheDistanceToTheSphere);
   RUN(fitSphereRejectsTooFewOrFlatPoints);
   return TEST_SUMMARY();
 }

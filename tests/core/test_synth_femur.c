@@ -11,6 +11,7 @@
 #include "test.h"
 #include "vec3.h"
 
+/* The femur of P with these options into f: 0, or -1 (a failed check, the reason on stderr). */
 static int make(const double *P, size_t vertices, double variation, uint64_t seed, synth_femur_t *f) {
   synth_femur_options_t o;
   synth_femur_options_defaults(&o);
@@ -20,6 +21,7 @@ static int make(const double *P, size_t vertices, double variation, uint64_t see
   char err[BL_ERRLEN] = "";
   int status = synth_femur(P, &o, f, err);
   if (status != 0) fprintf(stderr, "synth_femur: %s\n", err);
+  CHECK(status == 0);
   return status;
 }
 
@@ -152,10 +154,7 @@ static void femurIsClosedManifoldOutward(void) {
   for (int trial = 0; trial < 4; trial++) {
     double P[FEMUR_NPARAMS];
     synth_femur_t f;
-    if (random_femur(&r, 6000 + 4000 * (size_t)trial, trial % 2 ? 0.04 : 0, (uint64_t)trial + 1, P, &f) != 0) {
-      CHECK(0);
-      continue;
-    }
+    if (random_femur(&r, 6000 + 4000 * (size_t)trial, trial % 2 ? 0.04 : 0, (uint64_t)trial + 1, P, &f) != 0) continue;
     check_valid(f.mesh);
     CHECK(mesh_volume(f.mesh) > 0);
     synth_femur_free(&f);
@@ -171,10 +170,7 @@ static void femurDoesNotCrossItself(void) {
     if (trial == 2) P[FEMUR_NECK_SHAFT_ANGLE] = 145, P[FEMUR_ANTEVERSION] = 35, P[FEMUR_OFFSET] = 34;
     if (trial == 3) P[FEMUR_ANTEVERSION] = -15, P[FEMUR_HEAD_DIAMETER] = 54, P[FEMUR_NECK_LENGTH] = 39;
     synth_femur_t f;
-    if (make(P, 16000, trial == 3 ? 0.05 : 0, 5, &f) != 0) {
-      CHECK(0);
-      continue;
-    }
+    if (make(P, 16000, trial == 3 ? 0.05 : 0, 5, &f) != 0) continue;
     size_t hits = self_intersections(f.mesh);
     if (hits) fprintf(stderr, "trial %d: %zu edges cross the surface\n", trial, hits);
     CHECK(hits == 0);
@@ -200,10 +196,7 @@ static void femurHitsItsParameters(void) {
     double P[FEMUR_NPARAMS];
     synth_femur_t f;
     clock_t t0 = clock();
-    if (random_femur(&r, trial % 4 ? 8000 : 16000, trial % 2 ? 0.03 : 0, (uint64_t)trial + 100, P, &f) != 0) {
-      CHECK(0);
-      continue;
-    }
+    if (random_femur(&r, trial % 4 ? 8000 : 16000, trial % 2 ? 0.03 : 0, (uint64_t)trial + 100, P, &f) != 0) continue;
     seconds += (double)(clock() - t0) / CLOCKS_PER_SEC;
     made++;
     femur_measurement_t ms;
@@ -227,10 +220,7 @@ static void femurAnatomyIsWhereTheFrameSaysItIs(void) {
   double P[FEMUR_NPARAMS];
   synth_femur_defaults(440, P);
   synth_femur_t f;
-  if (make(P, 16000, 0, 1, &f) != 0) {
-    CHECK(0);
-    return;
-  }
+  if (make(P, 16000, 0, 1, &f) != 0) return;
   const double *V = f.mesh->vertices;
   const uint32_t *L = f.landmarks;
   double lo[3], hi[3];
@@ -274,10 +264,7 @@ static void femurLabelsCoverEveryVertexInConnectedRegions(void) {
   for (int trial = 0; trial < 3; trial++) {
     double P[FEMUR_NPARAMS];
     synth_femur_t f;
-    if (random_femur(&r, trial ? 4000 : 16000, 0.02, 3, P, &f) != 0) {
-      CHECK(0);
-      continue;
-    }
+    if (random_femur(&r, trial ? 4000 : 16000, 0.02, 3, P, &f) != 0) continue;
     for (size_t i = 0; i < f.mesh->nvertices; i++) CHECK(f.labels[i] >= FEMUR_HEAD && f.labels[i] <= FEMUR_NREGIONS);
     /* the mesh carries them as its label set, the regions named */
     const mesh_labels_t *set = mesh_get_labels(f.mesh, FEMUR_LABELS);
@@ -296,10 +283,7 @@ static void femurLandmarksAreVerticesOfTheirRegions(void) {
   double P[FEMUR_NPARAMS];
   synth_femur_defaults(420, P);
   synth_femur_t f;
-  if (make(P, 12000, 0.03, 9, &f) != 0) {
-    CHECK(0);
-    return;
-  }
+  if (make(P, 12000, 0.03, 9, &f) != 0) return;
   const uint32_t *L = f.landmarks;
   for (int k = 0; k < FEMUR_NLANDMARKS; k++) CHECK(L[k] < f.mesh->nvertices);
   CHECK(f.labels[L[FEMUR_LM_CENTRE]] == FEMUR_SHAFT); /* the paper: the centre falls in the shaft */

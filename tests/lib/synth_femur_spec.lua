@@ -181,12 +181,12 @@ helper.checkerr("bad argument #1 to 'long_bone' (unknown preset 'cow' (known: ch
 helper.checkerr("cannot make a femur with these parameters", synth.femur, {neck_length = 78, offset = 16},
                 {vertices = 3000})
 helper.checkerr("(bonelab.mesh expected, got table)", measure.femur, {}, {})
-helper.checkerr("bad argument #2 to 'femur' (5 labels for a mesh of " .. #m .. " vertices)",
+helper.checkerr("bad argument #2 to 'femur' (" .. #m .. " labels expected (one per vertex), got 5)",
                 function() local r = measure.femur(m, {1, 2, 3, 4, 5}) return r end)
 local bad = {}
 for i = 1, #labels do bad[i] = labels[i] end
 bad[7] = 2.5
-helper.checkerr("(label 7 is not an integer)", measure.femur, m, bad)
+helper.checkerr("(label 7 is not an integer (2.5))", measure.femur, m, bad)
 bad[7] = 12
 helper.checkfail("vertex 7 has label 12, which is not a femur region (0 to 7)", measure.femur(m, bad))
 for i = 1, #labels do bad[i] = labels[i] == 1 and 0 or labels[i] end
