@@ -160,7 +160,7 @@ mesh_t *synth_punch_holes(const mesh_t *m, int count, double radius, uint64_t se
     for (size_t i = 0; values && i < nv; i++)
       if (remap[i] != UINT32_MAX) values[remap[i]] = l->values[i];
     if (!values || mesh_set_labels(out, l->name, values, l->names, l->nnames, err) != 0) {
-      snprintf(err, BL_ERRLEN, "not enough memory");
+      if (!values) snprintf(err, BL_ERRLEN, "not enough memory");
       mesh_free(out);
       out = NULL;
       goto done;

@@ -119,7 +119,6 @@ static void noiseMovesAlongTheNormalsBySeed(void) {
   mesh_free(z);
 }
 
-/* No hole: a copy with every face; m itself is never changed. */
 /* A label set follows the vertices that holes leave: each kept vertex keeps its label, and the names stay. */
 static void holesKeepLabelSets(void) {
   mesh_t *m = bone(SYNTH_STYLE_FEMUR, 200, 6000, 0, 1);
@@ -143,6 +142,7 @@ static void holesKeepLabelSets(void) {
   mesh_free(m);
 }
 
+/* No hole: a copy with every face; m itself is never changed. */
 static void noHolesIsACopy(void) {
   mesh_t *m = mesh_icosphere(10, 2), *before = mesh_copy(m);
   char err[BL_ERRLEN];

@@ -133,6 +133,17 @@ for v = 1, 7 do assert(seen[v], synth.femur_regions[v]) end
 local again = synth.population("human-femur", {n = 2, seed = 5, vertices = 5000, pose = true, noise = 0.05, holes = 4})
 assert(again[2].params.offset == scans[2].params.offset and #again[2].mesh == #scans[2].mesh)
 
+-- resampled to other vertex counts: each bone its own count, its labels and landmarks of that mesh
+local mixed = synth.population("human-femur", {n = 2, seed = 4, vertices = {3000, 6000}, variation = 0})
+assert(#mixed[1].clean ~= #mixed[2].clean)
+for i = 1, 2 do
+  local s = mixed[i]
+  assert(#s.labels == #s.clean and #s.clean >= 2940 and #s.clean <= 6120)
+  for k, v in pairs(s.landmarks) do assert(v >= 1 and v <= #s.clean, k) end
+  local q = assert(measure.femur(s.clean))
+  for _, k in ipairs(synth.femur_names) do helper.near(q[k], s.params[k], 0.1) end
+end
+
 -- saved and loaded back: params, landmarks, and the labels (the clean femurs as PLY, a label set each)
 local dir = helper.tmpdir()
 assert(scans:save(dir))
@@ -146,6 +157,8 @@ for i = 1, 2 do
   local q = assert(measure.femur(back[i].clean)) -- the PLY's float coordinates: within 1e-4 mm
   for _, k in ipairs(synth.femur_names) do helper.near(q[k], scans[i].params[k], 0.1) end
 end
+-- the labels are an int vertex property of the clean PLY, named as the label set
+assert(helper.read(dir .. "/clean/human-femur-1.ply"):find("\nproperty float z\nproperty int regions\n", 1, true))
 local csv = helper.read(dir .. "/landmarks.csv")
 assert(csv:find("^name,landmark,vertex,x,y,z\nhuman%-femur%-1,centre,%d+,"))
 -- a long-bone dataset has no landmarks file
