@@ -8,6 +8,7 @@
 
 #include "align_pca.h"
 #include "fit_primitive.h"
+#include "smoothstep.h"
 #include "surface_sampling.h"
 #include "vec3.h"
 
@@ -120,8 +121,6 @@ static void principal_axis(const mesh_t *m, const int32_t *labels, const double 
   align_eigen3(C, values, vectors);
   for (int k = 0; k < 3; k++) axis[k] = vectors[2][k];
 }
-
-static double smoothstep(double x) { return x <= 0 ? 0 : x >= 1 ? 1 : x * x * (3 - 2 * x); }
 
 /* The shaft axis on the diaphysis (measure_femur.h): the shaft's principal axis a0, then again with the
  * vertices weighted by a window of their height along a0 (directed toward the head). win is scratch

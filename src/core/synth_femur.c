@@ -9,6 +9,7 @@
 
 #include "mesh_transform.h"
 #include "smooth_noise.h"
+#include "smoothstep.h"
 #include "vec3.h"
 
 #define PI 3.14159265358979323846
@@ -17,17 +18,9 @@
 /* ---- smooth steps and lobes ---- */
 
 static double clamp01(double x) { return x < 0 ? 0 : x > 1 ? 1 : x; }
-static double smooth(double x) { /* C2: 6x^5 - 15x^4 + 10x^3 on [0, 1] */
-  x = clamp01(x);
-  return x * x * x * (x * (6 * x - 15) + 10);
-}
-static double smooth_slope(double x) { /* its derivative */
-  if (x <= 0 || x >= 1) return 0;
-  return 30 * x * x * (x - 1) * (x - 1);
-}
 /* 0 before a, rising to 1 at p, falling to 0 at b (a < p < b), flat at its peak */
 static double rise_fall(double x, double a, double p, double b) {
-  return x < p ? smooth((x - a) / (p - a)) : 1 - smooth((x - p) / (b - p));
+  return x < p ? smootherstep((x - a) / (p - a)) : 1 - smootherstep((x - p) / (b - p));
 }
 /* an angular lobe about th0, 1 there, of width about 1 / sqrt(kappa) radians */
 static double lobe(double th, double th0, double kappa) { return exp(kappa * (cos(th - th0) - 1)); }
@@ -204,7 +197,7 @@ static void bend_integral(const shape_t *s, double bend, double t, double *reach
   double h = 0.5 * t, r = 0, z = 0;
   for (int k = 0; k < 8; k++) {
     double x = k < 4 ? -gl_x[k] : gl_x[k - 4], w = gl_w[k < 4 ? k : k - 4];
-    double psi = s->tilt * smooth((h + h * x) / bend);
+    double psi = s->tilt * smootherstep((h + h * x) / bend);
     r += w * sin(psi);
     z += w * cos(psi);
   }
@@ -215,7 +208,7 @@ static void bend_integral(const shape_t *s, double bend, double t, double *reach
 /* The spine at station sg: its point and the angle of its tangent from +z (toward dh). */
 static void spine(const geom_t *g, double sg, double C[3], double *psi) {
   const shape_t *s = &g->s;
-  double ramp = SHIFT_SPAN * g->bend, shift = s->shift * smooth((sg - (g->sb0 - ramp)) / ramp);
+  double ramp = SHIFT_SPAN * g->bend, shift = s->shift * smootherstep((sg - (g->sb0 - ramp)) / ramp);
   if (sg <= g->sb0) {
     C[0] = shift * g->dh[0], C[1] = shift * g->dh[1], C[2] = g->depth + sg, *psi = 0;
   } else if (sg <= g->sb1) {
@@ -223,7 +216,7 @@ static void spine(const geom_t *g, double sg, double C[3], double *psi) {
     bend_integral(s, g->bend, sg - g->sb0, &reach, &rise);
     reach += shift;
     C[0] = reach * g->dh[0], C[1] = reach * g->dh[1], C[2] = g->depth + g->sb0 + rise;
-    *psi = s->tilt * smooth((sg - g->sb0) / g->bend);
+    *psi = s->tilt * smootherstep((sg - g->sb0) / g->bend);
   } else {
     double t = sg - g->sb1, st = sin(s->tilt), ct = cos(s->tilt);
     C[0] = g->cb1[0] + t * st * g->dh[0], C[1] = g->cb1[1] + t * st * g->dh[1], C[2] = g->cb1[2] + t * ct;
@@ -279,13 +272,13 @@ static double superellipse(double th, double A, double B, double p) {
 static double distal_radius(const geom_t *g, double u, double th) {
   const shape_t *s = &g->s;
   /* the width holds longer than the posterior bulge of the condyles, which ends in a shelf */
-  double w = 1 - smooth((u - 0.05) / 0.75), wp = 1 - smooth(u / 0.42), r0 = shaft_radius(s, 0);
+  double w = 1 - smootherstep((u - 0.05) / 0.75), wp = 1 - smootherstep(u / 0.42), r0 = shaft_radius(s, 0);
   double side = s->ap_lat + (s->ap_med - s->ap_lat) * 0.5 * (1 + cos(th));
   double A = w * s->half_width + (1 - w) * r0;
   double Ba = w * 0.36 * side + (1 - w) * r0, Bp = wp * 0.64 * side + (1 - wp) * r0;
   double B = Ba * 0.5 * (1 + sin(th)) + Bp * 0.5 * (1 - sin(th));
   double rho = superellipse(th, A, B, 2 + 0.9 * w);
-  double notch = 0.62 * (1 - smooth(u / 0.5)) * lobe(th, -PI / 2, 4);
+  double notch = 0.62 * (1 - smootherstep(u / 0.5)) * lobe(th, -PI / 2, 4);
   double groove = 0.06 * w * lobe(th, PI / 2, 20);
   return rho * (1 - notch - groove);
 }
@@ -299,7 +292,7 @@ static double shaft_part_radius(const geom_t *g, double u, double th) {
 /* The trochanteric part: the top of the shaft turning into the neck, with both trochanters. */
 static double troch_radius(const geom_t *g, double u, double th) {
   double uturn = TROCH_STRAIGHT / (1 + TROCH_STRAIGHT);
-  double v = smooth((u - uturn) / (1 - uturn));
+  double v = smootherstep((u - uturn) / (1 - uturn));
   double A = g->rtop + (NECK_FLARE * g->rsi - g->rtop) * v;
   double B = g->rtop + (NECK_FLARE * g->rap - g->rtop) * v + 0.30 * g->rtop * sin(PI * u) * sin(PI * u);
   double rho = superellipse(th, A, B, 2);
@@ -313,12 +306,12 @@ static double troch_radius(const geom_t *g, double u, double th) {
 static double neck_radius(const geom_t *g, double sg, double th) {
   double R = g->s.head_r, d = g->sh - sg, dj = g->sh - g->sj, df = dj + 0.55 * (g->s.neck - dj), k = 0.35 * R;
   /* the neck is narrowest two thirds of the way from its base to the head */
-  double flare = 1 + (NECK_FLARE - 1) * (1 - smooth((g->s.neck - d) / (0.67 * (g->s.neck - dj))));
+  double flare = 1 + (NECK_FLARE - 1) * (1 - smootherstep((g->s.neck - d) / (0.67 * (g->s.neck - dj))));
   double sphere = d < R ? sqrt(R * R - d * d) : 0, neck = flare * superellipse(th, g->rsi, g->rap, 2);
   /* a smooth maximum that is the maximum where the two differ by k or more (so the neck's base is the
    * trochanteric part's end exactly) */
   double h = fmax(k - fabs(sphere - neck), 0) / k, smax = fmax(sphere, neck) + 0.25 * k * h * h;
-  double w = smooth((df - d) / (df - dj));
+  double w = smootherstep((df - d) / (df - dj));
   return (1 - w) * smax + w * sphere;
 }
 
@@ -327,7 +320,7 @@ static double neck_radius(const geom_t *g, double sg, double th) {
 static double cap_depth(const geom_t *g, double x, double y) {
   const shape_t *s = &g->s;
   double b = 0.5 * (s->ap_med + s->ap_lat), gx = x / (0.28 * s->half_width);
-  double behind = 0.35 + 0.65 * smooth((0.25 - y / b) / 0.6);
+  double behind = 0.35 + 0.65 * smootherstep((0.25 - y / b) / 0.6);
   return 1 - 0.70 * exp(-gx * gx) * behind + 0.12 * x / s->half_width;
 }
 
@@ -360,7 +353,7 @@ static int build(const geom_t *g, const layout_t *l, const double *eps, double *
         P[0] = rho * cos(th), P[1] = rho * sin(th), P[2] = g->depth + u * g->sd;
         break;
       case PART_SHAFT: { /* horizontal sections about the spine (a shear where it shifts) */
-        double a = th + s->azimuth * smooth(u);
+        double a = th + s->azimuth * smootherstep(u);
         spine(g, g->sd + u * (g->st - g->sd), C, &psi);
         rho = shaft_part_radius(g, u, th) * (1 + e);
         P[0] = C[0] + rho * cos(a), P[1] = C[1] + rho * sin(a), P[2] = C[2];
@@ -370,7 +363,7 @@ static int build(const geom_t *g, const layout_t *l, const double *eps, double *
         double sg = g->st + u * (g->sb1 - g->st);
         spine(g, sg, C, &psi);
         rho = troch_radius(g, u, th) * (1 + e);
-        double kappa = s->tilt * smooth_slope((sg - g->sb0) / g->bend) / g->bend;
+        double kappa = s->tilt * smootherstep_slope((sg - g->sb0) / g->bend) / g->bend;
         if (rho * cos(th) * kappa > 0.9) folded = 1;
         turn(g->bn, psi, local, dir);
         for (int k = 0; k < 3; k++) P[k] = C[k] + rho * dir[k];

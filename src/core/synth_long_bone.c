@@ -9,6 +9,7 @@
 #include "measure_long_bone.h"
 #include "mesh_transform.h"
 #include "smooth_noise.h"
+#include "smoothstep.h"
 const char *const synth_style_names[SYNTH_NSTYLES + 1] = {"metatarsus", "femur", NULL};
 
 #define PI 3.14159265358979323846
@@ -63,12 +64,6 @@ static double cap_factor(synth_style_t style, int head, double x, double y) {
   }
   if (!head) return 1 - 0.45 * gauss2(x, 0, 0.22); /* the groove between the condyles */
   return 0.3 + 1.1 * gauss2(x + 1.0, y, 0.85) + 0.35 * gauss2(x - 0.8, y + 0.1, 0.45); /* head, trochanter */
-}
-
-static double smoothstep(double x) {
-  if (x <= 0) return 0;
-  if (x >= 1) return 1;
-  return x * x * (3 - 2 * x);
 }
 
 /* The integral of smoothstep over [0, x]: a ramp that starts with zero slope and ends with slope 1. */
