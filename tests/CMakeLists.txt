@@ -94,6 +94,7 @@ bonelab_c_test(test_process)
 bonelab_c_test(test_fs_tree)
 bonelab_lua_spec(bind experiment_core_spec)
 bonelab_lua_spec(lib cells_spec)
+bonelab_lua_spec(lib progress_spec)
 
 # the human femur of the second paper: its generator, its measurement, the sphere fit
 bonelab_c_test(test_fit_primitive)

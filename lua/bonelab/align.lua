@@ -4,6 +4,9 @@
 local core = require "bonelab.align_core"
 local mesh = require "bonelab.mesh"
 local dataset = require "bonelab.dataset"
+local progress = require "bonelab.progress"
+local hash = require("bonelab.model_core").hash
+local to_text = require("bonelab.store").to_text
 
 local align = {pca = core.pca, icp = core.icp}
 
@@ -39,7 +42,10 @@ end
 local icp_options = {trim = true, samples = true, iterations = true, tolerance = true, scale = true, margin = true}
 
 -- align.dataset(ds [, {reference = 1 | mesh, proximal = "moment" | "plateau", mirror = "auto" | false,
---                      ...icp options}]) -> aligned, report
+--                      cache =, quiet =, ...icp options}]) -> aligned, report
+-- cache: an object with get(key) and put(key, value) (a model.cache): each sample's transform is kept in it
+-- by content (the sample's mesh, the reference, the options), so a second alignment of the same data is a
+-- look-up. quiet: no progress on stderr.
 function align.dataset(ds, opts)
   local why = dataset.invalid(ds)
   if why then error("bad argument #1 to 'dataset' (" .. why .. ")", 2) end
@@ -48,7 +54,7 @@ function align.dataset(ds, opts)
   local icp = {}
   for k, v in pairs(opts) do
     if icp_options[k] then icp[k] = v
-    elseif k ~= "reference" and k ~= "mirror" and k ~= "proximal" then
+    elseif k ~= "reference" and k ~= "mirror" and k ~= "proximal" and k ~= "cache" and k ~= "quiet" then
       error(string.format("bad argument #2 to 'dataset' (unknown option '%s')", tostring(k)), 2)
     end
   end
@@ -78,17 +84,34 @@ function align.dataset(ds, opts)
   else
     error("bad argument #2 to 'dataset' (option 'reference' must be a sample index or a mesh)", 2)
   end
+  local cache = opts.cache
+  if cache ~= nil and not (type(cache) == "table" and type(cache.get) == "function" and type(cache.put) == "function") then
+    error("bad argument #2 to 'dataset' (option 'cache': an object with get and put expected, such as a model.cache)", 2)
+  end
+  local fixed_key = cache and hash(fixed) .. "|" .. to_text(icp)
   local samples, report = {}, {}
+  local p = progress.new("aligning", n, {unit = "samples", quiet = opts.quiet})
   for i = 1, n do
     local s = ds[i]
     local M, rms, iterations, info
+    local key = cache and i ~= refidx and "align|" .. hash(s.mesh) .. "|" .. fixed_key
+    local kept = key and cache:get(key)
     if i == refidx then
       M, rms, iterations, info = refM, 0, 0, {mirrored = false}
+    elseif kept then
+      M, rms, iterations, info = kept.transform, kept.rms, kept.iterations, {mirrored = kept.mirrored}
     else
       local ok, a, b, c, d = pcall(core.icp, s.mesh, fixed, icp)
-      if not ok then error(string.format("cannot align sample '%s': %s", tostring(s.name), a), 2) end
+      if not ok then
+        -- Ctrl-C: the samples aligned so far are kept in the cache
+        if cache and progress.interrupted(a) then error(p:stopped(a, i - 1), 0) end
+        p:abandon()
+        error(string.format("cannot align sample '%s': %s", tostring(s.name), a), 2)
+      end
       M, rms, iterations, info = a, b, c, d
+      if key then cache:put(key, {transform = M, rms = rms, iterations = iterations, mirrored = info.mirrored}) end
     end
+    p:update(i)
     local m = s.mesh:copy():transform(M)
     local copy = {}
     for k, v in pairs(s) do copy[k] = v end
@@ -98,6 +121,7 @@ function align.dataset(ds, opts)
     samples[i] = copy
     report[i] = copy.alignment
   end
+  p:finish(n)
   if refidx == nil then fixed = nil end
   return dataset.new(samples), report
 end

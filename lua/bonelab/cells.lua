@@ -15,6 +15,7 @@
 local core = require "bonelab.experiment_core"
 local store = require "bonelab.store"
 local argcheck = require "bonelab.argcheck"
+local progress = require "bonelab.progress"
 
 local cells = {}
 
@@ -172,31 +173,6 @@ end
 ------------------------------------------------------------------------------------------------------------
 -- Running.
 
-local function fmt_time(s)
-  s = math.floor(s + 0.5)
-  if s >= 3600 then return string.format("%d:%02d:%02d", s // 3600, s // 60 % 60, s % 60) end
-  return string.format("%d:%02d", s // 60, s % 60)
-end
-
-local function progress(job, label, done, total, start, last, final)
-  if job.quiet then return last end
-  local now = core.now()
-  local tty = core.isatty(io.stderr)
-  if not final and now - last < (tty and 0.2 or 5) then return last end
-  local elapsed = now - start
-  local remaining = done > 0 and elapsed / done * (total - done) or nil
-  local line = string.format("%-9s %4d of %d cells  elapsed %s  remaining %s", label, done, total, fmt_time(elapsed),
-                             remaining and fmt_time(remaining) or "?")
-  if tty then
-    io.stderr:write("\r", line, "\027[K")
-    if final then io.stderr:write("\n") end
-  else
-    io.stderr:write(line, "\n")
-  end
-  io.stderr:flush()
-  return now
-end
-
 local function tail(path)
   local f = io.open(path, "r")
   if not f then return "" end
@@ -208,23 +184,29 @@ end
 local function in_process(job, label, pending, stats)
   local f, err = cells.computer(job.compute, job.task)
   if not f then return nil, err end
-  local start, last = core.now(), -math.huge
-  for k, c in ipairs(pending) do
-    local v
-    v, err = compute_cell(f, c)
-    if v == nil then return nil, err end
-    local ok
-    ok, err = store_cell(job.dir, c, v)
-    if not ok then return nil, err end
-    stats.computed = stats.computed + 1
-    last = progress(job, label, k, #pending, start, last, k == #pending)
+  local p = progress.new(label, #pending, {quiet = job.quiet})
+  local ok, done, why = pcall(function()
+    for k, c in ipairs(pending) do
+      local v, e = compute_cell(f, c)
+      if v == nil then return nil, e end
+      local stored, serr = store_cell(job.dir, c, v)
+      if not stored then return nil, serr end
+      stats.computed = stats.computed + 1
+      p:update(k)
+    end
+    return true
+  end)
+  if ok and done then
+    p:finish(#pending)
+    return true
   end
-  return true
+  if not ok then error(p:stopped(done), 0) end
+  p:abandon()
+  return nil, why
 end
 
 -- Polls the results folder until every pending cell has a result or no worker runs; the count done.
-local function watch(job, label, backend, h, pending, count)
-  local start, last = core.now(), -math.huge
+local function watch(backend, h, pending, count, p)
   while true do
     local alive = backend.running(h)
     local d = count()
@@ -234,10 +216,10 @@ local function watch(job, label, backend, h, pending, count)
         if backend.running(h) == 0 then break end
         core.sleep(0.05)
       end
-      progress(job, label, d, #pending, start, last, true)
+      p:finish(d)
       return d
     end
-    last = progress(job, label, d, #pending, start, last, false)
+    p:update(d)
     core.sleep(0.1)
   end
 end
@@ -269,15 +251,12 @@ local function on_workers(job, p, label, pending, stats)
     for _, c in ipairs(pending) do if core.exists(cells.path(dir, c.key)) then d = d + 1 end end
     return d
   end
-  local watched, d = pcall(watch, job, label, backend, h, pending, count)
+  local p = progress.new(label, #pending, {quiet = job.quiet})
+  local watched, d = pcall(watch, backend, h, pending, count, p)
   backend.stop(h)
   active[h] = nil
   if not watched then
-    if not job.quiet and core.isatty(io.stderr) then io.stderr:write("\n") end
-    if tostring(d):find("interrupted!", 1, true) then
-      d = string.format("interrupted: %s: %d of %d cells done and kept; run again to resume", label, count(), #pending)
-    end
-    error(d, 0)
+    error(p:stopped(d, count()), 0)
   end
   os.remove(pfile)
   core.remove_tree(phase.claims)

@@ -13,6 +13,7 @@ local argcheck = require "bonelab.argcheck"
 local hausdorff = require "bonelab.hausdorff"
 local dataset = require "bonelab.dataset"
 local cells = require "bonelab.cells"
+local progress = require "bonelab.progress"
 local grid = require "bonelab.experiment_cells"
 
 local align = require "bonelab.align"
@@ -197,8 +198,9 @@ end
 
 -- The samples in a common frame, their parameters (measure.rows), their meshes in the results folder, and
 -- the task of the cells: everything a cell needs, by value or by content-named file. nil and a message when
--- the results folder cannot be written.
-local function prepare(ex)
+-- the results folder cannot be written. extra: the calls between prepare and the method that the user
+-- called (a pcall), for the level of the errors that name the user's line.
+local function prepare(ex, extra)
   if ex.prepared then return ex.prepared end
   local ds = ex.data
   local do_align = ex.align
@@ -212,10 +214,14 @@ local function prepare(ex)
     local a = {}
     for k, v in pairs(aopts) do a[k] = v end
     a.reference = ex.template
+    -- each sample's transform is kept by content in the fits' cache: a second run aligns nothing
+    local cache, err = require("bonelab.model").cache(ex.dir .. "/cache")
+    if not cache then return nil, err end
+    a.cache, a.quiet = cache, ex.quiet
     work = align.dataset(ds, a)
   end
   -- level 3: the line that called ex:run (or ex:model, ex:sample)
-  local rows, source = measure.rows(work, needed_names(ex), ex.measure, 3)
+  local rows, source = measure.rows(work, needed_names(ex), ex.measure, 3 + (extra or 0))
   local ok, err = core.mkdir(ex.dir .. "/meshes")
   if not ok then return nil, err end
   local samples, hashes = {}, {}
@@ -270,18 +276,27 @@ function Experiment.run(ex, opts)
   argcheck.options(opts, run_options, "run")
   local jobs = opts.jobs or 2
   local t0 = core.now()
-  local prep, err = prepare(ex)
-  if not prep then return nil, err end
-  if jobs == 0 then
-    local w
-    w, err = local_worker(ex, prep.task)
-    if not w then return nil, err end
+  -- Ctrl-C ends the run with the message of the step it stopped, kept by the cache, without a traceback
+  local done, prep, phases, stats = pcall(function()
+    local p, err = prepare(ex, 2)
+    if not p then return nil, err end
+    if jobs == 0 then
+      local w, werr = local_worker(ex, p.task)
+      if not w then return nil, werr end
+    end
+    local list = grid.phases(ex.models, ex.evaluate, p.task)
+    local st, serr = cells.run{dir = ex.dir, task = p.task, compute = GRID, phases = list, jobs = jobs,
+                               quiet = ex.quiet}
+    if not st then return nil, serr end
+    return p, list, st
+  end)
+  if not done then
+    if progress.interrupted(prep) and getmetatable(prep) == nil then
+      prep = progress.interruption("interrupted: preparing the samples; what is done is kept: run again to resume")
+    end
+    error(prep, 0)
   end
-  local phases = grid.phases(ex.models, ex.evaluate, prep.task)
-  local stats
-  stats, err = cells.run{dir = ex.dir, task = prep.task, compute = GRID, phases = phases, jobs = jobs,
-                         quiet = ex.quiet}
-  if not stats then return nil, err end
+  if not prep then return nil, phases end
   -- every result, by model, evaluation and sample
   local results = {lattices = {}, fits = {}}
   for _, c in ipairs(phases[1].cells) do

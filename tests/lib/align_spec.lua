@@ -135,4 +135,28 @@ do
   local M, rms = align.icp(m, m, {init = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}})
   assert(rms < 1e-6 and math.abs(M[1][1] - 1) < 1e-9)
 end
+
+-- option cache: each sample's transform is kept by content, so a second alignment of the same data aligns
+-- nothing and gives the same meshes; a changed sample is aligned again; progress goes to stderr unless quiet
+do
+  local ds = synth.population("chicken-metatarsus", {n = 3, seed = 5, pose = true, vertices = 3000})
+  local cache = bonelab.model.cache()
+  local calls = 0
+  local core = require "bonelab.align_core"
+  local real = core.icp
+  core.icp = function(...) calls = calls + 1; return real(...) end
+  local a = align.dataset(ds, {reference = 2, cache = cache, quiet = true})
+  assert(calls == 2, calls)
+  local b, report = align.dataset(ds, {reference = 2, cache = cache, quiet = true})
+  assert(calls == 2, "aligned again: " .. calls)
+  for i = 1, 3 do
+    assert(bonelab.model.hash(a[i].mesh) == bonelab.model.hash(b[i].mesh))
+    assert(report[i].rms == a[i].alignment.rms and report[i].mirrored == a[i].alignment.mirrored)
+  end
+  -- other options are other entries
+  align.dataset(ds, {reference = 2, cache = cache, quiet = true, trim = 0.2})
+  assert(calls == 4, calls)
+  core.icp = real
+  h.checkerr("option 'cache': an object with get and put expected", align.dataset, ds, {cache = {}})
+end
 print("ok")

@@ -56,7 +56,7 @@ refining steps of the kept start; info has rms_all (every sample point), scale, 
 start (1-4 proper, 5-8 reflected) and start_rms (the coarse RMS of each start tried). Raises on a mesh
 without area, an unknown or out-of-range option.]]},
     {name = "align.dataset",
-     usage = "align.dataset(ds [, {reference = 1 | mesh, proximal = \"moment\" | \"plateau\", mirror = \"auto\" | false, ...icp options}]) -> aligned, report",
+     usage = "align.dataset(ds [, {reference = 1 | mesh, proximal = \"moment\" | \"plateau\", mirror = \"auto\" | false, cache =, quiet =, ...icp options}]) -> aligned, report",
      text = [[
 Aligns every sample of ds. With reference = i (default 1), sample i goes into its principal-axes frame (by
 the rule proximal of align.pca, which align.icp then also uses) and every other sample is aligned onto it
@@ -67,7 +67,11 @@ also tries reflections, so that a left bone is mirrored onto a right reference; 
 options go to align.icp. aligned is a new dataset whose samples are copies of ds's with mesh replaced by the
 aligned copy, pose (when ds has one) by M pose, and an alignment field; report[i] = {transform = M, rms =,
 iterations =, mirrored =}. ds is not changed. A sample that
-cannot be aligned raises "cannot align sample 'name': why".]]},
+cannot be aligned raises "cannot align sample 'name': why". cache (a model.cache, or any object with
+get(key) and put(key, value)): each sample's transform is kept in it by content (the sample's mesh, the
+reference in its frame, the ICP options), so aligning the same data again is a look-up, and Ctrl-C raises
+"interrupted: aligning: N of M samples done and kept; run again to resume". Progress ("aligning N of M
+samples", elapsed, remaining) goes to stderr as ex:run's does; quiet = true: none.]]},
     {name = "align.compose", usage = "align.compose(A, B) -> A B",
      text = [[The product of two 4x4 matrices (4 rows of 4): the transform that applies B, then A.]]},
   },

@@ -68,8 +68,12 @@ here makes it known to every later experiment.new.]]},
      text = [[
 Aligns and measures the samples, writes them to the results folder, computes the cells that have no result
 (phase by phase: lattices, fits, evaluations) on jobs worker processes (jobs = 0: in this process), and
-reads every result. Progress goes to stderr: on a terminal one line updated in place (cells done of the
-phase's total, elapsed, remaining), otherwise a plain line every 5 seconds. ex.stats then says {cells,
+reads every result. The alignment is kept by content in DIR/cache, as the fits are: a second run on the
+same data aligns nothing. Progress of every step (aligning, lattices, fits, evaluate) goes to stderr: on a
+terminal one line updated in place (done of the step's total, elapsed, remaining), otherwise a plain line
+every 5 seconds and one when the step is done. Ctrl-C ends the run with "interrupted: STEP: N of M cells
+done and kept; run again to resume", an error object that the program prints without a traceback (its
+__tostring is the message); running again resumes. ex.stats then says {cells,
 cached, computed, time}. Returns nil and a message when the results folder cannot be made or written. A
 worker that stops (killed, or out of memory) leaves its cells undone: the run raises "N of M cells were not
 computed (a worker stopped); run again to resume" with the end of the worker's log; what the workers
