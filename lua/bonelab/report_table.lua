@@ -20,6 +20,27 @@ local argcheck = require "bonelab.argcheck"
 local table_options = {{"metric", true}, {"metrics", true}, {"evaluate", true}, {"models", true}, {"title", true},
                        {"digits", true}}
 
+-- The label of each row: the sample's name (2008_1489_l), or "bone" and its number when the data has no
+-- names of its own: names that are only a common prefix and the sample's number, as the synthetic
+-- populations' (chicken-metatarsus-01, ...), keep the paper's layout.
+local function row_labels(ds)
+  local labels, prefix, numbered = {}, nil, true
+  for i = 1, #ds do
+    local name = ds[i].name
+    local head, digits = tostring(name or ""):match("^(.-)(%d+)$")
+    if name == nil or (digits and tonumber(digits) == i and (prefix == nil or prefix == head)) then
+      prefix = prefix or head
+    else
+      numbered = false
+    end
+    labels[i] = tostring(name)
+  end
+  if numbered then
+    for i = 1, #ds do labels[i] = "bone" .. i end
+  end
+  return labels
+end
+
 -- report_table.new(ex, {metric = | metrics =, evaluate =, models =, title =, digits = 2}) -> tbl
 function report_table.new(ex, opts)
   opts = opts or {}
@@ -61,8 +82,9 @@ function report_table.new(ex, opts)
                    samples = #m.samples, training = {}}
     for _, s in ipairs(m.samples) do t.models[c].training[s] = true end
   end
+  local labels = row_labels(ex.data)
   for i = 1, n do
-    local row = {label = "bone" .. i, name = tostring(ex.data[i].name or i), cells = {}}
+    local row = {label = labels[i], name = tostring(ex.data[i].name or i), cells = {}}
     for c, j in ipairs(models) do
       local r = ex.results[e][j][i]
       local role = i == ex.template and "template" or t.models[c].training[i] and "training" or nil
@@ -215,11 +237,17 @@ local function latex_escape(s)
   end))
 end
 
+-- The title without its own number ("Tab. 1: ", "Table 2. "): LaTeX numbers a caption itself.
+local function caption(title)
+  local rest = title:match("^[Tt][Aa][Bb][Ll]?[Ee]?%.?%s*%d+%a?%s*[:.%-]%s*(.*)$")
+  return rest or title
+end
+
 function Table.latex(t)
   local k = #t.metrics
   local n = ncols(t)
   local out = {"% needs \\usepackage[table]{xcolor}",
-               "\\begin{table}", "\\centering", "\\caption{" .. latex_escape(t.title) .. "}",
+               "\\begin{table}", "\\centering", "\\caption{" .. latex_escape(caption(t.title)) .. "}",
                "\\begin{tabular}{l" .. string.rep("r", n) .. "}", "\\hline"}
   local function group_row(label, values)
     local parts = {latex_escape(label)}
@@ -245,7 +273,7 @@ function Table.latex(t)
   end
   out[#out + 1] = "\\hline"
   for _, r in ipairs(t.rows) do
-    local parts = {r.label}
+    local parts = {latex_escape(r.label)}
     for col = 1, n do
       local cell = r.cells[col]
       local s = number(t, cell.value)

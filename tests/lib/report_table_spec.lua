@@ -97,7 +97,13 @@ local function formats()
   assert(l[6] == "bone1,1.01,2.01", l[6])   -- numbers only
   assert(l[10] == "Average,1.03,2.02", l[10]) -- 1.025 and 2.025 round by their binary values
   local tex = t:latex()
-  assert(tex:find("\\caption{Tab. 2: x \\& y}", 1, true))
+  -- LaTeX numbers its captions itself ("Table 2: ..."): the title's own "Tab. 2: " is left out there
+  assert(tex:find("\\caption{x \\& y}", 1, true), tex)
+  for _, title in ipairs({"Table 1: a", "Tab. 12a. a", "tab 3 - a"}) do
+    local c = report_table.new(fake(), {metric = "p95", title = title}):latex()
+    assert(c:find("\\caption{a}", 1, true), c)
+  end
+  assert(report_table.new(fake(), {metric = "p95", title = "Tables of 3"}):latex():find("\\caption{Tables of 3}", 1, true))
   assert(tex:find("bone1 & \\cellcolor{green!25}1.01 & \\cellcolor{green!25}2.01 \\\\", 1, true), tex)
   assert(tex:find("bone2 & \\cellcolor{yellow!60}1.02", 1, true))
   assert(tex:find("bone4 & 1.04 & 2.04 \\\\", 1, true))
@@ -143,7 +149,30 @@ local function misuse()
   helper.checkerr("has not been run", report_table.new, ex, {})
 end
 
+-- Rows are labelled by the samples' names; names that are only a prefix and the sample's number (as a
+-- synthetic population's) keep the paper's bone1, bone2, ...
+local function rows_by_name()
+  local ex = fake()
+  local names = {"2008_1489_l", "2008_0006_l", "FemurL", "x"}
+  for i, n in ipairs(names) do ex.data[i].name = n end
+  local t = report_table.new(ex, {metric = "max"})
+  local md = t:markdown()
+  assert(cells(assert(find_line(md, "| 2008_1489_l"), md))[2] == "1.10 (s)", md)
+  assert(find_line(md, "| FemurL") and not find_line(md, "| bone1"), md)
+  assert(lines(t:csv())[6] == "2008_1489_l,1.10,2.10", t:csv())
+  assert(t:latex():find("2008\\_0006\\_l & \\cellcolor{yellow!60}1.20", 1, true), t:latex())
+  assert(t:html():find("<tr><th>FemurL</th>", 1, true))
+  -- numbered from 0, or not in order: names
+  for i = 1, 4 do ex.data[i].name = string.format("femur_train_%02d", i - 1) end
+  assert(find_line(report_table.new(ex, {metric = "max"}):markdown(), "| femur_train_00"))
+  for i = 1, 4 do ex.data[i].name = string.format("chicken-metatarsus-%02d", i) end
+  assert(find_line(report_table.new(ex, {metric = "max"}):markdown(), "| bone4"))
+  ex.data[3].name = "pig-03"
+  assert(find_line(report_table.new(ex, {metric = "max"}):markdown(), "| pig-03"))
+end
+
 table1_layout()
+rows_by_name()
 table3_grouped_layout()
 leave_one_out_and_errors()
 formats()
