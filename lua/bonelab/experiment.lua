@@ -395,7 +395,8 @@ function Experiment.deviation_map(ex, opts)
   ok, err = pred:save(path .. ".ply", {field = "deviation", range = range})
   if not ok then return nil, err end
   files[#files + 1] = path .. ".ply"
-  ok, err = pred:save(path .. ".vtp")
+  -- the deviation as the active scalars (Scalars="deviation"): ParaView opens the map coloured
+  ok, err = pred:save(path .. ".vtp", {field = "deviation"})
   if not ok then return nil, err end
   files[#files + 1] = path .. ".vtp"
   local title = opts.title or string.format("%s  model %s  bone %d  (%s)", ex.name, ex.models[j].label, i,

@@ -102,7 +102,9 @@ function plot.deviation(ex, opts)
               "set title " .. gp_string(opts.title or ""),
               "set xlabel 'bone'", "set ylabel " .. gp_string(opts.ylabel or metric_labels[metric]),
               string.format("set xrange [0.5:%g]", #ex.data + 0.5), "set xtics 1", "set grid ytics",
-              "set key outside right top vertical", "set style data linespoints"}
+              -- the legend below the plot, in rows: to the right it took 40% of the width and pushed the title, which
+              -- gnuplot centres on the plot, off the left edge
+              "set key outside center bottom horizontal maxrows 2", "set style data linespoints"}
   local series = {}
   for c, m in ipairs(chosen) do
     series[c] = string.format("'%s.dat' using 1:%d title %s lw 2 pt %d", base, c + 1,

@@ -130,6 +130,9 @@ local function tiny_grid_in_process()
     local text = f:read("a")
     f:close()
     assert(text:find("\n4\t", 1, true))
+    -- the legend goes below the plot: on its right it took 40% of the width and cut the title (Figure 6)
+    local gp = helper.read(dir .. "/fig/p95.gp")
+    assert(gp:find("\nset key outside center bottom horizontal", 1, true) and not gp:find("set key[^\n]*right"), gp)
     -- a redraw that fails (gnuplot stops at a broken label, after it has drawn) keeps the figures as they
     -- were and leaves no temporary file
     for _, ext in ipairs({"png", "svg"}) do assert(core.write_atomic(dir .. "/fig/p95." .. ext, "old")) end
@@ -155,9 +158,9 @@ local function tiny_grid_in_process()
   local png = io.open(dir .. "/map/bone4.png", "rb")
   assert(png:read(8) == "\137PNG\r\n\26\n")
   png:close()
-  local vtp = io.open(dir .. "/map/bone4.vtp")
-  assert(vtp:read("a"):find("deviation", 1, true))
-  vtp:close()
+  -- the deviation is the active scalars of the VTP, so that ParaView opens it coloured
+  local vtp = helper.read(dir .. "/map/bone4.vtp")
+  assert(vtp:find('<PointData Scalars="deviation"', 1, true), vtp:sub(1, 600))
   helper.checkerr("option 'bone'", ex.deviation_map, ex, {model = 1, bone = 9, path = "x"})
   -- a folder that cannot be made is a failure, not an error (was a traceback from assert)
   helper.checkfail("cannot make folder '" .. dir .. "/map/bone4.png/x'",
