@@ -314,15 +314,9 @@ end
 ------------------------------------------------------------------------------------------------------------
 -- Prediction and evaluation.
 
+-- The model's parameters must be in p; other entries (a sample's whole parameter table, as regression.fit
+-- takes it) are left out.
 local function check_params(mdl, p)
-  local known = {}
-  for _, k in ipairs(mdl.params) do known[k] = true end
-  for k in pairs(p) do
-    if not known[k] then
-      error(string.format("bad argument #1 to 'predict' (unknown parameter '%s': the model was trained on %s)",
-                          tostring(k), list_names(mdl.params)), 4)
-    end
-  end
   for _, k in ipairs(mdl.params) do
     local v = p[k]
     if v == nil then

@@ -218,8 +218,11 @@ do -- misuse
   holey[4].params.head_width = nil
   checkerr("sample 'pure-04' has no value of parameter 'head_width'", train, {data = bl.dataset.new(holey),
            measure = "given"})
-  checkerr("unknown parameter 'twist_angle': the model was trained on length, head_width, tail_width",
-           mdl.predict, mdl, {length = 80, head_width = 14, tail_width = 15, twist_angle = 3})
+  -- more parameters than the model's (a sample's whole table) are accepted, the others left out
+  local exact = mdl:predict({length = 80, head_width = 14, tail_width = 15})
+  local more = mdl:predict({length = 80, head_width = 14, tail_width = 15, twist_angle = 3, shoe = "x"})
+  assert(bl.model.hash(exact) == bl.model.hash(more))
+  assert(#mdl:control({length = 80, head_width = 14, tail_width = 15, twist_angle = 3}) == mdl.lattice:nvertices())
   checkerr("parameter 'tail_width' is missing", mdl.predict, mdl, {length = 80, head_width = 14})
   checkerr("parameter 'length' must be a finite number, got nan", mdl.predict, mdl,
            {length = 0 / 0, head_width = 14, tail_width = 15})

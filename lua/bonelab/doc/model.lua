@@ -78,9 +78,9 @@ parameters), data (the aligned dataset), warnings.]]},
     {name = "mdl:predict", usage = "mdl:predict(params | i) -> mesh",
      text = [[
 The predicted bone for a table of parameters by name ({length = 82.1, head_width = 13.4, tail_width = 11}),
-or for sample i of the training data from its own parameters, in the template's frame. Raises on a
-parameter the model was not trained on ("unknown parameter 'x': the model was trained on ..."), a missing
-or non-finite one, a sample index with a loaded model, and a prediction that is not finite (parameters so
+or for sample i of the training data from its own parameters, in the template's frame. The table may hold
+more parameters than the model's (a sample's whole table, as regression.fit takes it): the others are left
+out. Raises on a missing or non-finite parameter ("parameter 'x' is missing: the model needs ..."), a sample index with a loaded model, and a prediction that is not finite (parameters so
 far outside the training range that the regression or the deformation overflows: "prediction is not finite
 for length = 1e+300").]]},
     {name = "mdl:control", usage = "mdl:control(params | i) -> {{x, y, z}, ...}",
