@@ -29,6 +29,7 @@ bonelab_c_test(test_mesh_blm)
 bonelab_c_test(test_synth_long_bone)
 bonelab_lua_spec(lib synth_spec)
 bonelab_lua_spec(lib dataset_spec)
+bonelab_lua_spec(lib dataset_warnings_spec)
 bonelab_lua_spec(bind mesh_real_spec)
 
 # The program: command line, REPL, help, man page (tests/program/CMakeLists.txt).

@@ -149,11 +149,12 @@ local function split(line)
   return out
 end
 
--- params.csv: first column the file name (with or without extension), one column per parameter.
+-- params.csv: first column the file name (with or without extension), one column per parameter. Returns
+-- the parameters by name and the rows ({name =, line =}) in the file's order.
 local function read_params(path)
   local f = io.open(path, "r")
-  if not f then return {} end
-  local header
+  if not f then return {}, {} end
+  local header, rows = nil, {}
   local byname = {}
   local lineno = 0
   for line in f:lines() do
@@ -177,11 +178,12 @@ local function read_params(path)
         end
         byname[row[1]] = p
         byname[(row[1]:gsub("%.%w+$", ""))] = p
+        rows[#rows + 1] = {name = row[1], line = lineno}
       end
     end
   end
   f:close()
-  return byname
+  return byname, rows
 end
 
 -- landmarks.csv (see landmark_rows): {sample name = {landmark = vertex}}, {} without the file.
@@ -238,21 +240,144 @@ end
 -- Raises at dataset.load's caller for options that mesh.load refuses: checked before any file is read, where
 -- mesh.load would check them only at the first scan (a folder without scans returned "no scans" for them).
 -- mesh.load checks its options before it opens its file, so a file name that cannot open asks it only that.
+-- Returns the options for mesh.load and dataset.load's own (quiet, repair).
+local own_options = {quiet = true, repair = true}
 local function check_load_options(opts)
+  local own = {}
+  if type(opts) == "table" then
+    local rest = {}
+    for k, v in pairs(opts) do
+      if own_options[k] then
+        if type(v) ~= "boolean" then
+          error(string.format("bad argument #2 to 'load' (option '%s': a boolean expected, got %s)", k, typename(v)), 3)
+        end
+        own[k] = v
+      else
+        rest[k] = v
+      end
+    end
+    opts = rest
+  end
   local ok, err = pcall(mesh.load, "", opts)
-  if ok then return end
+  if ok then return opts, own end
   local why = tostring(err):match("bad argument #2 to '[^']*' (%(.*%))$")
   if why then error("bad argument #2 to 'load' " .. why, 3) end
   error(err, 0)
 end
 
+-- The kinds of bone, by a word of the sample's name (FemurL, 2008_tibia_r, FifthMetatarsalR).
+local bone_words = {
+  {"femur", "femur"}, {"femor", "femur"}, {"tibia", "tibia"}, {"fibula", "fibula"}, {"patella", "patella"},
+  {"metatars", "metatarsal"}, {"metacarp", "metacarpal"}, {"humer", "humerus"}, {"radius", "radius"},
+  {"ulna", "ulna"}, {"phalan", "phalanx"}, {"clavic", "clavicle"}, {"scapul", "scapula"}, {"pelvi", "pelvis"},
+  {"vertebr", "vertebra"}, {"calcane", "calcaneus"}, {"talus", "talus"},
+}
+
+local function kind_of(name)
+  local low = tostring(name or ""):lower()
+  for _, w in ipairs(bone_words) do
+    if low:find(w[1], 1, true) then return w[2] end
+  end
+  return nil
+end
+
+-- ds:kinds() -> {{kind =, samples = {i, ...}, names = {...}}, ...}, text: the samples grouped by the kind of
+-- bone that their names say, sorted by kind (names that say none are of kind "unknown"), and the groups as
+-- text for messages: "femur (FemurL, FemurR), metatarsal (10)".
+function methods.kinds(ds)
+  argcheck.self(ds, meta, "kinds")
+  local by, out = {}, {}
+  for i = 1, #ds do
+    local k = kind_of(ds[i].name) or "unknown"
+    if not by[k] then
+      by[k] = {kind = k, samples = {}, names = {}}
+      out[#out + 1] = by[k]
+    end
+    local g = by[k]
+    g.samples[#g.samples + 1] = i
+    g.names[#g.names + 1] = tostring(ds[i].name)
+  end
+  table.sort(out, function(a, b) return a.kind < b.kind end)
+  local text = {}
+  for r, g in ipairs(out) do
+    text[r] = string.format("%s (%s)", g.kind, #g.names <= 3 and table.concat(g.names, ", ") or #g.names)
+  end
+  return out, table.concat(text, ", ")
+end
+
+-- A bone's largest extent below 5 mm or above 2000 mm is not in millimetres: the unit that makes it a bone's
+-- (nearest to 100 mm, the middle of that range by ratio), for the warning.
+local unit_scale = {{"m", 1000}, {"cm", 10}}
+local function unit_warning(name, m)
+  local lo, hi = m:bbox()
+  local extent = math.max(hi[1] - lo[1], hi[2] - lo[2], hi[3] - lo[3])
+  if extent >= 5 and extent <= 2000 then return nil end
+  local likely, best
+  if extent > 0 and extent < 5 then
+    for _, u in ipairs(unit_scale) do
+      local e = extent * u[2]
+      local off = math.abs(math.log(e / 100))
+      if e >= 5 and e <= 2000 and (not best or off < best) then likely, best = u[1], off end
+    end
+  end
+  local advice = likely and string.format("the scans are likely in %s: load them with {units = \"%s\"}",
+                                          likely == "m" and "metres" or "centimetres", likely)
+      or extent > 2000 and "the scans are likely in micrometres (scale them by 0.001)"
+      or "check the scans' unit"
+  return string.format("sample '%s' is %.3g mm across, implausible for a bone in millimetres (5 to 2000 mm): %s",
+                       name, extent, advice)
+end
+
+-- The warnings of a loaded dataset (and the repairs): scans in another unit, inside-out scans, rows of
+-- params.csv that name no scan, kinds of bone mixed.
+local function load_warnings(ds, dir, rows, repair)
+  local out, unit_warned = {}, 0
+  for i = 1, #ds do
+    local s = ds[i]
+    local w = unit_warning(s.name, s.mesh)
+    if w then
+      unit_warned = unit_warned + 1
+      if unit_warned <= 3 then out[#out + 1] = w end
+    end
+    local c = s.mesh:check()
+    if c.closed and c.oriented and not c.outward then
+      if repair then
+        s.mesh:repair()
+        out[#out + 1] = string.format("sample '%s' was inside out (its normals pointed in): turned (repair = true)", s.name)
+      else
+        out[#out + 1] = string.format("sample '%s' is inside out (its normals point in): load with {repair = true} " ..
+                                      "to turn it, or call m:repair()", s.name)
+      end
+    end
+  end
+  if unit_warned > 3 then out[#out + 1] = string.format("(%d samples in all are not in millimetres)", unit_warned) end
+  local names = {}
+  for i = 1, #ds do names[ds[i].name] = true end
+  for _, r in ipairs(rows) do
+    if not names[r.name] and not names[(r.name:gsub("%.%w+$", ""))] then
+      out[#out + 1] = string.format("%s/params.csv:%d: row '%s' names no scan of the folder: it is not used", dir,
+                                    r.line, r.name)
+    end
+  end
+  local kinds, text = ds:kinds()
+  local known = 0
+  for _, g in ipairs(kinds) do if g.kind ~= "unknown" then known = known + 1 end end
+  if known > 1 then
+    out[#out + 1] = string.format("the samples are of %d kinds of bone: %s; a model is of one kind: take one " ..
+                                  "group of ds:kinds(), or put each kind in a folder of its own", #kinds, text)
+  end
+  return out
+end
+
 function dataset.load(dir, opts)
   if type(dir) ~= "string" then error("bad argument #1 to 'load' (directory name expected)", 2) end
-  check_load_options(opts)
+  local own
+  opts, own = check_load_options(opts)
   local why = not_a_folder(dir)
   if why then return nil, string.format("cannot load dataset '%s': %s", dir, why) end
   local params, perr = read_params(dir .. "/params.csv")
   if not params then return nil, perr end
+  local rows = perr
   local landmarks, lerr = read_landmarks(dir .. "/landmarks.csv")
   if not landmarks then return nil, lerr end
   local samples = {}
@@ -291,7 +416,12 @@ function dataset.load(dir, opts)
       samples[#samples + 1] = {name = name, mesh = m, params = params[file] or params[name] or {}}
     end
   end
-  return dataset.new(samples)
+  local ds = dataset.new(samples)
+  ds.warnings = load_warnings(ds, dir, rows, own.repair)
+  if not own.quiet then
+    for _, w in ipairs(ds.warnings) do io.stderr:write("dataset.load: warning: ", w, "\n") end
+  end
+  return ds
 end
 
 -- ds:params(name) -> list of the values of one parameter, in sample order (nil where unknown)

@@ -31,12 +31,30 @@ align.dataset, model.train, experiment.new) raise with this message.]]},
      text = [[
 nil when ds can be the data option of model.train or experiment.new (a dataset with at least one valid
 sample), else the message they raise with ("option 'data': a dataset with samples expected").]]},
-    {name = "dataset.load", usage = "dataset.load(dir [, mesh_load_opts]) -> ds | nil, message",
+    {name = "dataset.load", usage = "dataset.load(dir [, {units =, repair =, quiet =}]) -> ds | nil, message",
      text = [[
 Reads a folder written by ds:save, or any folder of scans with an optional params.csv, in file-name order.
-Fails, returning nil and a message, on a missing, unreadable or empty folder, a path that is not a folder
-("cannot load dataset 'dir': not a folder"), a mesh that does not load, a params.csv cell that is not
-a number, or a landmarks.csv row without a landmark name or vertex number. Raises, before reading any file, on options that mesh.load refuses.]]},
+units goes to mesh.load ("mm", "cm", "m"). Fails, returning nil and a message, on a missing, unreadable or
+empty folder, a path that is not a folder ("cannot load dataset 'dir': not a folder"), a mesh that does not
+load, a params.csv cell that is not a number, or a landmarks.csv row without a landmark name or vertex
+number. Raises, before reading any file, on options that mesh.load refuses.
+
+What loads but is likely wrong is listed in ds.warnings, and written to stderr ("dataset.load: warning:
+...") unless quiet = true:
+  a scan whose largest extent is below 5 mm or above 2000 mm, implausible for a bone in millimetres, with
+    the likely unit ("sample 'FemurL' is 0.424 mm across, ...: the scans are likely in metres: load them
+    with {units = "m"}");
+  an inside-out scan (closed and oriented, its normals pointing in, as every left bone of the VHP set),
+    which lattice.new refuses: repair = true turns it (m:repair()) and says so;
+  a row of params.csv that names no scan ("DIR/params.csv:3: row 'c' names no scan of the folder");
+  samples of several kinds of bone by their names (ds:kinds()): a model is of one kind, and ICP does not
+    align one kind onto another.]]},
+    {name = "ds:kinds", usage = "ds:kinds() -> groups, text",
+     text = [[
+The samples grouped by the kind of bone their names say (femur, tibia, fibula, metatarsal, humerus, ...:
+FemurL, FifthMetatarsalR, 2008_tibia_r), sorted by kind: groups[k] = {kind =, samples = {indices},
+names = {...}}; names that say none are of kind "unknown". text lists them for a message: "femur (FemurL,
+FemurR), metatarsal (10)".]]},
     {name = "ds:save", usage = "ds:save(dir) -> true | nil, message",
      text = [[Writes the meshes as binary STL (single precision; clean meshes with label sets as binary PLY),
 params.csv and manifest.csv (and landmarks.csv when samples have landmarks) into dir (created).
