@@ -221,7 +221,18 @@ local function prepare(ex, extra)
     work = align.dataset(ds, a)
   end
   -- level 3: the line that called ex:run (or ex:model, ex:sample)
-  local rows, source = measure.rows(work, needed_names(ex), ex.measure, 3 + (extra or 0))
+  local measured, rows, source = pcall(measure.rows, work, needed_names(ex), ex.measure, 4 + (extra or 0))
+  if not measured then
+    -- a sample that ICP could not bring into the template's frame: another kind of bone, or another unit
+    if do_align and tostring(rows):find("not in a bone frame", 1, true) then
+      local kinds = ds.kinds and select(2, ds:kinds())
+      rows = (tostring(rows):gsub("%(align it first:[^)]*%)", string.format(
+        "after its alignment onto the template '%s': a bone of another kind, or in another unit, does not align " ..
+        "(the samples are %s); make an experiment of one kind of bone in millimetres (ds:kinds(), dataset.load's " ..
+        "units)", tostring(ds[ex.template].name), kinds or "of kinds that their names do not say")))
+    end
+    error(rows, 0)
+  end
   local ok, err = core.mkdir(ex.dir .. "/meshes")
   if not ok then return nil, err end
   local samples, hashes = {}, {}
@@ -360,6 +371,33 @@ function Experiment.sample(ex, i)
   local s = prep.task.samples[i]
   if not s then error(string.format("bad argument #1 to 'sample' (no sample %s)", tostring(i)), 2) end
   return prep.work[i].mesh, s.params, s.name
+end
+
+-- ex:save_samples() -> files | nil, message: the samples as the experiment uses them, beside its cache: each
+-- aligned mesh as DIR/aligned/NAME.ply (MeshLab, ParaView) and their parameters (given or measured) as
+-- DIR/params.csv, in the format dataset.load reads.
+function Experiment.save_samples(ex)
+  argcheck.self(ex, meta, "save_samples")
+  local prep, err = prepare(ex)
+  if not prep then return nil, err end
+  local ok
+  ok, err = core.mkdir(ex.dir .. "/aligned")
+  if not ok then return nil, err end
+  local names = needed_names(ex)
+  local files, lines = {}, {"name," .. table.concat(names, ",")}
+  for i, s in ipairs(prep.task.samples) do
+    local path = string.format("%s/aligned/%s.ply", ex.dir, (s.name:gsub("[^%w._-]", "_")))
+    ok, err = prep.work[i].mesh:save(path)
+    if not ok then return nil, err end
+    files[#files + 1] = path
+    local row = {s.name}
+    for r, k in ipairs(names) do row[r + 1] = string.format("%.17g", s.params[k]) end
+    lines[#lines + 1] = table.concat(row, ",")
+  end
+  ok, err = core.write_atomic(ex.dir .. "/params.csv", table.concat(lines, "\n") .. "\n")
+  if not ok then return nil, err end
+  files[#files + 1] = ex.dir .. "/params.csv"
+  return files
 end
 
 -- ex:deviation_map{model =, bone =, path =, evaluate =, range =, width =, height =} -> files

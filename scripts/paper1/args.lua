@@ -26,29 +26,54 @@ function args.fail(name, message)
   os.exit(1)
 end
 
--- The script's arguments (from min to max of them), after "--" anything goes.
-function args.parse(usage, about, min, max)
+-- The script's arguments (from min to max of them), after "--" anything goes; then the table of the options
+-- given. known: the options that take a value, by name, each a list of the values it accepts (or true for
+-- any): {units = {"mm", "cm", "m"}} takes "--units m" and "--units=m".
+function args.parse(usage, about, min, max, known)
   local name = usage:match("^(%S+)")
-  local list, options = {}, true
-  for i = 1, #arg do
+  local list, options, given = {}, true, {}
+  local i = 1
+  while i <= #arg do
     local a = arg[i]
+    local key, value = a:match("^%-%-([%w_-]+)=(.*)$")
+    if not key then key = a:match("^%-%-([%w_-]+)$") end
     if options and a == "--" then
       options = false
     elseif options and (a == "-h" or a == "--help") then
       io.stdout:write(usage_line(usage), about, "\n")
       os.exit(0)
+    elseif options and key and known and known[key] then
+      if not value then
+        i = i + 1
+        value = arg[i]
+      end
+      local accepted = known[key]
+      local fine = value ~= nil and value ~= ""
+      if fine and type(accepted) == "table" then
+        fine = false
+        for _, v in ipairs(accepted) do if v == value then fine = true end end
+      end
+      if not fine then
+        io.stderr:write(string.format("%s: option '--%s' needs %s, got '%s'\n", name, key,
+                                      type(accepted) == "table" and table.concat(accepted, ", ") or "a value",
+                                      tostring(value or "")), usage_line(usage))
+        os.exit(2)
+      end
+      given[key] = value
     elseif options and a:sub(1, 1) == "-" then
       io.stderr:write(name, ": unknown option '", a, "'\n", usage_line(usage))
       os.exit(2)
     else
       list[#list + 1] = a
     end
+    i = i + 1
   end
   if #list < min or #list > max then
     io.stderr:write(name, ": ", #list < min and "too few" or "too many", " arguments\n", usage_line(usage))
     os.exit(2)
   end
-  return table.unpack(list, 1, max)
+  list[max + 1] = given
+  return table.unpack(list, 1, max + 1)
 end
 
 -- Why a file cannot be written in dir, or nil: one is made and removed.

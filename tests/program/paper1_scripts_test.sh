@@ -34,7 +34,7 @@ for s in chicken pig; do
   expect "$s results in a file" 1 "$s.lua: cannot make folder '$tmp/file/paper1-$s': not a directory" -- "$BONELAB" "$S/$s.lua" "$tmp/file"
 done
 [ -e "$tmp/--help" ] && fail "--help made a results folder"
-expect "scans --help" 0 "usage: bonelab scripts/paper1/scans.lua DIR [RESULTS]" -- "$BONELAB" "$S/scans.lua" --help
+expect "scans --help" 0 "usage: bonelab scripts/paper1/scans.lua [--units mm|cm|m] [--kind KIND] DIR [RESULTS]" -- "$BONELAB" "$S/scans.lua" --help
 expect "scans without DIR" 2 "scans.lua: too few arguments" -- "$BONELAB" "$S/scans.lua"
 expect "scans unknown option" 2 "scans.lua: unknown option '-n'" -- "$BONELAB" "$S/scans.lua" -n 3 dir
 expect "scans missing folder" 1 "scans.lua: cannot load dataset '$tmp/none': no such file or directory" -- \
@@ -43,6 +43,18 @@ mkdir "$tmp/empty"
 expect "scans empty folder" 1 "scans.lua: no scans (.stl, .ply, .obj, .off) in '$tmp/empty'" -- "$BONELAB" "$S/scans.lua" "$tmp/empty"
 mkdir "$tmp/few" && echo 'assert(mesh.icosphere(10, 2):save(... .. "/a.stl"))' | "$BONELAB" - "$tmp/few" ||
   fail "cannot write a scan"
+expect "scans --units km" 2 "scans.lua: option '--units' needs mm, cm, m, got 'km'" -- "$BONELAB" "$S/scans.lua" --units km "$tmp/few"
+expect "scans --units without a value" 2 "scans.lua: option '--units' needs mm, cm, m, got ''" -- "$BONELAB" "$S/scans.lua" "$tmp/few" --units
+# a folder of several kinds of bone is refused before anything is computed (no results folder is made)
+mkdir "$tmp/mixed" && echo 'for _, n in ipairs({"FemurL", "FemurR", "TibiaL", "TibiaR", "FibulaL", "FibulaR", "FirstMetatarsalL"}) do
+  assert(mesh.icosphere(10, 1):save(... .. "/" .. n .. ".stl")) end' | "$BONELAB" - "$tmp/mixed" || fail "cannot write the scans"
+expect "scans mixed kinds" 1 "scans.lua: '$tmp/mixed' mixes kinds of bone: femur (FemurL, FemurR), fibula (FibulaL, FibulaR), metatarsal (FirstMetatarsalL), tibia (TibiaL, TibiaR); a model is of one kind, and ICP does not align one kind onto another: choose one with --kind femur|fibula|metatarsal|tibia, or put each kind in a folder of its own" -- \
+  "$BONELAB" "$S/scans.lua" "$tmp/mixed" "$tmp/mixed-results"
+[ -e "$tmp/mixed-results" ] && fail "scans mixed kinds: a results folder was made"
+expect "scans --kind ulna" 1 "scans.lua: no sample of kind 'ulna' in '$tmp/mixed' (its kinds: femur" -- \
+  "$BONELAB" "$S/scans.lua" --kind=ulna "$tmp/mixed"
+expect "scans --kind femur" 1 "scans.lua: 2 samples in '$tmp/mixed': the grid needs at least 7" -- \
+  "$BONELAB" "$S/scans.lua" --kind femur "$tmp/mixed"
 expect "scans too few samples" 1 "scans.lua: 1 samples in '$tmp/few': the grid needs at least 7" -- \
   "$BONELAB" "$S/scans.lua" "$tmp/few"
 
@@ -103,7 +115,7 @@ has "pig.lua: cannot write '$tmp/res/paper1-pig/tables/table3.md': is a director
 written "$tmp/res/paper1-pig" 7
 echo 'assert(synth.population("chicken-metatarsus", {n = 7, seed = 3, vertices = 500}):save(...))' |
   "$BONELAB" - "$tmp/scans7" || fail "cannot write the scans"
-expect "scans, figures fail" 1 "scans.lua: 4 of 21 results failed (see above)" -- \
+expect "scans, figures fail" 1 "scans.lua: 4 of 22 results failed (see above)" -- \
   $broken "$BONELAB" "$S/scans.lua" "$tmp/scans7" "$tmp/res"
 has "scans.lua: gnuplot failed on '$tmp/res/paper1-scans-scans7/figures/control-vertices.gp' $gp" \
     "scans.lua: gnuplot failed on '$tmp/res/paper1-scans-scans7/figures/parameter-sets-loo.gp' $gp"
@@ -116,6 +128,15 @@ if command -v gnuplot >/dev/null; then
   expect "chicken, again" 0 "0 computed" -- env BONELAB_INIT="$tiny" "$BONELAB" "$S/chicken.lua" "$tmp/res"
   expect "scans, again" 0 "tables and figures: $tmp/res/paper1-scans-scans7" -- \
     env BONELAB_INIT="$tiny" "$BONELAB" "$S/scans.lua" "$tmp/scans7" "$tmp/res"
+  # the aligned meshes by sample name (PLY) and the parameters (CSV), listed in the summary
+  has "aligned meshes: $tmp/res/paper1-scans-scans7/aligned/ (7 PLY files, by sample name)" \
+      "parameters: $tmp/res/paper1-scans-scans7/params.csv"
+  [ "$(ls "$tmp/res/paper1-scans-scans7/aligned" | tr '\n' ' ')" = "$(cd "$tmp/scans7" && ls *.stl | sed 's/stl$/ply/' | tr '\n' ' ')" ] ||
+    fail "scans: aligned meshes: $(ls "$tmp/res/paper1-scans-scans7/aligned")"
+  head -c 3 "$tmp/res/paper1-scans-scans7/aligned/chicken-metatarsus-1.ply" | grep -q ply || fail "scans: not a PLY"
+  grep -q "^name,length,head_width,tail_width," "$tmp/res/paper1-scans-scans7/params.csv" &&
+    [ "$(wc -l <"$tmp/res/paper1-scans-scans7/params.csv")" -eq 8 ] ||
+    fail "scans: params.csv: $(cat "$tmp/res/paper1-scans-scans7/params.csv")"
 else
   echo "skipped: the runs that draw every figure (gnuplot is not installed)"
 fi

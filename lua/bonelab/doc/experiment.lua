@@ -78,6 +78,12 @@ cached, computed, time}. Returns nil and a message when the results folder canno
 worker that stops (killed, or out of memory) leaves its cells undone: the run raises "N of M cells were not
 computed (a worker stopped); run again to resume" with the end of the worker's log; what the workers
 finished is kept.]]},
+    {name = "ex:save_samples", usage = "ex:save_samples() -> files | nil, message",
+     text = [[
+Writes the samples as the experiment uses them beside its cache: each aligned mesh as DIR/aligned/NAME.ply
+by sample name (MeshLab and ParaView open it), and their parameters, given or measured, as DIR/params.csv
+(a name column, then one per parameter the models use: the format dataset.load reads). files lists them,
+params.csv last.]]},
     {name = "ex:result", usage = "ex:result(model, sample [, evaluate]) -> {max =, p95 =, mean =, rms =} | {error =}",
      text = [[The deviation of one cell (mm). A model that cannot be trained (a singular design) gives {error = message}.]]},
     {name = "ex:table", usage = "ex:table{metric = \"max\" | metrics = {...} [, evaluate =, models =, title =, digits = 2]} -> tbl",
