@@ -12,6 +12,7 @@ local dataset = require "bonelab.dataset"
 local core = require "bonelab.model_core"
 local store = require "bonelab.store"
 local argcheck = require "bonelab.argcheck"
+local progress = require "bonelab.progress"
 
 local align = require "bonelab.align"
 local measure = require "bonelab.measure"
@@ -269,6 +270,7 @@ function model.train(opts)
     local a = {}
     for k, v in pairs(aopts) do a[k] = v end
     a.reference = tindex or template
+    a.cache, a.quiet = cache, opts.quiet -- a second training on the same data aligns nothing
     work = align.dataset(work, a)
   end
   local tmesh = tindex and work[tindex].mesh or template
@@ -281,12 +283,19 @@ function model.train(opts)
   for k, v in pairs(model.fit_defaults) do fit_opts[k] = v end
   for k, v in pairs(opts.fit or {}) do fit_opts[k] = v end
   local P, Y, fits, hits = {}, {}, {}, 0
+  local p = progress.new("fits", #samples, {unit = "samples", quiet = opts.quiet})
   for r, i in ipairs(samples) do
     local ok, points, report, hit = pcall(cache.fit, cache, lat, lkey, work[i].mesh, fit_opts)
-    if not ok then error(string.format("cannot fit sample '%s': %s", tostring(work[i].name), points), 2) end
+    if not ok then
+      if progress.interrupted(points) then error(p:stopped(points, r - 1), 0) end
+      p:abandon()
+      error(string.format("cannot fit sample '%s': %s", tostring(work[i].name), points), 2)
+    end
     if hit then hits = hits + 1 end
     P[r], Y[r], fits[r] = rows[i], flatten(points), report
+    p:update(r)
   end
+  p:finish(#samples)
 
   local ropts = {names = names, quiet = true}
   for k, v in pairs(reg_opts) do ropts[k] = v end

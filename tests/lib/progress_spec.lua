@@ -64,8 +64,38 @@ local function interruption()
   assert(not ok and err == e)
 end
 
+-- every long step of model.train and ex:run says where it is on stderr: aligning, the fits, the lattices,
+-- the evaluations (plain lines: stderr is a file here)
+local function every_step()
+  local script = dir .. "/steps.lua"
+  local f = assert(io.open(script, "w"))
+  f:write([[
+local bl = require "bonelab"
+local ds = bl.synth.population("chicken-metatarsus", {n = 3, seed = 1, vertices = 800, pose = true})
+bl.model.train{data = ds, params = {"length"}, vertices = 9, fit = {rounds = 1, samples = 200}, template = 2}
+io.stderr:write("-- experiment\n")
+local ex = bl.experiment.new{data = ds, template = 2, dir = ..., fit = {rounds = 1, samples = 200},
+                             models = {{vertices = 9, params = "1"}}}
+assert(ex:run{jobs = 0})
+]])
+  f:close()
+  local p = io.popen(string.format("%s %s %s 2>&1 >/dev/null", arg[-1], script, dir .. "/ex"))
+  local out = p:read("a")
+  p:close()
+  local train, run = out:match("^(.*)%-%- experiment\n(.*)$")
+  assert(train, out)
+  for _, want in ipairs({"aligning     3 of 3 samples  elapsed ", "fits         3 of 3 samples  elapsed "}) do
+    assert(train:find(want, 1, true), "model.train: no '" .. want .. "' in:\n" .. out)
+  end
+  for _, want in ipairs({"aligning     3 of 3 samples", "lattices     1 of 1 cells", "fits         3 of 3 cells",
+                         "evaluate     3 of 3 cells"}) do
+    assert(run:find(want, 1, true), "ex:run: no '" .. want .. "' in:\n" .. out)
+  end
+end
+
 plain_lines()
 nothing_when_quiet()
 remaining_time()
 interruption()
+every_step()
 print("ok")

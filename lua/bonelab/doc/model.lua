@@ -66,9 +66,11 @@ Options:
   measure = "auto"    where parameters come from: "given" (ds[i].params), "measured" (measure.params on
                       the aligned meshes), "auto": given where every sample has the value, else measured
   fit = {...}         lat:fit's options, over model.fit_defaults
-  cache               a model.cache, a folder name, or false (a fresh cache); default model.default_cache
+  cache               a model.cache, a folder name, or false (a fresh cache); default model.default_cache;
+                      the alignment's transforms are kept in it too (align.dataset's cache)
   units = {...}       units by parameter name (default "deg" for names ending in _angle, else "mm")
-  quiet = false       true: do not write the regression's warnings to stderr (they stay in mdl.warnings)
+  quiet = false       true: no progress of the alignment and the fits on stderr ("fits  3 of 13 samples
+                      elapsed 0:04  remaining 0:13"), and the regression's warnings only in mdl.warnings
   name                what the model says it was trained on (default: the sample names' stem)
 Raises on misuse, naming the option or the sample: an unknown option or parameter name, a parameter that is
 missing, not a number or not finite in a sample, fewer training samples than parameters + 1, a fit that
