@@ -220,7 +220,7 @@ local function prepare(ex, extra)
     a.cache, a.quiet = cache, ex.quiet
     work = align.dataset(ds, a)
   end
-  -- level 3: the line that called ex:run (or ex:model, ex:sample)
+  -- level 4 + extra: the line that called ex:run (or ex:model, ex:sample), past pcall and prepare
   local measured, rows, source = pcall(measure.rows, work, needed_names(ex), ex.measure, 4 + (extra or 0))
   if not measured then
     -- a sample that ICP could not bring into the template's frame: another kind of bone, or another unit
