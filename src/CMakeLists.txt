@@ -55,6 +55,7 @@ add_library(bonelab_core STATIC
   core/fs_tree.c
   core/mesh_adjacency.c
   core/geodesic.c
+  core/mesh_subdivide.c
 )
 target_include_directories(bonelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(bonelab_core PRIVATE bonelab_shim PUBLIC OpenMP::OpenMP_C ${MATH_LIBRARY})

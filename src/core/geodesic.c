@@ -16,6 +16,7 @@ typedef struct split {
 struct geodesic {
   const mesh_t *m;
   mesh_adjacency_t adj;
+  double *elen;        /* 3 nfaces: the length of the edge from corner k to corner k + 1 of each face */
   uint32_t *split_of;  /* 3 nfaces: the split of each corner, or MESH_ADJ_NONE */
   split_t *splits;
   size_t nsplits, unsplit;
@@ -151,10 +152,16 @@ geodesic_t *geodesic_new(const mesh_t *m, char err[BL_ERRLEN]) {
     return NULL;
   }
   size_t nv = m->nvertices ? m->nvertices : 1;
+  g->elen = malloc(3 * m->nfaces * sizeof *g->elen);
   g->heap = malloc(nv * sizeof *g->heap);
   g->pos = malloc(nv * sizeof *g->pos);
   g->state = malloc(nv);
-  if (!g->heap || !g->pos || !g->state || make_splits(g) != 0) goto oom;
+  if (!g->elen || !g->heap || !g->pos || !g->state) goto oom;
+  for (size_t f = 0; f < m->nfaces; f++)
+    for (int k = 0; k < 3; k++)
+      g->elen[3 * f + k] = dist3(m->vertices + 3 * (size_t)m->faces[3 * f + k],
+                                 m->vertices + 3 * (size_t)m->faces[3 * f + (k + 1) % 3]);
+  if (make_splits(g) != 0) goto oom;
   return g;
 oom:
   geodesic_free(g);
@@ -165,7 +172,7 @@ oom:
 void geodesic_free(geodesic_t *g) {
   if (!g) return;
   mesh_adjacency_free(&g->adj);
-  free(g->split_of), free(g->splits), free(g->by_d_start), free(g->by_d);
+  free(g->elen), free(g->split_of), free(g->splits), free(g->by_d_start), free(g->by_d);
   free(g->heap), free(g->pos), free(g->state);
   free(g);
 }
@@ -278,15 +285,15 @@ static void update_corner(const march_t *w, uint32_t f, int k, cand_t *best) {
   const geodesic_t *g = w->g;
   const uint32_t *t = g->m->faces + 3 * (size_t)f;
   uint32_t c = t[k], a = t[(k + 1) % 3], b = t[(k + 2) % 3];
-  const double *C = w->V + 3 * (size_t)c, *A = w->V + 3 * (size_t)a, *B = w->V + 3 * (size_t)b;
+  const double *len = g->elen + 3 * (size_t)f;
   int fa = g->state[a] == FROZEN, fb = g->state[b] == FROZEN;
-  double s = slowness(w, c), la = dist3(C, A), lb = dist3(C, B);
+  double s = slowness(w, c), la = len[k], lb = len[(k + 2) % 3];
   if (fa) consider(best, w->dist[a] + s * la, w->labels ? w->labels[a] : 0);
   if (fb) consider(best, w->dist[b] + s * lb, w->labels ? w->labels[b] : 0);
   uint32_t si = g->split_of[3 * (size_t)f + k];
   if (si == MESH_ADJ_NONE) {
     if (fa && fb)
-      consider(best, wave(w->dist[a], w->dist[b], dist3(A, B), la, lb, s), w->labels ? nearer(w, a, b) : 0);
+      consider(best, wave(w->dist[a], w->dist[b], len[(k + 1) % 3], la, lb, s), w->labels ? nearer(w, a, b) : 0);
     return;
   }
   const split_t *sp = &g->splits[si];

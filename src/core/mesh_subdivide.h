@@ -1,0 +1,21 @@
+/* mesh_subdivide: midpoint subdivision, each triangle into four by its edges' midpoints (the shape is kept
+ * exactly: the new vertices lie on the old faces). With a decimation (src/shim/decimate.h) it resamples a
+ * mesh to another vertex count, for the tests and benchmarks that need the same surface at several
+ * resolutions. */
+#ifndef BONELAB_MESH_SUBDIVIDE_H
+#define BONELAB_MESH_SUBDIVIDE_H
+
+#include "mesh.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* A new mesh: m's vertices first (same indices), then one vertex per unique edge; 4 nfaces faces, oriented
+ * as m's. Fields and label sets are not carried. NULL, with a message, when out of memory. */
+mesh_t *mesh_subdivide(const mesh_t *m, char err[BL_ERRLEN]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
