@@ -56,6 +56,9 @@ add_library(bonelab_core STATIC
   core/mesh_adjacency.c
   core/geodesic.c
   core/mesh_subdivide.c
+  core/feature_points.c
+  core/watershed.c
+  core/femur_segment.c
 )
 target_include_directories(bonelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(bonelab_core PRIVATE bonelab_shim PUBLIC OpenMP::OpenMP_C ${MATH_LIBRARY})
@@ -88,6 +91,8 @@ add_library(bonelab_bind STATIC
   bind/lmeasure.c
   bind/lexperiment.c
   bind/lrender.c
+  bind/lgeodesic.c
+  bind/lsegmentation.c
   ${BONELAB_EMBEDDED_C}
 )
 target_include_directories(bonelab_bind PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bind)

@@ -11,6 +11,8 @@ local bonelab = {
   lattice = require "bonelab.lattice",
   align = require "bonelab.align",
   measure = require "bonelab.measure",
+  geodesic = require "bonelab.geodesic",
+  segmentation = require "bonelab.segmentation",
   help = require "bonelab.help",
 }
 return bonelab

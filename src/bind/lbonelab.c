@@ -8,6 +8,7 @@
 #include "embedded_lua.h"
 #include "lalign.h"
 #include "lexperiment.h"
+#include "lgeodesic.h"
 #include "lhausdorff.h"
 #include "llattice.h"
 #include "lmeasure.h"
@@ -15,6 +16,7 @@
 #include "lrender.h"
 #include "lmodel.h"
 #include "lregression.h"
+#include "lsegmentation.h"
 #include "lsynth.h"
 
 static const luaL_Reg c_modules[] = {
@@ -28,6 +30,8 @@ static const luaL_Reg c_modules[] = {
   {"bonelab.measure_core", luaopen_bonelab_measure_core},
   {"bonelab.experiment_core", luaopen_bonelab_experiment_core},
   {"bonelab.render", luaopen_bonelab_render},
+  {"bonelab.geodesic", luaopen_bonelab_geodesic},
+  {"bonelab.segmentation", luaopen_bonelab_segmentation},
   {NULL, NULL},
 };
 

@@ -178,6 +178,7 @@ void geodesic_free(geodesic_t *g) {
 }
 
 const mesh_adjacency_t *geodesic_adjacency(const geodesic_t *g) { return &g->adj; }
+const mesh_t *geodesic_mesh(const geodesic_t *g) { return g->m; }
 
 void geodesic_splits(const geodesic_t *g, size_t *split, size_t *unsplit) {
   *split = g->nsplits;

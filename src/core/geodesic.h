@@ -46,6 +46,7 @@ typedef struct geodesic geodesic_t;
 geodesic_t *geodesic_new(const mesh_t *m, char err[BL_ERRLEN]);
 void geodesic_free(geodesic_t *g); /* accepts NULL */
 const mesh_adjacency_t *geodesic_adjacency(const geodesic_t *g);
+const mesh_t *geodesic_mesh(const geodesic_t *g);
 /* How many obtuse corners have a split, and how many found no vertex in their wedge (a border, or more
  * unfoldings than GEODESIC_MAX_UNFOLD): those update from their own triangle. */
 void geodesic_splits(const geodesic_t *g, size_t *split, size_t *unsplit);

@@ -1,0 +1,22 @@
+/* lgeodesic: the bonelab.geodesic module (geodesic distances on a mesh), and the reading of vertex lists
+ * that the segmentation shares. */
+#ifndef BONELAB_LGEODESIC_H
+#define BONELAB_LGEODESIC_H
+
+#include <lua.h>
+#include <stdint.h>
+
+#include "geodesic.h"
+#include "mesh.h"
+
+/* Reads a vertex index (1-based integer) or a non-empty list of them at arg into a new Lua-owned array of
+ * 0-based indices, left on the stack; *n receives the count. `what` names the argument in errors: "source
+ * vertex 12 out of range 1..10". */
+uint32_t *lgeodesic_checkvertices(lua_State *L, int arg, const mesh_t *m, const char *what, size_t *n);
+/* The option `method` of the table at arg: "fmm" (the default) or "dijkstra". */
+geodesic_method_t lgeodesic_optmethod(lua_State *L, int arg);
+/* Pushes n numbers as a list (math.huge for INFINITY). */
+void lgeodesic_pushvalues(lua_State *L, const double *x, size_t n);
+
+int luaopen_bonelab_geodesic(lua_State *L);
+#endif

@@ -1,0 +1,444 @@
+/* femur_segment: frame, head sphere, markers, watershed, landmarks (see femur_segment.h). */
+#include "femur_segment.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "align_pca.h"
+#include "fit_primitive.h"
+#include "watershed.h"
+
+const char *const femur_segment_region_names[FEMUR_SEG_NREGIONS + 1] = {
+  "head", "neck", "greater_trochanter", "lesser_trochanter", "shaft", "medial_condyle", "lateral_condyle", NULL};
+const char *const femur_feature_names[FEMUR_FP_COUNT + 1] = {
+  "head_top", "greater_trochanter", "lesser_trochanter", "medial_condyle", "lateral_condyle", NULL};
+
+enum { HEAD = 1, NECK, GT, LT, SHAFT, MEDIAL, LATERAL };
+
+void femur_segment_options_defaults(femur_segment_options_t *o) {
+  memset(o, 0, sizeof *o);
+  o->barrier = 20;
+}
+
+void femur_segmentation_free(femur_segmentation_t *s) {
+  free(s->labels);
+  memset(s, 0, sizeof *s);
+}
+
+/* ---- small vector helpers of this file's frame computations ---- */
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static void normalise(double *a) {
+  double l = sqrt(dot3(a, a));
+  if (l > 0) a[0] /= l, a[1] /= l, a[2] /= l;
+}
+
+typedef struct ctx {
+  const mesh_t *m;
+  const mesh_adjacency_t *adj;
+  geodesic_t *g;
+  const features_t *f;
+  size_t nv;
+  double *area, *height, *radial, *dist, *pts, *w;
+  int32_t *mark;
+  uint32_t *ball, *stamp, tick;
+  unsigned char *head;
+  femur_segmentation_t *out;
+  double lo;     /* the height of the shaft centre above the most distal vertex, negated */
+  double r, tol; /* head radius, tolerance */
+  double neck_axis[3];
+} ctx_t;
+
+static const double *V(const ctx_t *c, size_t v) { return c->m->vertices + 3 * v; }
+
+static void vertex_areas(ctx_t *c) {
+  const mesh_t *m = c->m;
+  memset(c->area, 0, c->nv * sizeof *c->area);
+  for (size_t f = 0; f < m->nfaces; f++) {
+    const uint32_t *t = m->faces + 3 * f;
+    const double *a = V(c, t[0]), *b = V(c, t[1]), *d = V(c, t[2]);
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+    double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    double third = sqrt(dot3(n, n)) / 6;
+    for (int k = 0; k < 3; k++) c->area[t[k]] += third;
+  }
+}
+
+/* The shaft axis: the principal axis of the vertices between 30% and 70% along the long axis z. */
+static int frame(ctx_t *c, char *err) {
+  femur_segmentation_t *o = c->out;
+  align_frame_t fr;
+  if (align_pca_frame(c->m, &fr, err) != 0) return -1;
+  const double *z = fr.axes[2];
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t v = 0; v < c->nv; v++) {
+    double t = dot3(V(c, v), z);
+    lo = fmin(lo, t), hi = fmax(hi, t);
+  }
+  double sw = 0, s[3] = {0, 0, 0}, C[9] = {0};
+  for (size_t v = 0; v < c->nv; v++) {
+    double u = (dot3(V(c, v), z) - lo) / (hi - lo);
+    if (u < 0.3 || u > 0.7) continue;
+    sw += c->area[v];
+    for (int k = 0; k < 3; k++) s[k] += c->area[v] * V(c, v)[k];
+  }
+  if (!(sw > 0)) {
+    snprintf(err, BL_ERRLEN, "not a femur: the middle of the long axis has no surface");
+    return -1;
+  }
+  for (int k = 0; k < 3; k++) s[k] /= sw;
+  for (size_t v = 0; v < c->nv; v++) {
+    double u = (dot3(V(c, v), z) - lo) / (hi - lo);
+    if (u < 0.3 || u > 0.7) continue;
+    double d[3] = {V(c, v)[0] - s[0], V(c, v)[1] - s[1], V(c, v)[2] - s[2]};
+    for (int j = 0; j < 3; j++)
+      for (int k = 0; k < 3; k++) C[3 * j + k] += c->area[v] * d[j] * d[k];
+  }
+  double val[3], vec[3][3];
+  align_eigen3(C, val, vec);
+  double *a = o->shaft_axis;
+  memcpy(a, vec[2], sizeof vec[2]);
+  if (dot3(a, z) < 0) a[0] = -a[0], a[1] = -a[1], a[2] = -a[2];
+  memcpy(o->shaft_centre, s, sizeof o->shaft_centre);
+  lo = INFINITY, hi = -INFINITY;
+  for (size_t v = 0; v < c->nv; v++) {
+    double d[3] = {V(c, v)[0] - s[0], V(c, v)[1] - s[1], V(c, v)[2] - s[2]}, t = dot3(d, a);
+    c->height[v] = t;
+    c->radial[v] = sqrt(fmax(0, dot3(d, d) - t * t));
+    lo = fmin(lo, t), hi = fmax(hi, t);
+  }
+  for (size_t v = 0; v < c->nv; v++) c->height[v] -= lo;
+  c->lo = lo;
+  o->length = hi - lo;
+  return 0;
+}
+
+/* Fits the sphere to the vertices v with sel[v] (weights: their areas); writes the fit into out. */
+static int fit_selected(ctx_t *c, const unsigned char *sel, double centre[3], double *r, char *err) {
+  size_t n = 0;
+  for (size_t v = 0; v < c->nv; v++)
+    if (sel[v]) {
+      memcpy(c->pts + 3 * n, V(c, v), 3 * sizeof *c->pts);
+      c->w[n++] = c->area[v];
+    }
+  return fit_sphere(c->pts, c->w, n, centre, r, err);
+}
+
+static int near_sphere(const ctx_t *c, size_t v, const double h[3], double r, const double pole[3]) {
+  double d[3] = {V(c, v)[0] - h[0], V(c, v)[1] - h[1], V(c, v)[2] - h[2]}, len = sqrt(dot3(d, d));
+  return fabs(len - r) <= c->tol && dot3(d, pole) >= cos(135 * M_PI / 180) * len;
+}
+
+/* The vertices within tol of the sphere (and within 135 degrees of the pole direction) connected to those of
+ * the current head region that are: they replace c->head. */
+static size_t grow_head(ctx_t *c, const double h[3], double r, const double pole[3]) {
+  size_t n = 0, i = 0;
+  for (size_t v = 0; v < c->nv; v++) {
+    int seed = c->head[v] && near_sphere(c, v, h, r, pole);
+    c->head[v] = (unsigned char)seed;
+    if (seed) c->ball[n++] = (uint32_t)v;
+  }
+  while (i < n) {
+    uint32_t v = c->ball[i++];
+    for (uint32_t j = c->adj->vv_start[v]; j < c->adj->vv_start[v + 1]; j++) {
+      uint32_t u = c->adj->vv[j];
+      if (c->head[u] || !near_sphere(c, u, h, r, pole)) continue;
+      c->head[u] = 1;
+      c->ball[n++] = u;
+    }
+  }
+  return n;
+}
+
+/* Adds to the head the holes in it (a fovea, a pit of the scan): every piece of the rest of the surface but
+ * the one of the most distal vertex. */
+static void fill_head(ctx_t *c) {
+  uint32_t start = 0;
+  for (size_t v = 1; v < c->nv; v++)
+    if (c->height[v] < c->height[start]) start = (uint32_t)v;
+  if (c->head[start]) return;
+  size_t n = 0, i = 0;
+  c->head[start] = 2; /* 2: reached from the distal end without crossing the head */
+  c->ball[n++] = start;
+  while (i < n) {
+    uint32_t v = c->ball[i++];
+    for (uint32_t j = c->adj->vv_start[v]; j < c->adj->vv_start[v + 1]; j++) {
+      uint32_t u = c->adj->vv[j];
+      if (c->head[u]) continue;
+      c->head[u] = 2;
+      c->ball[n++] = u;
+    }
+  }
+  for (size_t v = 0; v < c->nv; v++) c->head[v] = c->head[v] != 2;
+}
+
+static int head(ctx_t *c, const femur_segment_options_t *opt, char *err) {
+  femur_segmentation_t *o = c->out;
+  double L = o->length;
+  uint32_t p0 = 0;
+  double best = -1;
+  for (size_t v = 0; v < c->nv; v++)
+    if (c->height[v] > 0.75 * L && c->radial[v] > best) best = c->radial[v], p0 = (uint32_t)v;
+  /* a first sphere through the vertices near p0 (as wide as a head, so that a pit at p0 does not matter) */
+  memset(c->head, 0, c->nv);
+  size_t n = feature_ball(c->m, c->adj, p0, 0.04 * L, c->stamp, &c->tick, c->ball);
+  for (size_t i = 0; i < n; i++) c->head[c->ball[i]] = 1;
+  double *h = o->head_centre, r;
+  if (fit_selected(c, c->head, h, &r, err) != 0 || !(r > 0.02 * L && r < 0.12 * L)) {
+    snprintf(err, BL_ERRLEN, "not a femur: no head sphere at the proximal end");
+    return -1;
+  }
+  /* the pole: medial, tilted 40 degrees up the shaft (a neck-shaft angle of 130 degrees) */
+  double pole[3], *a = o->shaft_axis, *s = o->shaft_centre;
+  double d[3] = {h[0] - s[0], h[1] - s[1], h[2] - s[2]}, t = dot3(d, a);
+  for (int k = 0; k < 3; k++) pole[k] = d[k] - t * a[k];
+  normalise(pole);
+  for (int k = 0; k < 3; k++) pole[k] = cos(40 * M_PI / 180) * pole[k] + sin(40 * M_PI / 180) * a[k];
+  size_t prev = 0;
+  for (int it = 0; it < 12; it++) {
+    c->tol = opt->head_tolerance > 0 ? opt->head_tolerance : fmax(1, 0.05 * r);
+    n = grow_head(c, h, r, pole);
+    if (n < 20 || fit_selected(c, c->head, h, &r, err) != 0 || !(r > 0.02 * L && r < 0.12 * L)) {
+      snprintf(err, BL_ERRLEN, "not a femur: no head sphere at the proximal end");
+      return -1;
+    }
+    if (n == prev) break;
+    prev = n;
+  }
+  fill_head(c);
+  c->r = o->head_radius = r;
+  /* the neck axis: from the centroid of the head region's border to the head centre */
+  double j[3] = {0, 0, 0};
+  size_t nb = 0;
+  for (size_t v = 0; v < c->nv; v++) {
+    if (!c->head[v]) continue;
+    int border = 0;
+    for (uint32_t k = c->adj->vv_start[v]; k < c->adj->vv_start[v + 1] && !border; k++)
+      border = !c->head[c->adj->vv[k]];
+    if (!border) continue;
+    for (int k = 0; k < 3; k++) j[k] += V(c, v)[k];
+    nb++;
+  }
+  for (int k = 0; k < 3; k++) c->neck_axis[k] = h[k] - j[k] / (double)(nb ? nb : 1);
+  normalise(c->neck_axis);
+  if (nb == 0) memcpy(c->neck_axis, pole, sizeof pole);
+  return 0;
+}
+
+static void sides(ctx_t *c, femur_side_t side) {
+  femur_segmentation_t *o = c->out;
+  double *a = o->shaft_axis, *s = o->shaft_centre, *x = o->medial, *y = o->anterior;
+  double d[3] = {o->head_centre[0] - s[0], o->head_centre[1] - s[1], o->head_centre[2] - s[2]}, t = dot3(d, a);
+  for (int k = 0; k < 3; k++) x[k] = d[k] - t * a[k];
+  normalise(x);
+  double y0[3] = {a[1] * x[2] - a[2] * x[1], a[2] * x[0] - a[0] * x[2], a[0] * x[1] - a[1] * x[0]};
+  double bulk = 0;
+  for (size_t v = 0; v < c->nv; v++)
+    if (c->height[v] < 0.1 * o->length) {
+      double e[3] = {V(c, v)[0] - s[0], V(c, v)[1] - s[1], V(c, v)[2] - s[2]};
+      bulk += c->area[v] * dot3(e, y0);
+    }
+  /* the condyles bulge posteriorly: their bulk at -y0 makes y0 anterior, which is a left femur */
+  o->side = side != FEMUR_SIDE_AUTO ? side : bulk < 0 ? FEMUR_SIDE_LEFT : FEMUR_SIDE_RIGHT;
+  double sign = o->side == FEMUR_SIDE_LEFT ? 1 : -1;
+  for (int k = 0; k < 3; k++) y[k] = sign * y0[k];
+}
+
+static double along(const ctx_t *c, size_t v, const double *dir) {
+  const double *s = c->out->shaft_centre;
+  double e[3] = {V(c, v)[0] - s[0], V(c, v)[1] - s[1], V(c, v)[2] - s[2]};
+  return dot3(e, dir);
+}
+
+/* Marks the vertices within radius of v (connected through the ball) with label, where unmarked or lower. */
+static void mark_ball(ctx_t *c, uint32_t v, double radius, int32_t label) {
+  size_t n = feature_ball(c->m, c->adj, v, radius, c->stamp, &c->tick, c->ball);
+  for (size_t i = 0; i < n; i++) c->mark[c->ball[i]] = label;
+}
+
+static int neck_markers(ctx_t *c, char *err) {
+  size_t nh = 0;
+  for (size_t v = 0; v < c->nv; v++)
+    if (c->head[v]) c->ball[nh++] = (uint32_t)v;
+  geodesic_query_t q = {GEODESIC_FMM, c->ball, nh, NULL, NULL, 0.6 * c->r};
+  if (geodesic_march(c->g, &q, c->dist, NULL, err) != 0) return -1;
+  const double *h = c->out->head_centre, *n = c->neck_axis;
+  for (size_t v = 0; v < c->nv; v++) {
+    if (c->head[v] || !(c->dist[v] >= 0.15 * c->r && c->dist[v] <= 0.5 * c->r)) continue;
+    double e[3] = {V(c, v)[0] - h[0], V(c, v)[1] - h[1], V(c, v)[2] - h[2]}, t = dot3(e, n);
+    if (t < 0 && dot3(e, e) - t * t < 1.69 * c->r * c->r) c->mark[v] = NECK;
+  }
+  return 0;
+}
+
+/* The posteromedial vertex farthest out between 1.8 r and 4 r below the head centre (the lesser trochanter's
+ * tip), outside the head and neck; UINT32_MAX when none. */
+static uint32_t lesser_tip(const ctx_t *c) {
+  const femur_segmentation_t *o = c->out;
+  double hc = dot3(o->head_centre, o->shaft_axis) - dot3(o->shaft_centre, o->shaft_axis) - c->lo, best = -INFINITY;
+  uint32_t lt = UINT32_MAX;
+  for (size_t v = 0; v < c->nv; v++) {
+    if (c->head[v] || c->mark[v] == NECK) continue;
+    double hv = c->height[v];
+    if (hv < hc - 4 * c->r || hv > hc - 1.8 * c->r) continue;
+    double post = -along(c, v, o->anterior), med = along(c, v, o->medial);
+    if (post <= 0 || med <= 0) continue;
+    if (M_SQRT1_2 * (post + med) > best) best = M_SQRT1_2 * (post + med), lt = (uint32_t)v;
+  }
+  return lt;
+}
+
+/* The lateral vertex highest along the shaft axis, outside the head and neck (the greater trochanter's tip). */
+static uint32_t greater_tip(const ctx_t *c) {
+  double best = -INFINITY;
+  uint32_t gt = UINT32_MAX;
+  for (size_t v = 0; v < c->nv; v++)
+    if (!c->head[v] && c->mark[v] != NECK && along(c, v, c->out->medial) < 0 && c->height[v] > best)
+      best = c->height[v], gt = (uint32_t)v;
+  return gt;
+}
+
+static int auto_markers(ctx_t *c, char *err) {
+  femur_segmentation_t *o = c->out;
+  double L = o->length, r = c->r;
+  memset(c->mark, 0, c->nv * sizeof *c->mark);
+  if (neck_markers(c, err) != 0) return -1;
+  uint32_t lt = lesser_tip(c), gt = greater_tip(c);
+  if (lt == UINT32_MAX || gt == UINT32_MAX) {
+    snprintf(err, BL_ERRLEN, "not a femur: no %s trochanter found", lt == UINT32_MAX ? "lesser" : "greater");
+    return -1;
+  }
+  /* the shaft from 20% of the length up to the lesser trochanter's tip, but not within r of the tip; the
+   * condyles below 5%, each side of the distal end's middle by 15% of its half width */
+  double xlo = INFINITY, xhi = -INFINITY, top = c->height[lt];
+  for (size_t v = 0; v < c->nv; v++)
+    if (c->height[v] < 0.05 * L) xlo = fmin(xlo, along(c, v, o->medial)), xhi = fmax(xhi, along(c, v, o->medial));
+  double mid = 0.5 * (xlo + xhi), half = 0.5 * (xhi - xlo);
+  const double *p = V(c, lt);
+  for (size_t v = 0; v < c->nv; v++) {
+    double u = c->height[v] / L;
+    double e[3] = {V(c, v)[0] - p[0], V(c, v)[1] - p[1], V(c, v)[2] - p[2]};
+    if (u >= 0.2 && c->height[v] <= top && dot3(e, e) > r * r && c->mark[v] != NECK) c->mark[v] = SHAFT;
+    if (u < 0.05) {
+      double xm = along(c, v, o->medial) - mid;
+      if (xm > 0.15 * half) c->mark[v] = MEDIAL;
+      if (xm < -0.15 * half) c->mark[v] = LATERAL;
+    }
+  }
+  mark_ball(c, lt, 0.3 * r, LT);
+  mark_ball(c, gt, 0.5 * r, GT);
+  for (size_t v = 0; v < c->nv; v++)
+    if (c->head[v]) c->mark[v] = HEAD;
+  return 0;
+}
+
+static int user_markers(ctx_t *c, const femur_segment_options_t *o, char *err) {
+  int32_t next = FEMUR_SEG_NREGIONS + 1;
+  for (size_t i = 0; i < o->nmarkers; i++) {
+    const femur_markers_t *u = &o->markers[i];
+    if (u->n == 0) {
+      snprintf(err, BL_ERRLEN, "markers of region '%s': an empty list", u->name);
+      return -1;
+    }
+    int32_t label = 0;
+    for (int k = 0; k < FEMUR_SEG_NREGIONS; k++)
+      if (strcmp(u->name, femur_segment_region_names[k]) == 0) label = k + 1;
+    if (label) {
+      for (size_t v = 0; v < c->nv; v++)
+        if (c->mark[v] == label) c->mark[v] = 0;
+    } else {
+      label = next++;
+    }
+    for (size_t k = 0; k < u->n; k++) c->mark[u->vertices[k]] = label;
+  }
+  c->out->nregions = (size_t)(next - 1);
+  return 0;
+}
+
+static int grow(ctx_t *c, const femur_segment_options_t *o, char *err) {
+  size_t n = 0;
+  int32_t *lab = (int32_t *)c->w; /* scratch of nv values */
+  for (size_t v = 0; v < c->nv; v++)
+    if (c->mark[v]) c->ball[n] = (uint32_t)v, lab[n++] = c->mark[v];
+  watershed_options_t w;
+  watershed_options_defaults(&w);
+  w.depth = c->f->depth;
+  w.boundary_depth = c->f->boundary_depth > 0 ? c->f->boundary_depth : 0.1 * c->f->radius;
+  w.barrier = o->barrier;
+  if (watershed(c->g, c->ball, lab, n, &w, 0, c->out->labels, c->dist, err) != 0) return -1;
+  for (int32_t r = 1; r <= (int32_t)c->out->nregions; r++) {
+    size_t count = 0;
+    for (size_t v = 0; v < c->nv; v++) count += c->out->labels[v] == r;
+    if (count == 0) {
+      snprintf(err, BL_ERRLEN, "region %s has no vertices",
+               r <= FEMUR_SEG_NREGIONS ? femur_segment_region_names[r - 1] : "of the caller's markers");
+      return -1;
+    }
+  }
+  return 0;
+}
+
+static void landmarks(ctx_t *c) {
+  femur_segmentation_t *o = c->out;
+  static const int region[FEMUR_FP_COUNT] = {HEAD, GT, LT, MEDIAL, LATERAL};
+  const double *ctr = V(c, c->f->centre);
+  double best[FEMUR_FP_COUNT];
+  for (int k = 0; k < FEMUR_FP_COUNT; k++) best[k] = -INFINITY, o->features[k] = 0;
+  for (size_t v = 0; v < c->nv; v++)
+    for (int k = 0; k < FEMUR_FP_COUNT; k++) {
+      if (o->labels[v] != region[k]) continue;
+      double e[3] = {V(c, v)[0] - ctr[0], V(c, v)[1] - ctr[1], V(c, v)[2] - ctr[2]};
+      double score = region[k] == LT ? c->radial[v] : dot3(e, e);
+      if (score > best[k]) best[k] = score, o->features[k] = (uint32_t)v;
+    }
+}
+
+static double head_rms(ctx_t *c) {
+  size_t n = 0;
+  for (size_t v = 0; v < c->nv; v++)
+    if (c->out->labels[v] == HEAD) {
+      memcpy(c->pts + 3 * n, V(c, v), 3 * sizeof *c->pts);
+      c->w[n++] = c->area[v];
+    }
+  char err[BL_ERRLEN];
+  double *h = c->out->head_centre;
+  if (fit_sphere(c->pts, c->w, n, h, &c->out->head_radius, err) != 0) return NAN;
+  return fit_sphere_rms(c->pts, c->w, n, h, c->out->head_radius);
+}
+
+int femur_segment(geodesic_t *g, const features_t *f, const femur_segment_options_t *o, femur_segmentation_t *out,
+                  char err[BL_ERRLEN]) {
+  memset(out, 0, sizeof *out);
+  const mesh_t *m = geodesic_mesh(g);
+  ctx_t c;
+  memset(&c, 0, sizeof c);
+  c.m = m, c.adj = geodesic_adjacency(g), c.g = g, c.f = f, c.nv = m->nvertices, c.out = out;
+  size_t nv = m->nvertices + 1;
+  c.area = malloc(nv * sizeof *c.area), c.height = malloc(nv * sizeof *c.height);
+  c.radial = malloc(nv * sizeof *c.radial), c.dist = malloc(nv * sizeof *c.dist);
+  c.pts = malloc(3 * nv * sizeof *c.pts), c.w = malloc(nv * sizeof *c.w);
+  c.mark = malloc(nv * sizeof *c.mark), c.ball = malloc(nv * sizeof *c.ball);
+  c.stamp = calloc(nv, sizeof *c.stamp), c.head = malloc(nv);
+  out->labels = malloc(nv * sizeof *out->labels);
+  out->nregions = FEMUR_SEG_NREGIONS;
+  int status = -1;
+  if (!c.area || !c.height || !c.radial || !c.dist || !c.pts || !c.w || !c.mark || !c.ball || !c.stamp ||
+      !c.head || !out->labels) {
+    snprintf(err, BL_ERRLEN, "not enough memory to segment a femur of %zu vertices", m->nvertices);
+    goto done;
+  }
+  vertex_areas(&c);
+  if (frame(&c, err) != 0 || head(&c, o, err) != 0) goto done;
+  sides(&c, o->side);
+  if (auto_markers(&c, err) != 0 || user_markers(&c, o, err) != 0 || grow(&c, o, err) != 0) goto done;
+  landmarks(&c);
+  out->head_rms = head_rms(&c);
+  status = 0;
+done:
+  free(c.area), free(c.height), free(c.radial), free(c.dist), free(c.pts), free(c.w);
+  free(c.mark), free(c.ball), free(c.stamp), free(c.head);
+  if (status != 0) femur_segmentation_free(out);
+  return status;
+}

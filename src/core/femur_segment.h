@@ -1,0 +1,102 @@
+/* femur_segment: the seven anatomical regions of a human femur, found automatically from its feature points
+ * by the anatomical rules of the second paper (a salient point is chosen among the candidates of its region
+ * by its distance from the centre point), then grown by the marker-controlled watershed (watershed.h).
+ *
+ * Regions (labels 1..7, the values of measure_femur's femur_region_t): head, neck, greater_trochanter,
+ * lesser_trochanter, shaft, medial_condyle, lateral_condyle (femur_region_names).
+ *
+ * How. Every step is stated in the bone's own terms, so that pose, side and vertex count do not matter:
+ *   frame      the principal axes of the surface (align_pca.h) give the long axis, with the proximal end up
+ *              by the third-moment rule (right on every real femur of bonelab's data); the shaft axis a is
+ *              then the principal axis of the vertices between 30% and 70% of the length, through their
+ *              area-weighted centroid s. Heights are along a, from the most distal vertex; L is the length.
+ *   head       the proximal vertex farthest from the shaft axis lies on the head; a sphere fitted to the
+ *              vertices near it, refitted to the connected vertices within head_tolerance of the sphere
+ *              (the neck is narrower than the head, so its vertices fall inside and stop the growth), gives
+ *              the head region, its centre h and radius r. The neck axis n runs from the centroid of the head
+ *              region's border to h.
+ *   medial     x: the direction from the shaft axis to h, normal to a. Posterior: the side of the shaft axis
+ *              where the distal end (below 10% of the length) has its bulk (the condyles' posterior
+ *              prominence); a left femur has y = a x x anterior (side "auto"), or the caller says.
+ *   markers    head: the head region. neck: the vertices 0.15 r to 0.5 r (geodesically) beyond the head region
+ *              within 1.3 r of the neck axis. greater trochanter: the lateral vertex (x . (v - s) < 0) highest
+ *              along a outside the head and neck, and the vertices within 0.5 r of it. lesser trochanter: the
+ *              posteromedial vertex farthest from the shaft axis between 1.8 r and 4 r below h, and those
+ *              within 0.3 r of it. shaft: the vertices between 30% and 65% of the length. Condyles: the
+ *              vertices below 5% of the length, medial or lateral of s by more than 15% of the distal end's
+ *              half width.
+ *   growth     the watershed from these markers, barriers at concave vertices (local depth above the boundary
+ *              depth): the regions meet at the concave lines where they have them (head-neck junction,
+ *              intertrochanteric crest, intercondylar notch and trochlear groove) and between the markers
+ *              elsewhere.
+ *   landmarks  the paper's rule for salient points: head_top, greater_trochanter, medial_condyle and
+ *              lateral_condyle are the vertices of their regions farthest from the centre point;
+ *              lesser_trochanter the lesser trochanter's vertex farthest from the shaft axis.
+ * The caller's markers for a region replace the automatic ones ("moderate manual interaction"); markers of
+ * other names are further regions (labels 8, 9, ...). */
+#ifndef BONELAB_FEMUR_SEGMENT_H
+#define BONELAB_FEMUR_SEGMENT_H
+
+#include <stdint.h>
+
+#include "feature_points.h"
+#include "geodesic.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum { FEMUR_SEG_NREGIONS = 7 };
+/* "head", "neck", ..., index r - 1 for label r, NULL-terminated */
+extern const char *const femur_segment_region_names[FEMUR_SEG_NREGIONS + 1];
+
+enum {
+  FEMUR_FP_HEAD_TOP,
+  FEMUR_FP_GREATER_TROCHANTER,
+  FEMUR_FP_LESSER_TROCHANTER,
+  FEMUR_FP_MEDIAL_CONDYLE,
+  FEMUR_FP_LATERAL_CONDYLE,
+  FEMUR_FP_COUNT
+};
+extern const char *const femur_feature_names[FEMUR_FP_COUNT + 1];
+
+typedef enum femur_side { FEMUR_SIDE_AUTO, FEMUR_SIDE_LEFT, FEMUR_SIDE_RIGHT } femur_side_t;
+
+/* A caller's markers of one region: replaces the automatic ones when name is one of the seven. */
+typedef struct femur_markers {
+  const char *name;
+  const uint32_t *vertices; /* 0-based */
+  size_t n;
+} femur_markers_t;
+
+typedef struct femur_segment_options {
+  femur_side_t side;
+  double head_tolerance;     /* mm from the head sphere; 0: max(1 mm, 5% of the radius) */
+  double barrier;            /* of the watershed (watershed.h; default 20) */
+  const femur_markers_t *markers; /* nmarkers caller's marker sets, or NULL */
+  size_t nmarkers;
+} femur_segment_options_t;
+
+void femur_segment_options_defaults(femur_segment_options_t *o);
+
+typedef struct femur_segmentation {
+  int32_t *labels;             /* nvertices region labels, owned */
+  size_t nregions;             /* 7, plus the caller's other regions */
+  uint32_t features[FEMUR_FP_COUNT]; /* 0-based vertex indices */
+  femur_side_t side;           /* as found (or given): left or right */
+  double shaft_axis[3], shaft_centre[3], length;
+  double head_centre[3], head_radius, head_rms; /* the sphere of the head region, and its RMS residual */
+  double medial[3], anterior[3];
+} femur_segmentation_t;
+
+/* Segments g's mesh (closed, one component: the caller checks) with its features f (feature_points.h, made
+ * with the same g). 0, or -1 with a message when the shape is not that of a femur (no head sphere, an empty
+ * region), a caller's marker set is empty, or out of memory; out is then empty. */
+int femur_segment(geodesic_t *g, const features_t *f, const femur_segment_options_t *o, femur_segmentation_t *out,
+                  char err[BL_ERRLEN]);
+void femur_segmentation_free(femur_segmentation_t *s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
