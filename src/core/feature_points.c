@@ -91,7 +91,9 @@ int feature_local_depth(const mesh_t *m, const mesh_adjacency_t *adj, double rad
   int failed = 0;
   if (!normals) goto oom;
   mesh_vertex_normals(m, normals);
-  if (mesh_volume(m) < 0) /* an inward-oriented scan: its vertex normals point in */
+  int closed = 1; /* the volume of an open surface says nothing of its orientation */
+  for (size_t i = 0; i < 3 * m->nfaces && closed; i++) closed = adj->ff[i] != MESH_ADJ_NONE;
+  if (closed && mesh_volume(m) < 0) /* an inward-oriented scan: its vertex normals point in */
     for (size_t i = 0; i < 3 * nv; i++) normals[i] = -normals[i];
 #pragma omp parallel if (nv > 20000) reduction(| : failed)
   {

@@ -3,7 +3,7 @@
  *
  * Local depth (the paper's, after its reference 18: "the largest height difference between a given vertex
  * and its neighbour vertices"). The height of a neighbour u of v is n . (u - v) along v's outward normal n;
- * (the vertex normal, reversed on a mesh of negative volume: an inward-oriented scan);
+ * (the vertex normal, reversed on a closed mesh of negative volume: an inward-oriented scan);
  * the local depth of v is the height of largest magnitude, with its sign: negative where every neighbour
  * lies below the tangent plane (convex: a tip, a ridge), positive where they lie above it (concave: a
  * groove, the crease between two parts). Scanner noise makes the heights over the 1-ring meaningless on a

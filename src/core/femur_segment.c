@@ -70,7 +70,11 @@ static void vertex_areas(ctx_t *c) {
 static int frame(ctx_t *c, char *err) {
   femur_segmentation_t *o = c->out;
   align_frame_t fr;
-  if (align_pca_frame(c->m, &fr, err) != 0) return -1;
+  char why[BL_ERRLEN];
+  if (align_pca_frame(c->m, &fr, why) != 0) {
+    snprintf(err, BL_ERRLEN, "not a femur: %.480s", why);
+    return -1;
+  }
   const double *z = fr.axes[2];
   double lo = INFINITY, hi = -INFINITY;
   for (size_t v = 0; v < c->nv; v++) {
@@ -266,7 +270,7 @@ static int neck_markers(ctx_t *c, char *err) {
   if (geodesic_march(c->g, &q, c->dist, NULL, err) != 0) return -1;
   const double *h = c->out->head_centre, *n = c->neck_axis;
   for (size_t v = 0; v < c->nv; v++) {
-    if (c->head[v] || !(c->dist[v] >= 0.15 * c->r && c->dist[v] <= 0.5 * c->r)) continue;
+    if (c->head[v] || !(c->dist[v] <= 0.5 * c->r)) continue;
     double e[3] = {V(c, v)[0] - h[0], V(c, v)[1] - h[1], V(c, v)[2] - h[2]}, t = dot3(e, n);
     if (t < 0 && dot3(e, e) - t * t < 1.69 * c->r * c->r) c->mark[v] = NECK;
   }

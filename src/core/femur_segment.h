@@ -18,8 +18,8 @@
  *   medial     x: the direction from the shaft axis to h, normal to a. Posterior: the side of the shaft axis
  *              where the distal end (below 10% of the length) has its bulk (the condyles' posterior
  *              prominence); a left femur has y = a x x anterior (side "auto"), or the caller says.
- *   markers    head: the head region. neck: the vertices 0.15 r to 0.5 r (geodesically) beyond the head region
- *              within 1.3 r of the neck axis. greater trochanter: the lateral vertex (x . (v - s) < 0) highest
+ *   markers    head: the head region. neck: the vertices up to 0.5 r (geodesically) beyond the head region
+ *              within 1.3 r of the neck axis (the head ends where the surface leaves its sphere). greater trochanter: the lateral vertex (x . (v - s) < 0) highest
  *              along a outside the head and neck, and the vertices within 0.5 r of it. lesser trochanter: the
  *              posteromedial vertex farthest from the shaft axis between 1.8 r and 4 r below h, and those
  *              within 0.3 r of it. shaft: the vertices between 30% and 65% of the length. Condyles: the

@@ -119,7 +119,8 @@ long watershed_connect(const mesh_adjacency_t *adj, const uint32_t *markers, con
   uint32_t *comp = malloc((nv + 1) * sizeof *comp), *queue = malloc((nv + 1) * sizeof *queue);
   int32_t *marked = malloc((nmarkers + 1) * sizeof *marked);
   unsigned char *keep = NULL;
-  if (!comp || !queue || !marked) goto oom;
+  uint32_t *count = NULL, *best = malloc((nmarkers + 1) * sizeof *best);
+  if (!comp || !queue || !marked || !best) goto oom;
   memcpy(marked, marker_labels, nmarkers * sizeof *marked);
   qsort(marked, nmarkers, sizeof *marked, cmp_int32);
   for (size_t i = 0; i < nmarkers; i++)
@@ -128,10 +129,22 @@ long watershed_connect(const mesh_adjacency_t *adj, const uint32_t *markers, con
   for (int round = 0; round < 64; round++) {
     size_t n = pieces(adj, labels, comp, queue);
     free(keep);
+    free(count);
     keep = calloc(n + 1, 1);
-    if (!keep) goto oom;
+    count = calloc(n + 1, sizeof *count);
+    if (!keep || !count) goto oom;
+    /* of each label's pieces, the one holding most of its markers stays */
     for (size_t i = 0; i < nmarkers; i++)
-      if (labels[markers[i]] == marker_labels[i]) keep[comp[markers[i]]] = 1;
+      if (labels[markers[i]] == marker_labels[i]) count[comp[markers[i]]]++;
+    for (size_t k = 0; k < nlab; k++) best[k] = UINT32_MAX;
+    for (size_t i = 0; i < nmarkers; i++) {
+      if (labels[markers[i]] != marker_labels[i]) continue;
+      uint32_t p = comp[markers[i]];
+      size_t k = (size_t)((const int32_t *)bsearch(&marker_labels[i], marked, nlab, sizeof *marked, cmp_int32) - marked);
+      if (best[k] == UINT32_MAX || count[p] > count[best[k]] || (count[p] == count[best[k]] && p < best[k])) best[k] = p;
+    }
+    for (size_t k = 0; k < nlab; k++)
+      if (best[k] != UINT32_MAX) keep[best[k]] = 1;
     /* a label without markers (the caller's `unreached`) keeps its pieces */
     for (size_t v = 0; v < nv; v++)
       if (!bsearch(&labels[v], marked, nlab, sizeof *marked, cmp_int32)) keep[comp[v]] = 1;
@@ -140,9 +153,9 @@ long watershed_connect(const mesh_adjacency_t *adj, const uint32_t *markers, con
       if (comp[v] != UINT32_MAX - 1 && !keep[comp[v]]) moved += (long)move_piece(adj, (uint32_t)v, comp, queue, labels);
     if (moved == before) break;
   }
-  free(comp), free(queue), free(keep), free(marked);
+  free(comp), free(queue), free(keep), free(marked), free(count), free(best);
   return moved;
 oom:
-  free(comp), free(queue), free(keep), free(marked);
+  free(comp), free(queue), free(keep), free(marked), free(count), free(best);
   return -1;
 }
