@@ -5,6 +5,7 @@
 #include "feature_points.h"
 #include "mesh_primitives.h"
 #include "test.h"
+#include "test_grid.h"
 
 static void a_sphere_has_the_depth_of_its_curvature(void) {
   mesh_t *m = mesh_icosphere(20, 5);
@@ -32,30 +33,14 @@ static void a_sphere_has_the_depth_of_its_curvature(void) {
   mesh_free(m);
 }
 
-/* An n by n grid of spacing h in the plane z = 0, with z = amp exp(-(x - x0)^2 / w^2) added (a ridge for
- * amp > 0, a groove for amp < 0, along y). */
-static mesh_t *ridged_grid(int n, double h, double x0, double amp, double w) {
-  mesh_t *m = mesh_new((size_t)(n + 1) * (n + 1), 2 * (size_t)n * n);
-  for (int j = 0; j <= n; j++)
-    for (int i = 0; i <= n; i++) {
-      double *p = m->vertices + 3 * (size_t)(j * (n + 1) + i), x = h * (i - n / 2.0);
-      p[0] = x, p[1] = h * (j - n / 2.0), p[2] = amp * exp(-(x - x0) * (x - x0) / (w * w));
-    }
-  size_t f = 0;
-  for (int j = 0; j < n; j++)
-    for (int i = 0; i < n; i++) {
-      uint32_t a = (uint32_t)(j * (n + 1) + i), b = a + 1, c = a + (uint32_t)n + 2, d = a + (uint32_t)n + 1;
-      uint32_t *t = m->faces + 3 * f;
-      t[0] = a, t[1] = b, t[2] = c, t[3] = a, t[4] = c, t[5] = d;
-      f += 2;
-    }
-  return m;
-}
+/* z = amp exp(-x^2 / 16): a ridge along y for amp > 0, a groove for amp < 0 */
+static double ridge(double x, double y, void *amp) { return *(double *)amp * exp(-x * x / 16); }
 
 static void a_groove_is_concave_and_a_ridge_convex(void) {
   char err[BL_ERRLEN];
   for (int sign = -1; sign <= 1; sign += 2) {
-    mesh_t *m = ridged_grid(40, 1, 0, sign * 3.0, 4);
+    double amp = sign * 3.0;
+    mesh_t *m = test_grid(40, 1, 0, ridge, &amp);
     mesh_adjacency_t a;
     mesh_adjacency_build(m, &a, err);
     double *d = malloc(m->nvertices * sizeof *d);
@@ -89,7 +74,8 @@ static void an_ellipsoid_has_two_salient_tips_and_a_groove_boundary_points(void)
   features_free(&f);
   geodesic_free(g);
   mesh_free(m);
-  m = ridged_grid(40, 1, 0, -3.0, 4);
+  double amp = -3;
+  m = test_grid(40, 1, 0, ridge, &amp);
   g = geodesic_new(m, err);
   o.radius = 3;
   CHECK(feature_points(g, &o, &f, err) == 0);

@@ -6,6 +6,7 @@
 #include "geodesic.h"
 #include "mesh_primitives.h"
 #include "test.h"
+#include "test_grid.h"
 
 #define PI 3.14159265358979323846
 
@@ -60,28 +61,8 @@ static void dijkstra_error_does_not_vanish_under_refinement(void) {
   CHECK(fine > 0.01);
 }
 
-/* A square grid of n by n cells of size h, each cell split along a diagonal, then sheared so that half the
- * triangles are obtuse. */
-static mesh_t *sheared_grid(int n, double h, double shear) {
-  mesh_t *m = mesh_new((size_t)(n + 1) * (n + 1), 2 * (size_t)n * n);
-  for (int j = 0; j <= n; j++)
-    for (int i = 0; i <= n; i++) {
-      double *p = m->vertices + 3 * (size_t)(j * (n + 1) + i);
-      p[0] = h * (i + shear * j), p[1] = h * j, p[2] = 0;
-    }
-  size_t f = 0;
-  for (int j = 0; j < n; j++)
-    for (int i = 0; i < n; i++) {
-      uint32_t a = (uint32_t)(j * (n + 1) + i), b = a + 1, c = a + (uint32_t)n + 2, d = a + (uint32_t)n + 1;
-      uint32_t *t = m->faces + 3 * f;
-      t[0] = a, t[1] = b, t[2] = c, t[3] = a, t[4] = c, t[5] = d;
-      f += 2;
-    }
-  return m;
-}
-
 static void fmm_splits_obtuse_corners_and_stays_accurate_on_a_plane(void) {
-  mesh_t *m = sheared_grid(60, 1, 1.5);
+  mesh_t *m = test_grid(60, 1, 1.5, NULL, NULL);
   char err[BL_ERRLEN];
   geodesic_t *g = geodesic_new(m, err);
   CHECK(g != NULL);

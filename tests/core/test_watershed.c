@@ -5,25 +5,13 @@
 #include "feature_points.h"
 #include "mesh_primitives.h"
 #include "test.h"
+#include "test_grid.h"
 #include "watershed.h"
 
-/* An n by n grid of spacing 1 centred at the origin with a groove of depth 3 along y at x = x0. */
-static mesh_t *grooved_grid(int n, double x0) {
-  mesh_t *m = mesh_new((size_t)(n + 1) * (n + 1), 2 * (size_t)n * n);
-  for (int j = 0; j <= n; j++)
-    for (int i = 0; i <= n; i++) {
-      double *p = m->vertices + 3 * (size_t)(j * (n + 1) + i), x = i - n / 2.0;
-      p[0] = x, p[1] = j - n / 2.0, p[2] = -3 * exp(-(x - x0) * (x - x0) / 9);
-    }
-  size_t f = 0;
-  for (int j = 0; j < n; j++)
-    for (int i = 0; i < n; i++) {
-      uint32_t a = (uint32_t)(j * (n + 1) + i), b = a + 1, c = a + (uint32_t)n + 2, d = a + (uint32_t)n + 1;
-      uint32_t *t = m->faces + 3 * f;
-      t[0] = a, t[1] = b, t[2] = c, t[3] = a, t[4] = c, t[5] = d;
-      f += 2;
-    }
-  return m;
+/* a groove of depth 3 along y at x = *x0 */
+static double groove(double x, double y, void *x0) {
+  double d = x - *(double *)x0;
+  return -3 * exp(-d * d / 9);
 }
 
 /* The mean x of the vertices of row y = 0 where the label changes from 1 to 2. */
@@ -36,7 +24,8 @@ static double border_x(const mesh_t *m, const int32_t *labels, int n) {
 
 static void fronts_meet_halfway_without_barriers_and_at_a_groove_with_them(void) {
   int n = 60;
-  mesh_t *m = grooved_grid(n, 8);
+  double x0 = 8;
+  mesh_t *m = test_grid(n, 1, 0, groove, &x0);
   char err[BL_ERRLEN];
   geodesic_t *g = geodesic_new(m, err);
   feature_options_t fo;
