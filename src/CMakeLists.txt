@@ -59,6 +59,7 @@ add_library(bonelab_core STATIC
   core/feature_points.c
   core/watershed.c
   core/femur_segment.c
+  core/mesh_regions.c
 )
 target_include_directories(bonelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(bonelab_core PRIVATE bonelab_shim PUBLIC OpenMP::OpenMP_C ${MATH_LIBRARY})

@@ -21,10 +21,10 @@ static uint32_t checkindex(lua_State *L, int arg, int item, const mesh_t *m, con
   return (uint32_t)(i - 1);
 }
 
-uint32_t *lgeodesic_checkvertices(lua_State *L, int arg, const mesh_t *m, const char *what, size_t *n) {
-  arg = lua_absindex(L, arg);
-  if (!lua_istable(L, arg)) {
-    lua_pushvalue(L, arg);
+uint32_t *lgeodesic_checkvertices(lua_State *L, int idx, int arg, const mesh_t *m, const char *what, size_t *n) {
+  idx = lua_absindex(L, idx);
+  if (!lua_istable(L, idx)) {
+    lua_pushvalue(L, idx);
     uint32_t v = checkindex(L, arg, 0, m, what);
     lua_pop(L, 1);
     uint32_t *out = lua_newuserdatauv(L, sizeof *out, 0);
@@ -32,11 +32,11 @@ uint32_t *lgeodesic_checkvertices(lua_State *L, int arg, const mesh_t *m, const 
     *n = 1;
     return out;
   }
-  lua_Integer len = luaL_len(L, arg);
+  lua_Integer len = luaL_len(L, idx);
   if (len < 1) luaL_argerror(L, arg, lua_pushfstring(L, "%s: an empty list", what));
   uint32_t *out = lua_newuserdatauv(L, (size_t)len * sizeof *out, 0);
   for (lua_Integer k = 1; k <= len; k++) {
-    lua_geti(L, arg, k);
+    lua_geti(L, idx, k);
     out[k - 1] = checkindex(L, arg, (int)k, m, what);
     lua_pop(L, 1);
   }
@@ -63,7 +63,7 @@ static int l_geodesic_distance(lua_State *L) {
   static const char *const known[] = {"method", "limit", NULL};
   bl_checkoptions(L, 3, known);
   size_t n;
-  uint32_t *src = lgeodesic_checkvertices(L, 2, m, "source vertex", &n);
+  uint32_t *src = lgeodesic_checkvertices(L, 2, 2, m, "source vertex", &n);
   geodesic_query_t q = {lgeodesic_optmethod(L, 3), src, n, NULL, NULL, bl_optnumber(L, 3, "limit", 0)};
   luaL_argcheck(L, q.limit >= 0, 3, "option 'limit' must not be negative");
   double *d = lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * sizeof *d, 0);

@@ -9,10 +9,10 @@
 #include "geodesic.h"
 #include "mesh.h"
 
-/* Reads a vertex index (1-based integer) or a non-empty list of them at arg into a new Lua-owned array of
- * 0-based indices, left on the stack; *n receives the count. `what` names the argument in errors: "source
- * vertex 12 out of range 1..10". */
-uint32_t *lgeodesic_checkvertices(lua_State *L, int arg, const mesh_t *m, const char *what, size_t *n);
+/* Reads a vertex index (1-based integer) or a non-empty list of them at idx into a new Lua-owned array of
+ * 0-based indices, left on the stack; *n receives the count. Errors are about argument errarg and name the
+ * value by `what`: "bad argument #2 to 'distance' (source vertex 12 out of range 1..10)". */
+uint32_t *lgeodesic_checkvertices(lua_State *L, int idx, int errarg, const mesh_t *m, const char *what, size_t *n);
 /* The option `method` of the table at arg: "fmm" (the default) or "dijkstra". */
 geodesic_method_t lgeodesic_optmethod(lua_State *L, int arg);
 /* Pushes n numbers as a list (math.huge for INFINITY). */

@@ -11,7 +11,33 @@
 #include "render.h"
 
 static const char *const png_options[] = {"values", "field", "range", "map", "width", "height", "title", "unit",
-                                          "views", "colorbar", NULL};
+                                          "views", "colorbar", "labels", NULL};
+
+/* opts.labels: a label set of m, coloured by region with a legend of its names (or of its values present,
+ * when it names none: up to 16, as numbers). The legend's arrays are scratch userdata on the stack. */
+static void check_labels(lua_State *L, int opts, const mesh_t *m, render_options_t *o) {
+  const char *name = bl_optstring(L, opts, "labels", NULL);
+  if (!name) return;
+  const mesh_labels_t *l = mesh_get_labels(m, name);
+  if (!l) luaL_argerror(L, opts, lua_pushfstring(L, "option 'labels': the mesh has no label set '%s'", name));
+  lua_getfield(L, opts, "values");
+  lua_getfield(L, opts, "field");
+  luaL_argcheck(L, lua_isnil(L, -1) && lua_isnil(L, -2), opts, "option 'labels' excludes options 'values' and 'field'");
+  lua_pop(L, 2);
+  o->labels = l->values;
+  int32_t *values = lua_newuserdatauv(L, 16 * sizeof *values, 0);
+  const char **names = lua_newuserdatauv(L, 16 * sizeof *names, 0);
+  int n = 0;
+  for (size_t i = 0; i < l->nnames && n < 16; i++, n++) values[n] = l->names[i].value, names[n] = l->names[i].name;
+  for (size_t v = 0; l->nnames == 0 && v < m->nvertices && n < 16; v++) {
+    int seen = 0;
+    for (int k = 0; k < n && !seen; k++) seen = values[k] == l->values[v];
+    if (seen) continue;
+    values[n] = l->values[v];
+    names[n++] = lua_pushfstring(L, "%d", (int)l->values[v]); /* kept on the stack until the call returns */
+  }
+  o->nlegend = n, o->legend_values = values, o->legend_names = names;
+}
 
 /* Reads opts.values (a table of #m numbers) or opts.field (a field of m) into a new array, or NULL. */
 static double *check_values(lua_State *L, int opts, const mesh_t *m) {
@@ -86,7 +112,8 @@ static int l_render_png(lua_State *L) {
     o.hi = range[1];
   }
   check_views(L, 3, &o);
-  double *values = check_values(L, 3, m);
+  check_labels(L, 3, m, &o);
+  double *values = o.labels ? NULL : check_values(L, 3, m);
   char err[BL_ERRLEN];
   render_image_t *img = render_mesh(m, values, &o, err);
   if (!img) return luaL_error(L, "render.png: %s", err);

@@ -8,5 +8,11 @@
 
 #define BL_SEGMENTATION "bonelab.segmentation"
 
+#include "mesh.h"
+
+/* The label set's name of the segmentation at arg, and its mesh in *m; NULL when arg is not a segmentation
+ * (raises when it is a closed one, or its mesh lost the label set). */
+const char *lsegmentation_test(lua_State *L, int arg, mesh_t **m);
+
 int luaopen_bonelab_segmentation(lua_State *L);
 #endif

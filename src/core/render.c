@@ -180,7 +180,7 @@ typedef struct frame {
 } frame_t;
 
 static void rasterize(slot_t *s, const mesh_t *m, const double *proj, const double *normals, const double c[3],
-                      const double *values, const frame_t *fr) {
+                      const double *values, const int32_t *labels, const frame_t *fr) {
   for (size_t f = 0; f < m->nfaces; f++) {
     const uint32_t *t = m->faces + 3 * f;
     double X[3], Y[3], Z[3];
@@ -214,7 +214,8 @@ static void rasterize(slot_t *s, const mesh_t *m, const double *proj, const doub
         size_t i = (size_t)y * (size_t)s->w + (size_t)x;
         if (z <= s->depth[i]) continue;
         s->depth[i] = z;
-        s->value[i] = values ? w0 * values[t[0]] + w1 * values[t[1]] + w2 * values[t[2]] : NAN;
+        if (labels) s->value[i] = labels[t[w0 >= w1 && w0 >= w2 ? 0 : w1 >= w2 ? 1 : 2]];
+        else s->value[i] = values ? w0 * values[t[0]] + w1 * values[t[1]] + w2 * values[t[2]] : NAN;
         double l = fabs(w0 * shade_k[0] + w1 * shade_k[1] + w2 * shade_k[2]);
         s->shade[i] = (float)(0.3 + 0.7 * (l > 1 ? 1 : l));
       }
@@ -228,7 +229,14 @@ static int resolve(const slot_t *s, const double *values, const render_options_t
   size_t n = (size_t)s->w * (size_t)s->h;
   unsigned char *rgb = malloc(n * 3);
   if (!rgb) return -1;
-  if (values) colormap_apply(o->map, s->value, n, lo, hi, rgb);
+  if (o->labels)
+    for (size_t i = 0; i < n; i++) {
+      int32_t l = s->depth[i] == -FLT_MAX ? 0 : (int32_t)s->value[i];
+      colormap_labels(&l, 1, rgb + 3 * i);
+    }
+  else if (values)
+    colormap_apply(o->map, s->value, n, lo, hi, rgb);
+  if (o->labels) values = s->value; /* coloured above */
   for (size_t i = 0; i < n; i++) {
     if (s->depth[i] == -FLT_MAX) {
       memcpy(rgb + 3 * i, o->background, 3);
@@ -299,8 +307,22 @@ static void draw_colorbar(render_image_t *img, const render_options_t *o, double
   if (o->unit) render_text(img, x0 - 4, top - 30, 2, o->unit, black);
 }
 
+/* The legend of regions: a swatch and a name a row, from the top of the right margin. */
+static void draw_legend(render_image_t *img, const render_options_t *o, int x0, int top) {
+  static const unsigned char black[3] = {0, 0, 0};
+  for (int i = 0; i < o->nlegend; i++) {
+    unsigned char c[3];
+    colormap_labels(&o->legend_values[i], 1, c);
+    int y = top + 30 * i;
+    fill_rect(img, x0 - 1, y - 1, 22, 22, black);
+    fill_rect(img, x0, y, 20, 20, c);
+    render_text(img, x0 + 30, y + 3, 2, o->legend_names[i], black);
+  }
+}
+
 render_image_t *render_mesh(const mesh_t *m, const double *values, const render_options_t *opts, char err[BL_ERRLEN]) {
   render_options_t o = *opts;
+  if (o.labels) values = NULL;
   if (m->nfaces == 0 || m->nvertices == 0) {
     snprintf(err, BL_ERRLEN, "the mesh has no faces");
     return NULL;
@@ -330,8 +352,12 @@ render_image_t *render_mesh(const mesh_t *m, const double *values, const render_
   if (!img || a.failed) goto nomem;
   mesh_vertex_normals(m, normals);
 
-  int bar = values && o.colorbar;
-  int bar_w = bar ? (o.width / 8 > 140 ? o.width / 8 : 140) : 0;
+  int bar = values && o.colorbar, legend_w = 0;
+  for (int i = 0; o.labels && i < o.nlegend; i++) {
+    int w = 60 + render_text_width(o.legend_names[i], 2);
+    if (w > legend_w) legend_w = w;
+  }
+  int bar_w = bar ? (o.width / 8 > 140 ? o.width / 8 : 140) : legend_w;
   int title_h = o.title ? 40 : 12, label_h = 28, margin = 12;
   int aw = o.width - bar_w - 2 * margin, ah = o.height - title_h - margin;
   double eu = 0, ev = 0;
@@ -376,7 +402,7 @@ render_image_t *render_mesh(const mesh_t *m, const double *values, const render_
     }
     for (size_t p = 0; p < npx; p++) s.depth[p] = -FLT_MAX;
     frame_t fr = {(lo_u + hi_u) / 2, (lo_v + hi_v) / 2, scale * SUPERSAMPLE, s.w, s.h};
-    rasterize(&s, m, proj, normals, c, values, &fr);
+    rasterize(&s, m, proj, normals, c, values, o.labels, &fr);
     int ox = margin + (stacked ? 0 : i * sw), oy = title_h + (stacked ? i * (sh + label_h) : 0);
     if (resolve(&s, values, &o, lo, hi, img, ox, oy) != 0) goto nomem;
     if (o.views[i].label) { /* just under the bone, not under its slot */
@@ -387,6 +413,7 @@ render_image_t *render_mesh(const mesh_t *m, const double *values, const render_
   }
   if (o.title) render_text(img, margin, 12, 2, o.title, black);
   if (bar) draw_colorbar(img, &o, lo, hi, o.width - bar_w + 16, title_h + 40, o.height - 40);
+  if (o.labels) draw_legend(img, &o, o.width - bar_w + 16, title_h + 40);
   arena_free(&a);
   return img;
 nomem:

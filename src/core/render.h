@@ -46,6 +46,13 @@ typedef struct render_options {
   const char *unit;         /* drawn above the colour bar, or NULL */
   unsigned char background[3];
   unsigned char base[3];    /* the colour of the mesh when there are no values */
+  /* Regions instead of values: nvertices labels coloured by colormap_labels (each pixel the label of its
+   * triangle's nearest corner, so borders stay sharp), with a legend of nlegend swatches (legend_values[i]
+   * named legend_names[i]) in place of the colour bar. NULL: values as above. */
+  const int32_t *labels;
+  int nlegend;
+  const int32_t *legend_values;
+  const char *const *legend_names;
 } render_options_t;
 
 /* Defaults: 1200 by 800, front and back views of a long bone in the canonical frame of synth.h (long axis z,
@@ -57,7 +64,7 @@ render_image_t *render_image_new(int width, int height, const unsigned char back
 void render_image_free(render_image_t *img);
 
 /* Renders m (at least one face) with the per-vertex values (m->nvertices of them, NaN allowed: drawn grey;
- * or NULL: the base colour, no colour bar). */
+ * or NULL: the base colour, no colour bar), or with o->labels (values are then ignored). */
 render_image_t *render_mesh(const mesh_t *m, const double *values, const render_options_t *o, char err[BL_ERRLEN]);
 
 /* Text in the built-in font: digits, + - . , : ( ) / % = and the letters (upper case drawn as lower case);

@@ -13,3 +13,9 @@ add_executable(bench_load bench_load.c)
 target_link_libraries(bench_load PRIVATE bonelab_core)
 target_include_directories(bench_load PRIVATE ${PROJECT_SOURCE_DIR}/src/shim)
 bonelab_target_options(bench_load)
+
+# scripts/bench/geodesic's driver: resampling, then fast marching, Dijkstra and the heat method timed
+add_executable(bench_geodesic bench_geodesic.c)
+target_link_libraries(bench_geodesic PRIVATE bonelab_core)
+target_include_directories(bench_geodesic PRIVATE ${PROJECT_SOURCE_DIR}/src/shim)
+bonelab_target_options(bench_geodesic)
