@@ -13,6 +13,7 @@
 #include "bind_util.h"
 #include "hausdorff.h"
 #include "lmesh.h"
+#include "lsegmentation.h"
 
 #define BL_HAUSDORFF "bonelab.hausdorff.result"
 
@@ -84,6 +85,29 @@ static int64_t *read_labels(lua_State *L, int arg, int t, int item, const mesh_t
   return labels;
 }
 
+/* regions = {seg_a, seg_b} (the table at t, its first item above it): the segmentations of a and of b,
+ * whose regions are their label set, one name in both. 0 (and nothing read) when item 1 is not one. */
+static int read_segmentations(lua_State *L, int arg, int t, mesh_t *a, mesh_t *b, hd_options_t *o) {
+  mesh_t *ma, *mb;
+  lua_rawgeti(L, t, 1);
+  const char *sa = lsegmentation_test(L, -1, &ma);
+  if (!sa) {
+    lua_pop(L, 1);
+    return 0;
+  }
+  lua_rawgeti(L, t, 2);
+  const char *sb = lsegmentation_test(L, -1, &mb);
+  if (!sb) luaL_argerror(L, arg, "option 'regions': {seg_a, seg_b} expected, item 2 is not a segmentation");
+  if (ma != a || mb != b)
+    luaL_argerror(L, arg, lua_pushfstring(L, "option 'regions': segmentation %d is not of mesh %s",
+                                          ma != a ? 1 : 2, ma != a ? "a" : "b"));
+  if (strcmp(sa, sb) != 0)
+    luaL_argerror(L, arg, lua_pushfstring(L, "option 'regions': the segmentations name their label sets "
+                                             "differently ('%s' and '%s')", sa, sb));
+  o->label_set = sa; /* anchored by the segmentation, on the stack until compute returns */
+  return 1;
+}
+
 static void read_options(lua_State *L, int arg, mesh_t *a, mesh_t *b, hd_options_t *o) {
   static const char *const known[] = {"symmetric", "sampling", "samples", "density", "seed", "weighted",
                                       "signed", "mode", "regions", "weights", NULL};
@@ -126,6 +150,8 @@ static void read_options(lua_State *L, int arg, mesh_t *a, mesh_t *b, hd_options
     if (!mesh_get_labels(a, o->label_set) || !mesh_get_labels(b, o->label_set))
       luaL_argerror(L, arg, lua_pushfstring(L, "option 'regions': mesh %s has no label set '%s'",
                                             mesh_get_labels(a, o->label_set) ? "b" : "a", o->label_set));
+  } else if (lua_istable(L, -1) && read_segmentations(L, arg, lua_gettop(L), a, b, o)) {
+    /* {seg_a, seg_b}: their label set */
   } else if (!lua_isnil(L, -1)) {
     if (!lua_istable(L, -1))
       luaL_argerror(L, arg, lua_pushfstring(L, "option 'regions': {labels_a, labels_b} or a label set name "
