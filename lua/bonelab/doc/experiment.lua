@@ -135,7 +135,7 @@ interrupted runs).]]},
     {name = "experiment.cores", usage = "experiment.cores() -> n", text = [[The number of online processors (cells.cores).]]},
     {name = "experiment.to_text", usage = "experiment.to_text(v) -> text",
      text = [[A Lua table constructor of v (numbers to 17 digits: exact), the form of the result files.]]},
-    {name = "experiment.render.png", usage = "experiment.render.png(m, path [, {values = | field =, range = {min, max}, map = \"diverging\", width = 1200, height = 800, title =, unit = \"mm\", views =, colorbar = true}]) -> true | nil, message",
+    {name = "experiment.render.png", usage = "experiment.render.png(m, path [, {values = | field =, range = {min, max}, map = \"diverging\", width = 1200, height = 800, title =, unit = \"mm\", views =, colorbar = true, labels =}]) -> true | nil, message",
      text = [[
 A software rendering of mesh m (also require "bonelab.render"): orthographic views with a z-buffer, Lambert
 shading with a light at the camera, 2x2 supersampling, coloured per vertex by values (a table of #m numbers)
@@ -144,7 +144,10 @@ whose ticks are labelled by a built-in bitmap font; written as an 8-bit RGB PNG.
 default views are the front (seen from +y, the head to the right) and the back (from -y) of a long bone in
 synth's canonical frame; views = {{right = {x, y, z}, up = {x, y, z}, label = "..."}, ...} gives up to 4
 others (right and up perpendicular). The views are stacked when the bone is wider than tall, side by side
-otherwise, all at one scale. Without values the mesh is drawn bone-white without a colour bar. Raises on
+otherwise, all at one scale. Without values the mesh is drawn bone-white without a colour bar. labels =
+"name" colours the regions of a label set of m instead (seg:render does this), each pixel the region of
+its triangle's nearest corner, in colour-blind-safe colours (Okabe and Ito), with a legend of the set's
+names in place of the colour bar. Raises on
 misuse; returns nil and "cannot write 'path': why" when the file cannot be written. The file is written
 to a temporary name beside path, synced and renamed, so a failure never leaves a partial image and an
 existing one stays as it was.]]},

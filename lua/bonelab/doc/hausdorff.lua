@@ -55,6 +55,8 @@ Computes the deviation of mesh a from mesh b. Options:
   regions = {la, lb}    per-vertex integer labels of a and b (tables of #a and #b integers)
   regions = "name"      or the name of a label set that both meshes have (m:set_labels): its values are
                         the labels, and its names of values name the regions
+  regions = {sa, sb}    or a segmentation of a and one of b (segmentation.femur, seg:transfer): their
+                        label set, so r.regions.head and weights = {head = 0.2, ...} name the regions
   weights = {[l] = w}   with regions: r.total = sum of w_l times the symmetric max of region l, the second
                         paper's H_total = sum w_i H_i; with a label set, a key may be a label's name
 Region l's forward side measures the samples of a labelled l against the part of b labelled l (the faces
@@ -67,7 +69,8 @@ sampling = "surface", weighted with surface sampling, signed in vertex mode, lab
 length or with non-integers, a label set that a mesh does not have, a label named differently in the
 two meshes' sets (or two labels named alike), a region present in one mesh and missing from the other,
 weights without regions, for a label that is not a region (or a name that no label has), given twice (a
-label and its name), or negative. Raises on an empty mesh ("mesh a has no
+label and its name), or negative; segmentations that are not of a and b, or name their label sets
+differently. Raises on an empty mesh ("mesh a has no
 vertices"), a target without faces ("mesh b has no faces") and non-finite coordinates.]]},
     {name = "hausdorff.compute", usage = "hausdorff.compute(a, b [, opts]) -> r",
      text = [[The same function as hausdorff(a, b [, opts]): the module table is callable.]]},
