@@ -60,6 +60,7 @@ void lgeodesic_pushvalues(lua_State *L, const double *x, size_t n) {
 /* geodesic.distance(m, sources [, {method = "fmm" | "dijkstra", limit = d}]) -> {d1, ..., dn} */
 static int l_geodesic_distance(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
+  lua_settop(L, 3); /* scratch goes above the options */
   static const char *const known[] = {"method", "limit", NULL};
   bl_checkoptions(L, 3, known);
   size_t n;
