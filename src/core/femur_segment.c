@@ -106,12 +106,28 @@ static int frame(ctx_t *c, char *err) {
   memcpy(a, vec[2], sizeof vec[2]);
   if (dot3(a, z) < 0) a[0] = -a[0], a[1] = -a[1], a[2] = -a[2];
   memcpy(o->shaft_centre, s, sizeof o->shaft_centre);
-  lo = INFINITY, hi = -INFINITY;
-  for (size_t v = 0; v < c->nv; v++) {
-    double d[3] = {V(c, v)[0] - s[0], V(c, v)[1] - s[1], V(c, v)[2] - s[2]}, t = dot3(d, a);
-    c->height[v] = t;
-    c->radial[v] = sqrt(fmax(0, dot3(d, d) - t * t));
-    lo = fmin(lo, t), hi = fmax(hi, t);
+  /* The third-moment rule of align_pca puts the proximal end up on every real femur here, but not on every
+   * synthetic one, whose condyles carry more surface. The head on its neck reaches far from the shaft axis:
+   * where the other end reaches farther by a quarter (never on a real femur here: their two ends reach
+   * within 10% of each other; the synthetic ones that the moment turns over, by 50% and more), that end is
+   * the proximal one. */
+  double reach[2] = {0, 0};
+  for (int pass = 0; pass < 2; pass++) {
+    lo = INFINITY, hi = -INFINITY;
+    for (size_t v = 0; v < c->nv; v++) {
+      double d[3] = {V(c, v)[0] - s[0], V(c, v)[1] - s[1], V(c, v)[2] - s[2]}, t = dot3(d, a);
+      c->height[v] = t;
+      c->radial[v] = sqrt(fmax(0, dot3(d, d) - t * t));
+      lo = fmin(lo, t), hi = fmax(hi, t);
+    }
+    if (pass == 1) break;
+    for (size_t v = 0; v < c->nv; v++) {
+      double u = (c->height[v] - lo) / (hi - lo);
+      if (u > 0.8) reach[1] = fmax(reach[1], c->radial[v]);
+      if (u < 0.2) reach[0] = fmax(reach[0], c->radial[v]);
+    }
+    if (reach[0] <= 1.25 * reach[1]) break;
+    a[0] = -a[0], a[1] = -a[1], a[2] = -a[2];
   }
   for (size_t v = 0; v < c->nv; v++) c->height[v] -= lo;
   c->lo = lo;
@@ -266,13 +282,14 @@ static int neck_markers(ctx_t *c, char *err) {
   size_t nh = 0;
   for (size_t v = 0; v < c->nv; v++)
     if (c->head[v]) c->ball[nh++] = (uint32_t)v;
-  geodesic_query_t q = {GEODESIC_FMM, c->ball, nh, NULL, NULL, 0.6 * c->r};
+  geodesic_query_t q = {GEODESIC_FMM, c->ball, nh, NULL, NULL, 0.9 * c->r};
   if (geodesic_march(c->g, &q, c->dist, NULL, err) != 0) return -1;
   const double *h = c->out->head_centre, *n = c->neck_axis;
   for (size_t v = 0; v < c->nv; v++) {
-    if (c->head[v] || !(c->dist[v] <= 0.5 * c->r)) continue;
+    if (c->head[v] || !(c->dist[v] <= 0.8 * c->r)) continue;
     double e[3] = {V(c, v)[0] - h[0], V(c, v)[1] - h[1], V(c, v)[2] - h[2]}, t = dot3(e, n);
-    if (t < 0 && dot3(e, e) - t * t < 1.69 * c->r * c->r) c->mark[v] = NECK;
+    /* a ring all round the head's border (so the head's front stops there), then along the neck axis */
+    if (c->dist[v] <= 0.3 * c->r || (t < 0 && dot3(e, e) - t * t < 1.69 * c->r * c->r)) c->mark[v] = NECK;
   }
   return 0;
 }
@@ -314,24 +331,38 @@ static int auto_markers(ctx_t *c, char *err) {
     snprintf(err, BL_ERRLEN, "not a femur: no %s trochanter found", lt == UINT32_MAX ? "lesser" : "greater");
     return -1;
   }
-  /* the shaft from 20% of the length up to the lesser trochanter's tip, but not within r of the tip; the
-   * condyles below 5%, each side of the distal end's middle by 15% of its half width */
-  double xlo = INFINITY, xhi = -INFINITY, top = c->height[lt];
+  /* The condyles: the distal fifth of the bone (the epiphysis and the flare of the metaphysis), each side of
+   * the distal end's middle; markers below 15% of the length, 15% of the half width off the middle. The
+   * shaft: from 27% of the length up to 0.9 r below the lesser trochanter's tip, and not within 0.6 r of
+   * the tip. The greater trochanter: from 0.1 r below that tip's height up, within 60 degrees of the
+   * lateral direction about the shaft axis. The borders fall between: at about a fifth of the length, and
+   * half a head radius below the lesser trochanter's tip (the level of the vastus ridge). */
+  double xlo = INFINITY, xhi = -INFINITY, tip = c->height[lt];
   for (size_t v = 0; v < c->nv; v++)
     if (c->height[v] < 0.05 * L) xlo = fmin(xlo, along(c, v, o->medial)), xhi = fmax(xhi, along(c, v, o->medial));
   double mid = 0.5 * (xlo + xhi), half = 0.5 * (xhi - xlo);
-  const double *p = V(c, lt);
+  const double *p = V(c, lt), *hc = o->head_centre, *n = c->neck_axis;
+  double lateral[3] = {-o->medial[0], -o->medial[1], -o->medial[2]};
+  /* where the neck axis passes nearest the shaft axis, from the head centre: the neck's reach */
+  double w0[3] = {hc[0] - o->shaft_centre[0], hc[1] - o->shaft_centre[1], hc[2] - o->shaft_centre[2]};
+  double an = dot3(o->shaft_axis, n), reach = (dot3(w0, n) - an * dot3(w0, o->shaft_axis)) / fmax(1e-9, 1 - an * an);
   for (size_t v = 0; v < c->nv; v++) {
-    double u = c->height[v] / L;
+    if (c->head[v] || c->mark[v] == NECK) continue;
+    double u = c->height[v] / L, hv = c->height[v];
     double e[3] = {V(c, v)[0] - p[0], V(c, v)[1] - p[1], V(c, v)[2] - p[2]};
-    if (u >= 0.2 && c->height[v] <= top && dot3(e, e) > r * r && c->mark[v] != NECK) c->mark[v] = SHAFT;
-    if (u < 0.05) {
+    double side = along(c, v, lateral), far_lt = dot3(e, e) > 0.36 * r * r;
+    if (u >= 0.27 && far_lt && hv <= tip - 0.9 * r) c->mark[v] = SHAFT;
+    if (u < 0.15) {
       double xm = along(c, v, o->medial) - mid;
       if (xm > 0.15 * half) c->mark[v] = MEDIAL;
       if (xm < -0.15 * half) c->mark[v] = LATERAL;
     }
+    /* within 60 degrees of the lateral direction about the shaft axis (cosine above 0.5), off the neck */
+    double g[3] = {V(c, v)[0] - hc[0], V(c, v)[1] - hc[1], V(c, v)[2] - hc[2]}, t = -dot3(g, n);
+    int on_neck = t > 0 && t < 0.75 * reach && dot3(g, g) - t * t < 1.44 * r * r;
+    if (hv >= tip - 0.1 * r && c->radial[v] > 0 && side > 0.5 * c->radial[v] && !on_neck) c->mark[v] = GT;
   }
-  mark_ball(c, lt, 0.3 * r, LT);
+  mark_ball(c, lt, 0.25 * r, LT);
   mark_ball(c, gt, 0.5 * r, GT);
   for (size_t v = 0; v < c->nv; v++)
     if (c->head[v]) c->mark[v] = HEAD;

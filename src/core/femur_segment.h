@@ -6,29 +6,33 @@
  * lesser_trochanter, shaft, medial_condyle, lateral_condyle (femur_region_names).
  *
  * How. Every step is stated in the bone's own terms, so that pose, side and vertex count do not matter:
- *   frame      the principal axes of the surface (align_pca.h) give the long axis, with the proximal end up
- *              by the third-moment rule (right on every real femur of bonelab's data); the shaft axis a is
- *              then the principal axis of the vertices between 30% and 70% of the length, through their
- *              area-weighted centroid s. Heights are along a, from the most distal vertex; L is the length.
+ *   frame      the principal axes of the surface (align_pca.h) give the long axis and, by the third-moment
+ *              rule, its proximal end, unless the other end reaches farther from the shaft axis by a
+ *              quarter (the head on its neck reaches far; the moment rule fails on synthetic femurs whose
+ *              condyles carry more surface). The shaft axis a is the principal axis of the vertices between
+ *              30% and 70% of the length, through their area-weighted centroid s. Heights are along a, from
+ *              the most distal vertex; L is the length.
  *   head       the proximal vertex farthest from the shaft axis lies on the head; a sphere fitted to the
  *              vertices near it, refitted to the connected vertices within head_tolerance of the sphere
  *              (the neck is narrower than the head, so its vertices fall inside and stop the growth), gives
- *              the head region, its centre h and radius r. The neck axis n runs from the centroid of the head
- *              region's border to h.
+ *              the head region (its holes, a fovea, filled), its centre h and radius r. The neck axis n runs
+ *              from the centroid of the head region's border to h.
  *   medial     x: the direction from the shaft axis to h, normal to a. Posterior: the side of the shaft axis
  *              where the distal end (below 10% of the length) has its bulk (the condyles' posterior
  *              prominence); a left femur has y = a x x anterior (side "auto"), or the caller says.
- *   markers    head: the head region. neck: the vertices up to 0.5 r (geodesically) beyond the head region
- *              within 1.3 r of the neck axis (the head ends where the surface leaves its sphere). greater trochanter: the lateral vertex (x . (v - s) < 0) highest
- *              along a outside the head and neck, and the vertices within 0.5 r of it. lesser trochanter: the
- *              posteromedial vertex farthest from the shaft axis between 1.8 r and 4 r below h, and those
- *              within 0.3 r of it. shaft: the vertices between 30% and 65% of the length. Condyles: the
- *              vertices below 5% of the length, medial or lateral of s by more than 15% of the distal end's
- *              half width.
+ *   markers    head: the head region. neck: the vertices up to 0.8 r (geodesically) beyond the head region
+ *              within 1.3 r of the neck axis (the head ends where the surface leaves its sphere). lesser
+ *              trochanter: the posteromedial vertex farthest out between 1.8 r and 4 r below h (its tip),
+ *              and those within 0.25 r of it. greater trochanter: from 0.1 r below the lesser trochanter's
+ *              tip up, the vertices within 60 degrees of the lateral direction about the shaft axis and off
+ *              the neck, and those within 0.5 r of its tip (the lateral vertex highest along a). shaft: from
+ *              27% of the length up to 0.9 r below the lesser trochanter's tip, not within 0.6 r of the tip.
+ *              Condyles: below 15% of the length, medial or lateral of the distal end's middle by 15% of its
+ *              half width. So the condyles take the distal fifth (epiphysis and metaphyseal flare) and the
+ *              greater trochanter reaches down to about the level of the lesser one (the vastus ridge).
  *   growth     the watershed from these markers, barriers at concave vertices (local depth above the boundary
- *              depth): the regions meet at the concave lines where they have them (head-neck junction,
- *              intertrochanteric crest, intercondylar notch and trochlear groove) and between the markers
- *              elsewhere.
+ *              depth): the regions meet at the concave lines where they have them (intertrochanteric crest,
+ *              intercondylar notch and trochlear groove) and between the markers elsewhere.
  *   landmarks  the paper's rule for salient points: head_top, greater_trochanter, medial_condyle and
  *              lateral_condyle are the vertices of their regions farthest from the centre point;
  *              lesser_trochanter the lesser trochanter's vertex farthest from the shaft axis.

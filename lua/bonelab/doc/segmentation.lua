@@ -30,23 +30,27 @@ the neighbour it shares most edges with.
 
 The femur (segmentation.femur): regions head, neck, greater_trochanter, lesser_trochanter, shaft,
 medial_condyle and lateral_condyle, from the bone's own frame, whatever its pose, side or resolution. The
-long axis and its proximal end from the principal axes of the surface; the shaft axis from the vertices
-between 30% and 70% of the length; the head: a sphere grown from the proximal vertex farthest from the
-shaft axis over the connected vertices within head_tolerance of it (the narrower neck stops it), a fovea or
-pit inside it included; medial is toward the head; posterior is where the distal end has its bulk (the
-condyles' posterior prominence), which tells a left femur from a right one. The markers: the head region;
-the neck next to it within 1.3 head radii of the neck axis; the greater trochanter's tip (the highest lateral
-vertex) and its surroundings; the lesser trochanter's tip (the posteromedial vertex farthest out, 1.8 to 4
-head radii below the head centre) and its surroundings; the shaft from 20% of the length up to the lesser
-trochanter's tip; each condyle below 5% of the length, medial or lateral of the distal end's middle. The
-watershed grows them; the feature points follow the paper's rule, the vertex of each region farthest from
-the centre point (the lesser trochanter's: farthest from the shaft axis). Where the automatic result is
-wrong, markers = {[region] = vertices} replace that region's markers, and other names add regions: the
-paper's "moderate manual interaction", from a script or the REPL.
+long axis from the principal axes of the surface, its proximal end by their third-moment rule unless the
+other end reaches farther from the shaft axis by a quarter; the shaft axis from the vertices between 30%
+and 70% of the length; the head: a sphere grown from the proximal vertex farthest from the shaft axis over
+the connected vertices within head_tolerance of it (the narrower neck stops it), a fovea inside it
+included; medial is toward the head; posterior is where the distal end has its bulk (the condyles'
+posterior prominence), which tells a left femur from a right one. The markers: the head region; the neck
+all round it (0.3 head radii) and along the neck axis (0.8 radii, within 1.3 of the axis); the lesser
+trochanter's tip (the posteromedial vertex farthest out, 1.8 to 4 head radii below the head centre) and its
+surroundings; the greater trochanter: the vertices within 60 degrees of the lateral direction from just
+below the lesser trochanter's level up, off the neck, and its tip (the highest lateral vertex); the shaft
+from 27% of the length up to 0.9 radii below the lesser trochanter's tip; each condyle below 15% of the
+length, medial or lateral of the distal end's middle. So the condyles take the distal fifth (epiphysis and
+metaphyseal flare) and the greater trochanter reaches down to the level of the lesser one (the vastus
+ridge). The watershed grows them; the feature points follow the paper's rule, the vertex of each region
+farthest from the centre point (the lesser trochanter's: farthest from the shaft axis). Where the automatic
+result is wrong, markers = {[region] = vertices} replace that region's markers, and other names add
+regions: the paper's "moderate manual interaction", from a script or the REPL.
 
 Measured on the 21 real femurs of bonelab's data (femur-ct, femur-pca, the VHP femurs in metres): all seven
 regions found and connected, the side right on all, a sphere fitted to the head region with an RMS residual
-of 0.42 to 0.81 mm; about 0.05 s for 12k vertices.]],
+of 0.50 to 0.77 mm; about 0.05 s for 12k vertices, 1.2 s of CPU for 100k.]],
   entries = {
     {name = "segmentation.features", usage = "segmentation.features(m [, opts]) -> {centre =, salient =, boundary =, depth =, distance =, radius = [, femur =]}",
      text = [[
