@@ -43,6 +43,9 @@ find_library(READLINE_LIBRARY readline REQUIRED)
 find_path(READLINE_INCLUDE_DIR readline/readline.h REQUIRED)
 find_library(MATH_LIBRARY m)
 find_package(PNG REQUIRED)
+# SuiteSparse's CHOLMOD (libsuitesparse-dev; Ceres uses it too): sparse Cholesky for the heat method
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 add_subdirectory(src)
 if(BUILD_TESTING)

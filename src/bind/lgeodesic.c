@@ -45,7 +45,7 @@ uint32_t *lgeodesic_checkvertices(lua_State *L, int idx, int arg, const mesh_t *
 }
 
 geodesic_method_t lgeodesic_optmethod(lua_State *L, int arg) {
-  static const char *const methods[] = {"dijkstra", "fmm", NULL};
+  static const char *const methods[] = {"dijkstra", "fmm", "heat", NULL};
   return (geodesic_method_t)bl_optchoice(L, arg, "method", "fmm", methods);
 }
 

@@ -13,7 +13,7 @@
  * 0-based indices, left on the stack; *n receives the count. Errors are about argument errarg and name the
  * value by `what`: "bad argument #2 to 'distance' (source vertex 12 out of range 1..10)". */
 uint32_t *lgeodesic_checkvertices(lua_State *L, int idx, int errarg, const mesh_t *m, const char *what, size_t *n);
-/* The option `method` of the table at arg: "fmm" (the default) or "dijkstra". */
+/* The option `method` of the table at arg: "fmm" (the default), "dijkstra" or "heat". */
 geodesic_method_t lgeodesic_optmethod(lua_State *L, int arg);
 /* Pushes n numbers as a list (math.huge for INFINITY). */
 void lgeodesic_pushvalues(lua_State *L, const double *x, size_t n);

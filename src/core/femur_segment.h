@@ -20,8 +20,9 @@
  *   medial     x: the direction from the shaft axis to h, normal to a. Posterior: the side of the shaft axis
  *              where the distal end (below 10% of the length) has its bulk (the condyles' posterior
  *              prominence); a left femur has y = a x x anterior (side "auto"), or the caller says.
- *   markers    head: the head region. neck: the vertices up to 0.8 r (geodesically) beyond the head region
- *              within 1.3 r of the neck axis (the head ends where the surface leaves its sphere). lesser
+ *   markers    head: the head region. neck: the vertices up to 0.3 r (geodesically) beyond the head region all
+ *              round it, and up to 0.8 r within 1.3 r of the neck axis (so the head ends where the surface
+ *              leaves its sphere). lesser
  *              trochanter: the posteromedial vertex farthest out between 1.8 r and 4 r below h (its tip),
  *              and those within 0.25 r of it. greater trochanter: from 0.1 r below the lesser trochanter's
  *              tip up, the vertices within 60 degrees of the lateral direction about the shaft axis and off

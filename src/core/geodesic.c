@@ -1,6 +1,8 @@
 /* geodesic: Dijkstra and fast marching with Kimmel-Sethian splits of obtuse corners (see geodesic.h). */
 #include "geodesic.h"
 
+#include "geodesic_heat.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,6 +23,7 @@ struct geodesic {
   split_t *splits;
   size_t nsplits, unsplit;
   uint32_t *by_d_start, *by_d; /* the splits whose D is each vertex (CSR) */
+  geodesic_heat_t *heat; /* made by the first heat query */
   /* scratch of a march */
   uint32_t *heap, *pos;
   unsigned char *state; /* 0 far, 1 in the heap, 2 frozen */
@@ -172,6 +175,7 @@ oom:
 void geodesic_free(geodesic_t *g) {
   if (!g) return;
   mesh_adjacency_free(&g->adj);
+  geodesic_heat_free(g->heat);
   free(g->elen), free(g->split_of), free(g->splits), free(g->by_d_start), free(g->by_d);
   free(g->heap), free(g->pos), free(g->state);
   free(g);
@@ -375,8 +379,30 @@ static int check_query(const geodesic_t *g, const geodesic_query_t *q, char err[
   return 0;
 }
 
+/* The heat method's distances, INFINITY on the components without a source and beyond the limit. */
+static int heat_march(geodesic_t *g, const geodesic_query_t *q, double *dist, char err[BL_ERRLEN]) {
+  if (q->slowness || q->source_labels) {
+    snprintf(err, BL_ERRLEN, "the heat method takes no slowness nor labels (use fast marching)");
+    return -1;
+  }
+  if (!g->heat && !(g->heat = geodesic_heat_new(g->m, err))) return -1;
+  if (geodesic_heat_distance(g->heat, q->sources, q->nsources, dist, err) != 0) return -1;
+  size_t nv = g->m->nvertices, n = 0;
+  memset(g->state, 0, nv);
+  for (size_t i = 0; i < q->nsources; i++)
+    if (!g->state[q->sources[i]]) g->state[q->sources[i]] = 1, g->heap[n++] = q->sources[i];
+  for (size_t i = 0; i < n; i++)
+    for (uint32_t j = g->adj.vv_start[g->heap[i]]; j < g->adj.vv_start[g->heap[i] + 1]; j++)
+      if (!g->state[g->adj.vv[j]]) g->state[g->adj.vv[j]] = 1, g->heap[n++] = g->adj.vv[j];
+  double limit = q->limit > 0 ? q->limit : INFINITY;
+  for (size_t v = 0; v < nv; v++)
+    if (!g->state[v] || dist[v] > limit) dist[v] = INFINITY;
+  return 0;
+}
+
 int geodesic_march(geodesic_t *g, const geodesic_query_t *q, double *dist, int32_t *labels, char err[BL_ERRLEN]) {
   if (check_query(g, q, err) != 0) return -1;
+  if (q->method == GEODESIC_HEAT) return heat_march(g, q, dist, err);
   size_t nv = g->m->nvertices;
   march_t w = {g, g->m->vertices, q->slowness, dist, q->source_labels ? labels : NULL, {g->heap, g->pos, 0, dist}};
   double limit = q->limit > 0 ? q->limit : INFINITY;

@@ -14,7 +14,11 @@
  *                      into the plane until a vertex lies in the wedge where both halves are acute; that vertex
  *                      then updates the corner through two virtual triangles. First order: the error falls
  *                      with the edge length (under 1% of the half circumference at 10k vertices on a sphere).
- * Both are O(n log n) with a binary heap; the adjacency and the splits are made once per mesh by
+ *   GEODESIC_HEAT      the heat method of Crane, Weischedel and Wardetzky (geodesic_heat.h): two sparse
+ *                      Cholesky factorisations (CHOLMOD) made at the first heat query and kept, then two
+ *                      solves a query. Smooth, less accurate than fast marching near the sources; without
+ *                      slowness or labels.
+ * Dijkstra and fast marching are O(n log n) with a binary heap; the adjacency and the splits are made once per mesh by
  * geodesic_new, and a march writes only its output arrays, so one geodesic_t serves many queries (not from
  * two threads at once: a march uses the scratch arrays of g).
  *
@@ -37,7 +41,7 @@
 extern "C" {
 #endif
 
-typedef enum geodesic_method { GEODESIC_DIJKSTRA, GEODESIC_FMM } geodesic_method_t;
+typedef enum geodesic_method { GEODESIC_DIJKSTRA, GEODESIC_FMM, GEODESIC_HEAT } geodesic_method_t;
 
 typedef struct geodesic geodesic_t;
 
@@ -64,7 +68,8 @@ typedef struct geodesic_query {
 /* Marches the query over g's mesh. dist receives nvertices distances (INFINITY where unreached: another
  * component, or beyond the limit); labels, when the query has source labels and labels is not NULL,
  * nvertices labels (meaningless where unreached). Returns 0, or -1 with a message for no sources, a source out
- * of range, a slowness that is not finite and positive. */
+ * of range, a slowness that is not finite and positive, slowness or labels with the heat method, or a heat
+ * method's system that cannot be factored. */
 int geodesic_march(geodesic_t *g, const geodesic_query_t *q, double *dist, int32_t *labels, char err[BL_ERRLEN]);
 
 /* Distances from nsources sources over m, by method, without keeping the structure: geodesic_new,

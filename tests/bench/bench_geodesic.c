@@ -1,8 +1,10 @@
 /* bench_geodesic: scripts/bench/geodesic's driver. Resamples a mesh to N vertices (midpoint subdivision,
  * then quadric decimation to exactly N), writes it as binary PLY for the peers, and prints the times of
  * building the marching structure and of one march (CPU seconds: one thread) by fast marching and by Dijkstra from one source (the
- * median of 5), then writes both distance fields, one value a line.
- *   usage: bench_geodesic mesh N out.ply fmm.txt dijkstra.txt    (N 0: no resampling) */
+ * median of 5), then writes both distance fields, one value a line; then the heat method's first query
+ * (its factorisations) and a second one, and its distances to heat.txt.
+ *   usage: bench_geodesic mesh N out.ply fmm.txt dijkstra.txt heat.txt    (N 0: no resampling) */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -61,8 +63,8 @@ static void write_values(const char *path, const double *d, size_t n) {
 }
 
 int main(int argc, char **argv) {
-  if (argc != 6) {
-    fprintf(stderr, "usage: bench_geodesic mesh N out.ply fmm.txt dijkstra.txt\n");
+  if (argc != 7) {
+    fprintf(stderr, "usage: bench_geodesic mesh N out.ply fmm.txt dijkstra.txt heat.txt\n");
     return 2;
   }
   char err[BL_ERRLEN];
@@ -83,7 +85,14 @@ int main(int argc, char **argv) {
   write_values(argv[5], d, m->nvertices);
   size_t split, unsplit;
   geodesic_splits(g, &split, &unsplit);
-  printf("%zu %.4f %.4f %.4f %zu %zu\n", m->nvertices, build, fmm, dij, split, unsplit);
+  uint32_t src = 0;
+  geodesic_query_t q = {GEODESIC_HEAT, &src, 1, NULL, NULL, 0};
+  double t0h = now();
+  int heat_ok = geodesic_march(g, &q, d, NULL, err) == 0;
+  double heat_first = now() - t0h;
+  double heat = heat_ok ? median_march(g, GEODESIC_HEAT, 0, d) : NAN;
+  if (heat_ok) write_values(argv[6], d, m->nvertices);
+  printf("%zu %.4f %.4f %.4f %zu %zu %.4f %.4f\n", m->nvertices, build, fmm, dij, split, unsplit, heat_first, heat);
   free(d);
   geodesic_free(g);
   mesh_free(m);

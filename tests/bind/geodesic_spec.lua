@@ -20,6 +20,9 @@ local m = mesh.icosphere(30, 5) -- 10242 vertices
 local fmm = geodesic.distance(m, 1)
 local dij = geodesic.distance(m, 1, {method = "dijkstra"})
 assert(#fmm == #m and fmm[1] == 0 and dij[1] == 0)
+local heat = geodesic.distance(m, 1, {method = "heat"})
+local eh = sphere_error(m, 1, heat, 30)
+assert(eh < 0.01, string.format("heat %.3f%%", 100 * eh))
 local ef, ed = sphere_error(m, 1, fmm, 30), sphere_error(m, 1, dij, 30)
 io.stderr:write(string.format("sphere 10242 vertices: fmm %.3f%%, dijkstra %.3f%% of the half circumference\n",
                               100 * ef, 100 * ed))
@@ -51,7 +54,9 @@ h.checkerr("source vertex 0 out of range 1..10242", geodesic.distance, m, {1, 0}
 h.checkerr("source vertex: an empty list", geodesic.distance, m, {})
 h.checkerr("source vertex 2: integer expected, got string", geodesic.distance, m, {1, "x"})
 h.checkerr("source vertex: integer or list of integers expected, got number", geodesic.distance, m, 1.5)
-h.checkerr("option 'method': invalid value 'heat'", geodesic.distance, m, 1, {method = "heat"})
+h.checkerr("option 'method': invalid value 'exact'", geodesic.distance, m, 1, {method = "exact"})
+h.checkerr("the heat method takes no slowness nor labels", bonelab.segmentation.watershed, m, {a = 1, b = 2},
+           {method = "heat"})
 h.checkerr("option 'limit' must not be negative", geodesic.distance, m, 1, {limit = -1})
 h.checkerr("unknown option", geodesic.distance, m, 1, {methd = "fmm"})
 h.checkerr("geodesic distances need a mesh with faces", geodesic.distance, mesh.from({{0, 0, 0}}, {}), 1)

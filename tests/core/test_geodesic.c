@@ -1,4 +1,4 @@
-/* test_geodesic: Dijkstra and fast marching against known distances: great circles on a sphere (at three
+/* test_geodesic: Dijkstra, fast marching and the heat method against known distances: great circles on a sphere (at three
  * resolutions, printing both methods' errors), straight lines on a plane of obtuse triangles, and the
  * labels, limits, slowness and errors of a march. */
 #include <stdlib.h>
@@ -53,6 +53,34 @@ static void fmm_errs_under_one_percent_on_a_10k_sphere_and_less_when_refined(voi
     CHECK(dij > 2 * fmm); /* the zig-zag of edge paths */
     prev = fmm;
   }
+}
+
+static void the_heat_method_errs_under_one_percent_and_reuses_its_factors(void) {
+  double prev = 1, mean;
+  for (int level = 4; level <= 5; level++) {
+    double heat = sphere_run(level, GEODESIC_HEAT, &mean);
+    fprintf(stderr, "sphere %7zu vertices: heat max %.3f%% mean %.3f%%\n", (size_t)(10 * (1 << (2 * level)) + 2),
+            100 * heat, 100 * mean);
+    CHECK(heat < 0.01 && heat < prev);
+    prev = heat;
+  }
+  mesh_t *m = mesh_icosphere(10, 3);
+  char err[BL_ERRLEN];
+  geodesic_t *g = geodesic_new(m, err);
+  double *a = malloc(m->nvertices * sizeof *a), *b = malloc(m->nvertices * sizeof *b), s = 1;
+  uint32_t src[2] = {0, 5};
+  geodesic_query_t q = {GEODESIC_HEAT, src, 1, NULL, NULL, 0}, q2 = {GEODESIC_HEAT, src + 1, 1, NULL, NULL, 0};
+  CHECK(geodesic_march(g, &q, a, NULL, err) == 0 && a[0] == 0);
+  CHECK(geodesic_march(g, &q2, b, NULL, err) == 0 && b[5] == 0);
+  CHECK(fabs(a[5] - b[0]) < 0.05 * a[5]); /* symmetric, to the method's accuracy */
+  double *slow = malloc(m->nvertices * sizeof *slow);
+  for (size_t v = 0; v < m->nvertices; v++) slow[v] = s;
+  q.slowness = slow;
+  CHECK(geodesic_march(g, &q, a, NULL, err) == -1);
+  CHECK_CONTAINS(err, "the heat method takes no slowness nor labels");
+  free(a), free(b), free(slow);
+  geodesic_free(g);
+  mesh_free(m);
 }
 
 static void dijkstra_error_does_not_vanish_under_refinement(void) {
@@ -168,6 +196,7 @@ static void a_uniform_slowness_scales_the_times(void) {
 }
 
 static void another_component_is_unreached(void) {
+  for (int method = 0; method < 3; method++) {
   mesh_t *a = mesh_icosphere(1, 1);
   mesh_t *m = mesh_new(2 * a->nvertices, 2 * a->nfaces);
   memcpy(m->vertices, a->vertices, 3 * a->nvertices * sizeof *m->vertices);
@@ -177,11 +206,12 @@ static void another_component_is_unreached(void) {
   double *d = malloc(m->nvertices * sizeof *d);
   char err[BL_ERRLEN];
   uint32_t s = 0;
-  CHECK(geodesic_distance(m, GEODESIC_FMM, &s, 1, d, err) == 0);
+  CHECK(geodesic_distance(m, (geodesic_method_t)method, &s, 1, d, err) == 0);
   CHECK(isfinite(d[a->nvertices - 1]) && isinf(d[a->nvertices]));
   free(d);
   mesh_free(a);
   mesh_free(m);
+  }
 }
 
 static void bad_queries_are_refused_with_a_message(void) {
@@ -211,6 +241,7 @@ static void bad_queries_are_refused_with_a_message(void) {
 int main(void) {
   RUN(fmm_errs_under_one_percent_on_a_10k_sphere_and_less_when_refined);
   RUN(dijkstra_error_does_not_vanish_under_refinement);
+  RUN(the_heat_method_errs_under_one_percent_and_reuses_its_factors);
   RUN(fmm_splits_obtuse_corners_and_stays_accurate_on_a_plane);
   RUN(several_sources_give_the_nearest_and_its_label);
   RUN(a_limit_leaves_far_vertices_unreached);

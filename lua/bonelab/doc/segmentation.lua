@@ -59,8 +59,8 @@ centre), boundary (ascending); depth, the local depth of every vertex (mm); dist
 of every vertex from the centre (math.huge on another component); radius, the depth's neighbourhood as used.
 opts: radius (mm; default 1% of the bounding box's diagonal and at least two mean edge lengths), smooth (2:
 1-ring averaging passes of the depth), salient_radius (mm; default 5% of the diagonal), salient_depth (0:
-salient points have depth below its negative), boundary_depth (mm; default radius / 10), method ("fmm" or
-the paper's "dijkstra"), femur (true: also femur = {head_top =, greater_trochanter =, lesser_trochanter =,
+salient points have depth below its negative), boundary_depth (mm; default radius / 10), method ("fmm", the
+paper's "dijkstra" or "heat"), femur (true: also femur = {head_top =, greater_trochanter =, lesser_trochanter =,
 medial_condyle =, lateral_condyle =}, the paper's rules applied to the automatic femur segmentation; the
 mesh must then be a closed bone in one piece).]]},
     {name = "segmentation.watershed", usage = "segmentation.watershed(m, markers [, opts]) -> seg",
