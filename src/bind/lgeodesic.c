@@ -27,14 +27,14 @@ uint32_t *lgeodesic_checkvertices(lua_State *L, int idx, int arg, const mesh_t *
     lua_pushvalue(L, idx);
     uint32_t v = checkindex(L, arg, 0, m, what);
     lua_pop(L, 1);
-    uint32_t *out = lua_newuserdatauv(L, sizeof *out, 0);
+    uint32_t *out = bl_scratch(L, 1, sizeof *out);
     *out = v;
     *n = 1;
     return out;
   }
   lua_Integer len = luaL_len(L, idx);
   if (len < 1) luaL_argerror(L, arg, lua_pushfstring(L, "%s: an empty list", what));
-  uint32_t *out = lua_newuserdatauv(L, (size_t)len * sizeof *out, 0);
+  uint32_t *out = bl_scratch(L, (size_t)len, sizeof *out);
   for (lua_Integer k = 1; k <= len; k++) {
     lua_geti(L, idx, k);
     out[k - 1] = checkindex(L, arg, (int)k, m, what);
@@ -49,15 +49,7 @@ geodesic_method_t lgeodesic_optmethod(lua_State *L, int arg) {
   return (geodesic_method_t)bl_optchoice(L, arg, "method", "fmm", methods);
 }
 
-void lgeodesic_pushvalues(lua_State *L, const double *x, size_t n) {
-  lua_createtable(L, (int)n, 0);
-  for (size_t i = 0; i < n; i++) {
-    lua_pushnumber(L, x[i]);
-    lua_rawseti(L, -2, (lua_Integer)i + 1);
-  }
-}
-
-/* geodesic.distance(m, sources [, {method = "fmm" | "dijkstra", limit = d}]) -> {d1, ..., dn} */
+/* geodesic.distance(m, sources [, {method = "fmm" | "dijkstra" | "heat", limit = d}]) -> {d1, ..., dn} */
 static int l_geodesic_distance(lua_State *L) {
   mesh_t *m = lmesh_check(L, 1);
   lua_settop(L, 3); /* scratch goes above the options */
@@ -67,14 +59,14 @@ static int l_geodesic_distance(lua_State *L) {
   uint32_t *src = lgeodesic_checkvertices(L, 2, 2, m, "source vertex", &n);
   geodesic_query_t q = {lgeodesic_optmethod(L, 3), src, n, NULL, NULL, bl_optnumber(L, 3, "limit", 0)};
   luaL_argcheck(L, q.limit >= 0, 3, "option 'limit' must not be negative");
-  double *d = lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * sizeof *d, 0);
+  double *d = bl_scratch(L, m->nvertices, sizeof *d);
   char err[BL_ERRLEN];
   /* nothing raises between new and free: g cannot leak */
   geodesic_t *g = geodesic_new(m, err);
   int status = g ? geodesic_march(g, &q, d, NULL, err) : -1;
   geodesic_free(g);
   if (status != 0) return luaL_error(L, "%s", err);
-  lgeodesic_pushvalues(L, d, m->nvertices);
+  bl_pushnumbers(L, d, m->nvertices);
   return 1;
 }
 

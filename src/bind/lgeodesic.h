@@ -15,8 +15,6 @@
 uint32_t *lgeodesic_checkvertices(lua_State *L, int idx, int errarg, const mesh_t *m, const char *what, size_t *n);
 /* The option `method` of the table at arg: "fmm" (the default), "dijkstra" or "heat". */
 geodesic_method_t lgeodesic_optmethod(lua_State *L, int arg);
-/* Pushes n numbers as a list (math.huge for INFINITY). */
-void lgeodesic_pushvalues(lua_State *L, const double *x, size_t n);
 
 int luaopen_bonelab_geodesic(lua_State *L);
 #endif

@@ -25,8 +25,8 @@ static void check_labels(lua_State *L, int opts, const mesh_t *m, render_options
   luaL_argcheck(L, lua_isnil(L, -1) && lua_isnil(L, -2), opts, "option 'labels' excludes options 'values' and 'field'");
   lua_pop(L, 2);
   o->labels = l->values;
-  int32_t *values = lua_newuserdatauv(L, 16 * sizeof *values, 0);
-  const char **names = lua_newuserdatauv(L, 16 * sizeof *names, 0);
+  int32_t *values = bl_scratch(L, 16, sizeof *values);
+  const char **names = bl_scratch(L, 16, sizeof *names);
   int n = 0;
   for (size_t i = 0; i < l->nnames && n < 16; i++, n++) values[n] = l->names[i].value, names[n] = l->names[i].name;
   for (size_t v = 0; l->nnames == 0 && v < m->nvertices && n < 16; v++) {

@@ -22,6 +22,7 @@
 #include "mesh_check.h"
 #include "mesh_io.h"
 #include "mesh_regions.h"
+#include "vec3.h"
 #include "watershed.h"
 
 /* ---- the C-owned results of one call, in a box that a raised error cannot leak ---- */
@@ -97,9 +98,9 @@ static void push_features(lua_State *L, const mesh_t *m, const features_t *f) {
   lua_setfield(L, -2, "salient");
   push_indices(L, f->boundary, f->nboundary);
   lua_setfield(L, -2, "boundary");
-  lgeodesic_pushvalues(L, f->depth, m->nvertices);
+  bl_pushnumbers(L, f->depth, m->nvertices);
   lua_setfield(L, -2, "depth");
-  lgeodesic_pushvalues(L, f->distance, m->nvertices);
+  bl_pushnumbers(L, f->distance, m->nvertices);
   lua_setfield(L, -2, "distance");
   lua_pushnumber(L, f->radius);
   lua_setfield(L, -2, "radius");
@@ -181,7 +182,7 @@ static int32_t region_value(lua_State *L, int arg, const mesh_labels_t *l) {
 /* Sets the label set `set` of m to labels (nvertices values) with names[i] for value i + 1. */
 static void set_regions(lua_State *L, mesh_t *m, const char *set, const int32_t *labels, const char *const *names,
                         size_t n) {
-  mesh_label_name_t *ln = lua_newuserdatauv(L, (n ? n : 1) * sizeof *ln, 0);
+  mesh_label_name_t *ln = bl_scratch(L, n, sizeof *ln);
   for (size_t i = 0; i < n; i++) ln[i].value = (int32_t)i + 1, ln[i].name = (char *)names[i];
   char err[BL_ERRLEN];
   if (mesh_set_labels(m, set, labels, ln, n, err) != 0) luaL_error(L, "%s", err);
@@ -231,9 +232,9 @@ static void check_markers(lua_State *L, int arg, const mesh_t *m, int required, 
   }
   if (required && n == 0) luaL_argerror(L, arg, "markers: no regions given");
   mk->n = n;
-  mk->names = lua_newuserdatauv(L, (n ? n : 1) * sizeof *mk->names, 0);
-  mk->vertices = lua_newuserdatauv(L, (n ? n : 1) * sizeof *mk->vertices, 0);
-  mk->counts = lua_newuserdatauv(L, (n ? n : 1) * sizeof *mk->counts, 0);
+  mk->names = bl_scratch(L, n, sizeof *mk->names);
+  mk->vertices = bl_scratch(L, n, sizeof *mk->vertices);
+  mk->counts = bl_scratch(L, n, sizeof *mk->counts);
   size_t i = 0;
   for (lua_pushnil(L); lua_next(L, arg); lua_pop(L, 1)) mk->names[i++] = lua_tostring(L, -2); /* anchored by the table */
   qsort(mk->names, n, sizeof *mk->names, cmp_names);
@@ -261,18 +262,18 @@ static void push_femur_info(lua_State *L, const femur_segmentation_t *s) {
   lua_pushstring(L, s->side == FEMUR_SIDE_LEFT ? "left" : "right");
   lua_setfield(L, -2, "side");
   lua_createtable(L, 0, 3);
-  bl_pushvec3(L, s->head_centre);
+  bl_pushpoint(L, s->head_centre);
   lua_setfield(L, -2, "centre");
   lua_pushnumber(L, s->head_radius);
   lua_setfield(L, -2, "radius");
   lua_pushnumber(L, s->head_rms);
   lua_setfield(L, -2, "rms");
   lua_setfield(L, -2, "head");
-  bl_pushvec3(L, s->shaft_axis);
+  bl_pushpoint(L, s->shaft_axis);
   lua_setfield(L, -2, "axis");
-  bl_pushvec3(L, s->medial);
+  bl_pushpoint(L, s->medial);
   lua_setfield(L, -2, "medial");
-  bl_pushvec3(L, s->anterior);
+  bl_pushpoint(L, s->anterior);
   lua_setfield(L, -2, "anterior");
   lua_pushnumber(L, s->length);
   lua_setfield(L, -2, "length");
@@ -295,7 +296,7 @@ static void segment_femur(lua_State *L, mesh_t *m, work_t *w, int opts) {
   if (lua_istable(L, opts)) lua_getfield(L, opts, "markers");
   else lua_pushnil(L);
   check_markers(L, lua_gettop(L), m, 0, &mk);
-  femur_markers_t *fm = lua_newuserdatauv(L, (mk.n ? mk.n : 1) * sizeof *fm, 0);
+  femur_markers_t *fm = bl_scratch(L, mk.n, sizeof *fm);
   for (size_t i = 0; i < mk.n; i++) fm[i] = (femur_markers_t){mk.names[i], mk.vertices[i], mk.counts[i]};
   o.markers = fm, o.nmarkers = mk.n;
   feature_options_t fo;
@@ -306,7 +307,7 @@ static void segment_femur(lua_State *L, mesh_t *m, work_t *w, int opts) {
   if (feature_points(w->g, &fo, &w->f, err) != 0 || femur_segment(w->g, &w->f, &o, &w->s, err) != 0)
     luaL_error(L, "segmentation.femur: %s", err);
   /* the names of the labels: the seven, then the caller's other markers in sorted order */
-  const char **names = lua_newuserdatauv(L, (FEMUR_SEG_NREGIONS + mk.n) * sizeof *names, 0);
+  const char **names = bl_scratch(L, FEMUR_SEG_NREGIONS + mk.n, sizeof *names);
   size_t n = 0;
   for (int k = 0; k < FEMUR_SEG_NREGIONS; k++) names[n++] = femur_segment_region_names[k];
   for (size_t i = 0; i < mk.n; i++) {
@@ -378,10 +379,10 @@ static int l_segmentation_watershed(lua_State *L) {
   const char *set = set_name(L, 3);
   size_t total = 0;
   for (size_t i = 0; i < mk.n; i++) total += mk.counts[i];
-  uint32_t *v = lua_newuserdatauv(L, total * sizeof *v, 0);
-  int32_t *lab = lua_newuserdatauv(L, total * sizeof *lab, 0);
-  int32_t *labels = lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * sizeof *labels, 0);
-  double *depth = lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * sizeof *depth, 0);
+  uint32_t *v = bl_scratch(L, total, sizeof *v);
+  int32_t *lab = bl_scratch(L, total, sizeof *lab);
+  int32_t *labels = bl_scratch(L, m->nvertices, sizeof *labels);
+  double *depth = bl_scratch(L, m->nvertices, sizeof *depth);
   for (size_t i = 0, k = 0; i < mk.n; i++)
     for (size_t j = 0; j < mk.counts[i]; j++, k++) v[k] = mk.vertices[i][j], lab[k] = (int32_t)i + 1;
   work_t *w = push_work(L, m);
@@ -465,7 +466,7 @@ static int l_seg_region(lua_State *L) {
   mesh_t *m;
   const mesh_labels_t *l = seg_labels(L, 1, &m);
   int32_t value = region_value(L, 2, l);
-  uint32_t *v = lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * sizeof *v, 0);
+  uint32_t *v = bl_scratch(L, m->nvertices, sizeof *v);
   size_t n = 0;
   for (size_t i = 0; i < m->nvertices; i++)
     if (l->values[i] == value) v[n++] = (uint32_t)i;
@@ -486,7 +487,7 @@ static int l_seg_submesh(lua_State *L) {
   mesh_t *m;
   const mesh_labels_t *l = seg_labels(L, 1, &m);
   int32_t value = region_value(L, 2, l);
-  uint32_t *map = lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * sizeof *map, 0);
+  uint32_t *map = bl_scratch(L, m->nvertices, sizeof *map);
   size_t n = 0;
   char err[BL_ERRLEN];
   mesh_t *s = mesh_regions_submesh(m, l->values, value, map, &n, err);
@@ -502,7 +503,7 @@ static int l_seg_boundary(lua_State *L) {
   const mesh_labels_t *l = seg_labels(L, 1, &m);
   int32_t a = region_value(L, 2, l), b = region_value(L, 3, l);
   luaL_argcheck(L, a != b, 3, "the border of a region with itself");
-  uint32_t *out = lua_newuserdatauv(L, (m->nvertices ? m->nvertices : 1) * sizeof *out, 0);
+  uint32_t *out = bl_scratch(L, m->nvertices, sizeof *out);
   size_t n = mesh_regions_border(m, l->values, a, b, out);
   if (n == (size_t)-1) return luaL_error(L, "not enough memory");
   push_indices(L, out, n);
@@ -551,12 +552,6 @@ static int l_seg_save(lua_State *L) {
   return 1;
 }
 
-static void cross3(const double a[3], const double b[3], double c[3]) {
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /* Pushes the views of a femur's frame (from anterior, posterior, medial and lateral, proximal to the right),
  * or nil when the segmentation has no frame. The camera looks along -(right x up), so a view from the side d
  * has right = a and up = d x a. */
@@ -569,18 +564,20 @@ static void push_femur_views(lua_State *L) {
     return;
   }
   double a[3], x[3], y[3], d[4][3];
-  bl_checkvec3(L, -3, a), bl_checkvec3(L, -2, x), bl_checkvec3(L, -1, y);
+  bl_topoint(L, lua_absindex(L, -3), 1, "axis", 0, a);
+  bl_topoint(L, lua_absindex(L, -2), 1, "medial", 0, x);
+  bl_topoint(L, lua_absindex(L, -1), 1, "anterior", 0, y);
   lua_pop(L, 4);
   for (int k = 0; k < 3; k++) d[0][k] = y[k], d[1][k] = -y[k], d[2][k] = x[k], d[3][k] = -x[k];
   static const char *const labels[] = {"anterior", "posterior", "medial", "lateral"};
   lua_createtable(L, 4, 0);
   for (int i = 0; i < 4; i++) {
     double up[3];
-    cross3(d[i], a, up);
+    vec3_cross(up, d[i], a);
     lua_createtable(L, 0, 3);
-    bl_pushvec3(L, a);
+    bl_pushpoint(L, a);
     lua_setfield(L, -2, "right");
-    bl_pushvec3(L, up);
+    bl_pushpoint(L, up);
     lua_setfield(L, -2, "up");
     lua_pushstring(L, labels[i]);
     lua_setfield(L, -2, "label");

@@ -8,6 +8,7 @@
 
 #include "align_pca.h"
 #include "fit_primitive.h"
+#include "vec3.h"
 #include "watershed.h"
 
 const char *const femur_segment_region_names[FEMUR_SEG_NREGIONS + 1] = {
@@ -27,12 +28,9 @@ void femur_segmentation_free(femur_segmentation_t *s) {
   memset(s, 0, sizeof *s);
 }
 
-/* ---- small vector helpers of this file's frame computations ---- */
-
-static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static void normalise(double *a) {
-  double l = sqrt(dot3(a, a));
-  if (l > 0) a[0] /= l, a[1] /= l, a[2] /= l;
+static void normalise(double a[3]) {
+  double l = vec3_norm(a);
+  if (l > 0) vec3_div(a, a, l);
 }
 
 typedef struct ctx {
@@ -58,10 +56,7 @@ static void vertex_areas(ctx_t *c) {
   memset(c->area, 0, c->nv * sizeof *c->area);
   for (size_t f = 0; f < m->nfaces; f++) {
     const uint32_t *t = m->faces + 3 * f;
-    const double *a = V(c, t[0]), *b = V(c, t[1]), *d = V(c, t[2]);
-    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-    double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-    double third = sqrt(dot3(n, n)) / 6;
+    double third = vec3_triangle_area(V(c, t[0]), V(c, t[1]), V(c, t[2])) / 3;
     for (int k = 0; k < 3; k++) c->area[t[k]] += third;
   }
 }
@@ -78,12 +73,12 @@ static int frame(ctx_t *c, char *err) {
   const double *z = fr.axes[2];
   double lo = INFINITY, hi = -INFINITY;
   for (size_t v = 0; v < c->nv; v++) {
-    double t = dot3(V(c, v), z);
+    double t = vec3_dot(V(c, v), z);
     lo = fmin(lo, t), hi = fmax(hi, t);
   }
   double sw = 0, s[3] = {0, 0, 0}, C[9] = {0};
   for (size_t v = 0; v < c->nv; v++) {
-    double u = (dot3(V(c, v), z) - lo) / (hi - lo);
+    double u = (vec3_dot(V(c, v), z) - lo) / (hi - lo);
     if (u < 0.3 || u > 0.7) continue;
     sw += c->area[v];
     for (int k = 0; k < 3; k++) s[k] += c->area[v] * V(c, v)[k];
@@ -94,7 +89,7 @@ static int frame(ctx_t *c, char *err) {
   }
   for (int k = 0; k < 3; k++) s[k] /= sw;
   for (size_t v = 0; v < c->nv; v++) {
-    double u = (dot3(V(c, v), z) - lo) / (hi - lo);
+    double u = (vec3_dot(V(c, v), z) - lo) / (hi - lo);
     if (u < 0.3 || u > 0.7) continue;
     double d[3] = {V(c, v)[0] - s[0], V(c, v)[1] - s[1], V(c, v)[2] - s[2]};
     for (int j = 0; j < 3; j++)
@@ -104,7 +99,7 @@ static int frame(ctx_t *c, char *err) {
   align_eigen3(C, val, vec);
   double *a = o->shaft_axis;
   memcpy(a, vec[2], sizeof vec[2]);
-  if (dot3(a, z) < 0) a[0] = -a[0], a[1] = -a[1], a[2] = -a[2];
+  if (vec3_dot(a, z) < 0) a[0] = -a[0], a[1] = -a[1], a[2] = -a[2];
   memcpy(o->shaft_centre, s, sizeof o->shaft_centre);
   /* The third-moment rule of align_pca puts the proximal end up on every real femur here, but not on every
    * synthetic one, whose condyles carry more surface. The head on its neck reaches far from the shaft axis:
@@ -115,9 +110,9 @@ static int frame(ctx_t *c, char *err) {
   for (int pass = 0; pass < 2; pass++) {
     lo = INFINITY, hi = -INFINITY;
     for (size_t v = 0; v < c->nv; v++) {
-      double d[3] = {V(c, v)[0] - s[0], V(c, v)[1] - s[1], V(c, v)[2] - s[2]}, t = dot3(d, a);
+      double d[3] = {V(c, v)[0] - s[0], V(c, v)[1] - s[1], V(c, v)[2] - s[2]}, t = vec3_dot(d, a);
       c->height[v] = t;
-      c->radial[v] = sqrt(fmax(0, dot3(d, d) - t * t));
+      c->radial[v] = sqrt(fmax(0, vec3_dot(d, d) - t * t));
       lo = fmin(lo, t), hi = fmax(hi, t);
     }
     if (pass == 1) break;
@@ -147,8 +142,8 @@ static int fit_selected(ctx_t *c, const unsigned char *sel, double centre[3], do
 }
 
 static int near_sphere(const ctx_t *c, size_t v, const double h[3], double r, const double pole[3]) {
-  double d[3] = {V(c, v)[0] - h[0], V(c, v)[1] - h[1], V(c, v)[2] - h[2]}, len = sqrt(dot3(d, d));
-  return fabs(len - r) <= c->tol && dot3(d, pole) >= cos(135 * M_PI / 180) * len;
+  double d[3] = {V(c, v)[0] - h[0], V(c, v)[1] - h[1], V(c, v)[2] - h[2]}, len = sqrt(vec3_dot(d, d));
+  return fabs(len - r) <= c->tol && vec3_dot(d, pole) >= cos(135 * M_PI / 180) * len;
 }
 
 /* The vertices within tol of the sphere (and within 135 degrees of the pole direction) connected to those of
@@ -212,7 +207,7 @@ static int head(ctx_t *c, const femur_segment_options_t *opt, char *err) {
   }
   /* the pole: medial, tilted 40 degrees up the shaft (a neck-shaft angle of 130 degrees) */
   double pole[3], *a = o->shaft_axis, *s = o->shaft_centre;
-  double d[3] = {h[0] - s[0], h[1] - s[1], h[2] - s[2]}, t = dot3(d, a);
+  double d[3] = {h[0] - s[0], h[1] - s[1], h[2] - s[2]}, t = vec3_dot(d, a);
   for (int k = 0; k < 3; k++) pole[k] = d[k] - t * a[k];
   normalise(pole);
   for (int k = 0; k < 3; k++) pole[k] = cos(40 * M_PI / 180) * pole[k] + sin(40 * M_PI / 180) * a[k];
@@ -250,7 +245,7 @@ static int head(ctx_t *c, const femur_segment_options_t *opt, char *err) {
 static void sides(ctx_t *c, femur_side_t side) {
   femur_segmentation_t *o = c->out;
   double *a = o->shaft_axis, *s = o->shaft_centre, *x = o->medial, *y = o->anterior;
-  double d[3] = {o->head_centre[0] - s[0], o->head_centre[1] - s[1], o->head_centre[2] - s[2]}, t = dot3(d, a);
+  double d[3] = {o->head_centre[0] - s[0], o->head_centre[1] - s[1], o->head_centre[2] - s[2]}, t = vec3_dot(d, a);
   for (int k = 0; k < 3; k++) x[k] = d[k] - t * a[k];
   normalise(x);
   double y0[3] = {a[1] * x[2] - a[2] * x[1], a[2] * x[0] - a[0] * x[2], a[0] * x[1] - a[1] * x[0]};
@@ -258,7 +253,7 @@ static void sides(ctx_t *c, femur_side_t side) {
   for (size_t v = 0; v < c->nv; v++)
     if (c->height[v] < 0.1 * o->length) {
       double e[3] = {V(c, v)[0] - s[0], V(c, v)[1] - s[1], V(c, v)[2] - s[2]};
-      bulk += c->area[v] * dot3(e, y0);
+      bulk += c->area[v] * vec3_dot(e, y0);
     }
   /* the condyles bulge posteriorly: their bulk at -y0 makes y0 anterior, which is a left femur */
   o->side = side != FEMUR_SIDE_AUTO ? side : bulk < 0 ? FEMUR_SIDE_LEFT : FEMUR_SIDE_RIGHT;
@@ -269,7 +264,7 @@ static void sides(ctx_t *c, femur_side_t side) {
 static double along(const ctx_t *c, size_t v, const double *dir) {
   const double *s = c->out->shaft_centre;
   double e[3] = {V(c, v)[0] - s[0], V(c, v)[1] - s[1], V(c, v)[2] - s[2]};
-  return dot3(e, dir);
+  return vec3_dot(e, dir);
 }
 
 /* Marks the vertices within radius of v (connected through the ball) with label, where unmarked or lower. */
@@ -287,9 +282,9 @@ static int neck_markers(ctx_t *c, char *err) {
   const double *h = c->out->head_centre, *n = c->neck_axis;
   for (size_t v = 0; v < c->nv; v++) {
     if (c->head[v] || !(c->dist[v] <= 0.8 * c->r)) continue;
-    double e[3] = {V(c, v)[0] - h[0], V(c, v)[1] - h[1], V(c, v)[2] - h[2]}, t = dot3(e, n);
+    double e[3] = {V(c, v)[0] - h[0], V(c, v)[1] - h[1], V(c, v)[2] - h[2]}, t = vec3_dot(e, n);
     /* a ring all round the head's border (so the head's front stops there), then along the neck axis */
-    if (c->dist[v] <= 0.3 * c->r || (t < 0 && dot3(e, e) - t * t < 1.69 * c->r * c->r)) c->mark[v] = NECK;
+    if (c->dist[v] <= 0.3 * c->r || (t < 0 && vec3_dot(e, e) - t * t < 1.69 * c->r * c->r)) c->mark[v] = NECK;
   }
   return 0;
 }
@@ -298,7 +293,7 @@ static int neck_markers(ctx_t *c, char *err) {
  * tip), outside the head and neck; UINT32_MAX when none. */
 static uint32_t lesser_tip(const ctx_t *c) {
   const femur_segmentation_t *o = c->out;
-  double hc = dot3(o->head_centre, o->shaft_axis) - dot3(o->shaft_centre, o->shaft_axis) - c->lo, best = -INFINITY;
+  double hc = vec3_dot(o->head_centre, o->shaft_axis) - vec3_dot(o->shaft_centre, o->shaft_axis) - c->lo, best = -INFINITY;
   uint32_t lt = UINT32_MAX;
   for (size_t v = 0; v < c->nv; v++) {
     if (c->head[v] || c->mark[v] == NECK) continue;
@@ -345,12 +340,12 @@ static int auto_markers(ctx_t *c, char *err) {
   double lateral[3] = {-o->medial[0], -o->medial[1], -o->medial[2]};
   /* where the neck axis passes nearest the shaft axis, from the head centre: the neck's reach */
   double w0[3] = {hc[0] - o->shaft_centre[0], hc[1] - o->shaft_centre[1], hc[2] - o->shaft_centre[2]};
-  double an = dot3(o->shaft_axis, n), reach = (dot3(w0, n) - an * dot3(w0, o->shaft_axis)) / fmax(1e-9, 1 - an * an);
+  double an = vec3_dot(o->shaft_axis, n), reach = (vec3_dot(w0, n) - an * vec3_dot(w0, o->shaft_axis)) / fmax(1e-9, 1 - an * an);
   for (size_t v = 0; v < c->nv; v++) {
     if (c->head[v] || c->mark[v] == NECK) continue;
     double u = c->height[v] / L, hv = c->height[v];
     double e[3] = {V(c, v)[0] - p[0], V(c, v)[1] - p[1], V(c, v)[2] - p[2]};
-    double side = along(c, v, lateral), far_lt = dot3(e, e) > 0.36 * r * r;
+    double side = along(c, v, lateral), far_lt = vec3_dot(e, e) > 0.36 * r * r;
     if (u >= 0.27 && far_lt && hv <= tip - 0.9 * r) c->mark[v] = SHAFT;
     if (u < 0.15) {
       double xm = along(c, v, o->medial) - mid;
@@ -358,8 +353,8 @@ static int auto_markers(ctx_t *c, char *err) {
       if (xm < -0.15 * half) c->mark[v] = LATERAL;
     }
     /* within 60 degrees of the lateral direction about the shaft axis (cosine above 0.5), off the neck */
-    double g[3] = {V(c, v)[0] - hc[0], V(c, v)[1] - hc[1], V(c, v)[2] - hc[2]}, t = -dot3(g, n);
-    int on_neck = t > 0 && t < 0.75 * reach && dot3(g, g) - t * t < 1.44 * r * r;
+    double g[3] = {V(c, v)[0] - hc[0], V(c, v)[1] - hc[1], V(c, v)[2] - hc[2]}, t = -vec3_dot(g, n);
+    int on_neck = t > 0 && t < 0.75 * reach && vec3_dot(g, g) - t * t < 1.44 * r * r;
     if (hv >= tip - 0.1 * r && c->radial[v] > 0 && side > 0.5 * c->radial[v] && !on_neck) c->mark[v] = GT;
   }
   mark_ball(c, lt, 0.25 * r, LT);
@@ -425,7 +420,7 @@ static void landmarks(ctx_t *c) {
     for (int k = 0; k < FEMUR_FP_COUNT; k++) {
       if (o->labels[v] != region[k]) continue;
       double e[3] = {V(c, v)[0] - ctr[0], V(c, v)[1] - ctr[1], V(c, v)[2] - ctr[2]};
-      double score = region[k] == LT ? c->radial[v] : dot3(e, e);
+      double score = region[k] == LT ? c->radial[v] : vec3_dot(e, e);
       if (score > best[k]) best[k] = score, o->features[k] = (uint32_t)v;
     }
 }

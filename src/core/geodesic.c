@@ -2,6 +2,7 @@
 #include "geodesic.h"
 
 #include "geodesic_heat.h"
+#include "vec3.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -32,11 +33,6 @@ struct geodesic {
 #define FROZEN 2
 
 /* ---- plane geometry ---- */
-
-static double dist3(const double *a, const double *b) {
-  double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
-  return sqrt(x * x + y * y + z * z);
-}
 
 /* The third vertex R of a triangle on edge p q of the plane, |PR| = rp and |QR| = rq, on the side of the
  * line p q away from the origin (where the corner being split sits). */
@@ -69,8 +65,8 @@ static int find_split(const geodesic_t *g, uint32_t f, int k, split_t *s) {
   const uint32_t *t = m->faces + 3 * (size_t)f;
   uint32_t c = t[k], a = t[(k + 1) % 3], b = t[(k + 2) % 3];
   const double *C = m->vertices + 3 * (size_t)c;
-  double la = dist3(C, m->vertices + 3 * (size_t)a), lb = dist3(C, m->vertices + 3 * (size_t)b);
-  double lab = dist3(m->vertices + 3 * (size_t)a, m->vertices + 3 * (size_t)b);
+  double la = vec3_dist(C, m->vertices + 3 * (size_t)a), lb = vec3_dist(C, m->vertices + 3 * (size_t)b);
+  double lab = vec3_dist(m->vertices + 3 * (size_t)a, m->vertices + 3 * (size_t)b);
   double cosg = (la * la + lb * lb - lab * lab) / (2 * la * lb);
   double gamma = acos(cosg < -1 ? -1 : cosg);
   double A[2] = {la, 0}, B[2] = {lb * cos(gamma), lb * sin(gamma)};
@@ -89,7 +85,7 @@ static int find_split(const geodesic_t *g, uint32_t f, int k, split_t *s) {
     if (r == c || r == p || r == q || r == a || r == b) return 0;
     const double *R3 = m->vertices + 3 * (size_t)r;
     double R[2];
-    unfold(P, Q, dist3(m->vertices + 3 * (size_t)p, R3), dist3(m->vertices + 3 * (size_t)q, R3), R);
+    unfold(P, Q, vec3_dist(m->vertices + 3 * (size_t)p, R3), vec3_dist(m->vertices + 3 * (size_t)q, R3), R);
     double phi = atan2(R[1], R[0]);
     if (phi > lo && phi < hi) {
       *s = (split_t){f, (uint32_t)k, r, hypot(R[0], R[1]), hypot(R[0] - A[0], R[1] - A[1]),
@@ -162,7 +158,7 @@ geodesic_t *geodesic_new(const mesh_t *m, char err[BL_ERRLEN]) {
   if (!g->elen || !g->heap || !g->pos || !g->state) goto oom;
   for (size_t f = 0; f < m->nfaces; f++)
     for (int k = 0; k < 3; k++)
-      g->elen[3 * f + k] = dist3(m->vertices + 3 * (size_t)m->faces[3 * f + k],
+      g->elen[3 * f + k] = vec3_dist(m->vertices + 3 * (size_t)m->faces[3 * f + k],
                                  m->vertices + 3 * (size_t)m->faces[3 * f + (k + 1) % 3]);
   if (make_splits(g) != 0) goto oom;
   return g;
@@ -352,7 +348,7 @@ static void dijkstra_freeze(march_t *w, uint32_t v) {
   for (uint32_t i = adj->vv_start[v]; i < adj->vv_start[v + 1]; i++) {
     uint32_t u = adj->vv[i];
     if (g->state[u] == FROZEN) continue;
-    cand_t c = {w->dist[v] + 0.5 * (sv + slowness(w, u)) * dist3(w->V + 3 * (size_t)v, w->V + 3 * (size_t)u),
+    cand_t c = {w->dist[v] + 0.5 * (sv + slowness(w, u)) * vec3_dist(w->V + 3 * (size_t)v, w->V + 3 * (size_t)u),
                 w->labels ? w->labels[v] : 0};
     offer(w, u, &c);
   }

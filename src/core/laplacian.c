@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "mesh_edges.h"
+#include "vec3.h"
 
 void laplacian_free(laplacian_t *l) {
   free(l->rows), free(l->cols), free(l->values), free(l->mass);
@@ -15,10 +16,12 @@ void laplacian_free(laplacian_t *l) {
 
 /* cot of the angle at p between p->a and p->b */
 static double cot_at(const double *p, const double *a, const double *b) {
-  double u[3] = {a[0] - p[0], a[1] - p[1], a[2] - p[2]}, v[3] = {b[0] - p[0], b[1] - p[1], b[2] - p[2]};
-  double c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  double s = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-  return s > 0 ? (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / s : 0;
+  double u[3], v[3], c[3];
+  vec3_sub(u, a, p);
+  vec3_sub(v, b, p);
+  vec3_cross(c, u, v);
+  double s = vec3_norm(c);
+  return s > 0 ? vec3_dot(u, v) / s : 0;
 }
 
 int laplacian_cotan(const mesh_t *m, laplacian_t *out, char err[BL_ERRLEN]) {
@@ -42,10 +45,7 @@ int laplacian_cotan(const mesh_t *m, laplacian_t *out, char err[BL_ERRLEN]) {
     const uint32_t *t = m->faces + 3 * f;
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
     const double *p[3] = {m->vertices + 3 * (size_t)t[0], m->vertices + 3 * (size_t)t[1], m->vertices + 3 * (size_t)t[2]};
-    double u[3], v[3];
-    for (int k = 0; k < 3; k++) u[k] = p[1][k] - p[0][k], v[k] = p[2][k] - p[0][k];
-    double c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    double third = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) / 6;
+    double third = vec3_triangle_area(p[0], p[1], p[2]) / 3;
     for (int k = 0; k < 3; k++) {
       out->mass[t[k]] += third;
       /* the edge opposite corner k, weighted by the cotangent at k */
