@@ -69,6 +69,17 @@ static const int32_t *check_femur_labels(lua_State *L, int arg, const mesh_t *m)
   return lmesh_checklabels(L, arg, m);
 }
 
+void lmeasure_pushfemurparams(lua_State *L, const double params[FEMUR_NPARAMS]) {
+  lua_createtable(L, 0, FEMUR_NPARAMS);
+  for (int k = 0; k < FEMUR_NPARAMS; k++) bl_setnumber(L, femur_param_names[k], params[k]);
+}
+
+void lmeasure_pushlandmarks(lua_State *L, const uint32_t lm[FEMUR_NLANDMARKS]) {
+  lua_createtable(L, 0, FEMUR_NLANDMARKS);
+  for (int k = 0; k < FEMUR_NLANDMARKS; k++)
+    if (lm[k] != FEMUR_NO_LANDMARK) bl_setinteger(L, femur_landmark_names[k], (lua_Integer)lm[k] + 1);
+}
+
 /* measure.femur(m [, labels]) -> params, {frame =, landmarks =, head_centre =, neck_base =, shaft_centre =,
  * shaft_axis =, condylar_axis =} | nil, message. labels: a list of #m region values (0 to 7), or the name of
  * a label set of m (default "regions"). */
@@ -81,14 +92,11 @@ static int l_measure_femur(lua_State *L) {
   char err[BL_ERRLEN];
   if (measure_femur(m, labels, &ms, err) != 0 || measure_femur_landmarks(m, labels, &ms, lm, err) != 0)
     return bl_fail(L, err);
-  lua_createtable(L, 0, FEMUR_NPARAMS);
-  for (int k = 0; k < FEMUR_NPARAMS; k++) bl_setnumber(L, femur_param_names[k], ms.params[k]);
+  lmeasure_pushfemurparams(L, ms.params);
   lua_createtable(L, 0, 7);
   bl_pushmatrix4(L, ms.frame);
   lua_setfield(L, -2, "frame");
-  lua_createtable(L, 0, FEMUR_NLANDMARKS);
-  for (int k = 0; k < FEMUR_NLANDMARKS; k++)
-    if (lm[k] != FEMUR_NO_LANDMARK) bl_setinteger(L, femur_landmark_names[k], (lua_Integer)lm[k] + 1);
+  lmeasure_pushlandmarks(L, lm);
   lua_setfield(L, -2, "landmarks");
   static const char *const points[] = {"head_centre", "neck_base", "shaft_centre", "shaft_axis", "condylar_axis"};
   const double *values[] = {ms.head_centre, ms.neck_base, ms.shaft_centre, ms.shaft_axis, ms.condylar_axis};

@@ -17,6 +17,7 @@
 #include "femur_segment.h"
 #include "feature_points.h"
 #include "lgeodesic.h"
+#include "lmeasure.h"
 #include "lmesh.h"
 #include "lrender.h"
 #include "mesh_check.h"
@@ -203,7 +204,7 @@ static void check_whole(lua_State *L, const mesh_t *m, const char *what) {
 }
 
 static const char *set_name(lua_State *L, int opts) {
-  const char *set = bl_optstring(L, opts, "name", "regions");
+  const char *set = bl_optstring(L, opts, "name", FEMUR_LABELS);
   luaL_argcheck(L, mesh_label_set_name_ok(set) && strlen(set) < sizeof ((lseg_t *)0)->set, opts,
                 "option 'name' must be one word (the label set of the regions)");
   return set;
@@ -252,13 +253,11 @@ static void check_markers(lua_State *L, int arg, const mesh_t *m, int required, 
 /* ---- segmentation.features, segmentation.femur ---- */
 
 static void push_femur_info(lua_State *L, const femur_segmentation_t *s) {
-  lua_createtable(L, 0, 8);
-  lua_createtable(L, 0, FEMUR_FP_COUNT);
-  for (int k = 0; k < FEMUR_FP_COUNT; k++) {
-    lua_pushinteger(L, (lua_Integer)s->features[k] + 1);
-    lua_setfield(L, -2, femur_feature_names[k]);
-  }
+  lua_createtable(L, 0, 9);
+  lmeasure_pushlandmarks(L, s->landmarks);
   lua_setfield(L, -2, "femur");
+  lmeasure_pushfemurparams(L, s->measurement.params);
+  lua_setfield(L, -2, "params");
   lua_pushstring(L, s->side == FEMUR_SIDE_LEFT ? "left" : "right");
   lua_setfield(L, -2, "side");
   lua_createtable(L, 0, 3);
@@ -307,12 +306,12 @@ static void segment_femur(lua_State *L, mesh_t *m, work_t *w, int opts) {
   if (feature_points(w->g, &fo, &w->f, err) != 0 || femur_segment(w->g, &w->f, &o, &w->s, err) != 0)
     luaL_error(L, "segmentation.femur: %s", err);
   /* the names of the labels: the seven, then the caller's other markers in sorted order */
-  const char **names = bl_scratch(L, FEMUR_SEG_NREGIONS + mk.n, sizeof *names);
+  const char **names = bl_scratch(L, FEMUR_NREGIONS + mk.n, sizeof *names);
   size_t n = 0;
-  for (int k = 0; k < FEMUR_SEG_NREGIONS; k++) names[n++] = femur_segment_region_names[k];
+  for (int k = 1; k <= FEMUR_NREGIONS; k++) names[n++] = femur_region_names[k];
   for (size_t i = 0; i < mk.n; i++) {
     int standard = 0;
-    for (int k = 0; k < FEMUR_SEG_NREGIONS; k++) standard |= strcmp(mk.names[i], femur_segment_region_names[k]) == 0;
+    for (int k = 1; k <= FEMUR_NREGIONS; k++) standard |= strcmp(mk.names[i], femur_region_names[k]) == 0;
     if (!standard) names[n++] = mk.names[i];
   }
   set_regions(L, m, set_name(L, opts), w->s.labels, names, n);
@@ -335,11 +334,7 @@ static int l_segmentation_features(lua_State *L) {
     femur_segment_options_t fo;
     femur_segment_options_defaults(&fo);
     if (femur_segment(w->g, &w->f, &fo, &w->s, err) != 0) return luaL_error(L, "segmentation.features: %s", err);
-    lua_createtable(L, 0, FEMUR_FP_COUNT);
-    for (int k = 0; k < FEMUR_FP_COUNT; k++) {
-      lua_pushinteger(L, (lua_Integer)w->s.features[k] + 1);
-      lua_setfield(L, -2, femur_feature_names[k]);
-    }
+    lmeasure_pushlandmarks(L, w->s.landmarks);
     lua_setfield(L, -2, "femur");
   }
   return 1;
@@ -418,7 +413,7 @@ static int l_segmentation_load(lua_State *L) {
   mesh_t *m = mesh_load(path, &o, err);
   if (!m) return bl_fail(L, err);
   lmesh_push(L, m);
-  if (!name) name = mesh_get_labels(m, "regions") ? "regions" : m->nlabels == 1 ? m->labels[0].name : NULL;
+  if (!name) name = mesh_get_labels(m, FEMUR_LABELS) ? FEMUR_LABELS : m->nlabels == 1 ? m->labels[0].name : NULL;
   if (!name || !mesh_get_labels(m, name))
     return bl_fail(L, lua_pushfstring(L, "cannot load segmentation '%s': %s", path,
                                       name ? lua_pushfstring(L, "it has no label set '%s'", name)

@@ -8,15 +8,9 @@
 
 #include "align_pca.h"
 #include "fit_primitive.h"
+#include "mesh_geometry.h"
 #include "vec3.h"
 #include "watershed.h"
-
-const char *const femur_segment_region_names[FEMUR_SEG_NREGIONS + 1] = {
-  "head", "neck", "greater_trochanter", "lesser_trochanter", "shaft", "medial_condyle", "lateral_condyle", NULL};
-const char *const femur_feature_names[FEMUR_FP_COUNT + 1] = {
-  "head_top", "greater_trochanter", "lesser_trochanter", "medial_condyle", "lateral_condyle", NULL};
-
-enum { HEAD = 1, NECK, GT, LT, SHAFT, MEDIAL, LATERAL };
 
 void femur_segment_options_defaults(femur_segment_options_t *o) {
   memset(o, 0, sizeof *o);
@@ -284,7 +278,7 @@ static int neck_markers(ctx_t *c, char *err) {
     if (c->head[v] || !(c->dist[v] <= 0.8 * c->r)) continue;
     double e[3] = {V(c, v)[0] - h[0], V(c, v)[1] - h[1], V(c, v)[2] - h[2]}, t = vec3_dot(e, n);
     /* a ring all round the head's border (so the head's front stops there), then along the neck axis */
-    if (c->dist[v] <= 0.3 * c->r || (t < 0 && vec3_dot(e, e) - t * t < 1.69 * c->r * c->r)) c->mark[v] = NECK;
+    if (c->dist[v] <= 0.3 * c->r || (t < 0 && vec3_dot(e, e) - t * t < 1.69 * c->r * c->r)) c->mark[v] = FEMUR_NECK;
   }
   return 0;
 }
@@ -296,7 +290,7 @@ static uint32_t lesser_tip(const ctx_t *c) {
   double hc = vec3_dot(o->head_centre, o->shaft_axis) - vec3_dot(o->shaft_centre, o->shaft_axis) - c->lo, best = -INFINITY;
   uint32_t lt = UINT32_MAX;
   for (size_t v = 0; v < c->nv; v++) {
-    if (c->head[v] || c->mark[v] == NECK) continue;
+    if (c->head[v] || c->mark[v] == FEMUR_NECK) continue;
     double hv = c->height[v];
     if (hv < hc - 4 * c->r || hv > hc - 1.8 * c->r) continue;
     double post = -along(c, v, o->anterior), med = along(c, v, o->medial);
@@ -311,7 +305,7 @@ static uint32_t greater_tip(const ctx_t *c) {
   double best = -INFINITY;
   uint32_t gt = UINT32_MAX;
   for (size_t v = 0; v < c->nv; v++)
-    if (!c->head[v] && c->mark[v] != NECK && along(c, v, c->out->medial) < 0 && c->height[v] > best)
+    if (!c->head[v] && c->mark[v] != FEMUR_NECK && along(c, v, c->out->medial) < 0 && c->height[v] > best)
       best = c->height[v], gt = (uint32_t)v;
   return gt;
 }
@@ -342,30 +336,30 @@ static int auto_markers(ctx_t *c, char *err) {
   double w0[3] = {hc[0] - o->shaft_centre[0], hc[1] - o->shaft_centre[1], hc[2] - o->shaft_centre[2]};
   double an = vec3_dot(o->shaft_axis, n), reach = (vec3_dot(w0, n) - an * vec3_dot(w0, o->shaft_axis)) / fmax(1e-9, 1 - an * an);
   for (size_t v = 0; v < c->nv; v++) {
-    if (c->head[v] || c->mark[v] == NECK) continue;
+    if (c->head[v] || c->mark[v] == FEMUR_NECK) continue;
     double u = c->height[v] / L, hv = c->height[v];
     double e[3] = {V(c, v)[0] - p[0], V(c, v)[1] - p[1], V(c, v)[2] - p[2]};
     double side = along(c, v, lateral), far_lt = vec3_dot(e, e) > 0.36 * r * r;
-    if (u >= 0.27 && far_lt && hv <= tip - 0.9 * r) c->mark[v] = SHAFT;
+    if (u >= 0.27 && far_lt && hv <= tip - 0.9 * r) c->mark[v] = FEMUR_SHAFT;
     if (u < 0.15) {
       double xm = along(c, v, o->medial) - mid;
-      if (xm > 0.15 * half) c->mark[v] = MEDIAL;
-      if (xm < -0.15 * half) c->mark[v] = LATERAL;
+      if (xm > 0.15 * half) c->mark[v] = FEMUR_MEDIAL_CONDYLE;
+      if (xm < -0.15 * half) c->mark[v] = FEMUR_LATERAL_CONDYLE;
     }
     /* within 60 degrees of the lateral direction about the shaft axis (cosine above 0.5), off the neck */
     double g[3] = {V(c, v)[0] - hc[0], V(c, v)[1] - hc[1], V(c, v)[2] - hc[2]}, t = -vec3_dot(g, n);
     int on_neck = t > 0 && t < 0.75 * reach && vec3_dot(g, g) - t * t < 1.44 * r * r;
-    if (hv >= tip - 0.1 * r && c->radial[v] > 0 && side > 0.5 * c->radial[v] && !on_neck) c->mark[v] = GT;
+    if (hv >= tip - 0.1 * r && c->radial[v] > 0 && side > 0.5 * c->radial[v] && !on_neck) c->mark[v] = FEMUR_GREATER_TROCHANTER;
   }
-  mark_ball(c, lt, 0.25 * r, LT);
-  mark_ball(c, gt, 0.5 * r, GT);
+  mark_ball(c, lt, 0.25 * r, FEMUR_LESSER_TROCHANTER);
+  mark_ball(c, gt, 0.5 * r, FEMUR_GREATER_TROCHANTER);
   for (size_t v = 0; v < c->nv; v++)
-    if (c->head[v]) c->mark[v] = HEAD;
+    if (c->head[v]) c->mark[v] = FEMUR_HEAD;
   return 0;
 }
 
 static int user_markers(ctx_t *c, const femur_segment_options_t *o, char *err) {
-  int32_t next = FEMUR_SEG_NREGIONS + 1;
+  int32_t next = FEMUR_NREGIONS + 1;
   for (size_t i = 0; i < o->nmarkers; i++) {
     const femur_markers_t *u = &o->markers[i];
     if (u->n == 0) {
@@ -373,8 +367,8 @@ static int user_markers(ctx_t *c, const femur_segment_options_t *o, char *err) {
       return -1;
     }
     int32_t label = 0;
-    for (int k = 0; k < FEMUR_SEG_NREGIONS; k++)
-      if (strcmp(u->name, femur_segment_region_names[k]) == 0) label = k + 1;
+    for (int k = 0; k < FEMUR_NREGIONS; k++)
+      if (strcmp(u->name, femur_region_names[k + 1]) == 0) label = k + 1;
     if (label) {
       for (size_t v = 0; v < c->nv; v++)
         if (c->mark[v] == label) c->mark[v] = 0;
@@ -403,32 +397,45 @@ static int grow(ctx_t *c, const femur_segment_options_t *o, char *err) {
     for (size_t v = 0; v < c->nv; v++) count += c->out->labels[v] == r;
     if (count == 0) {
       snprintf(err, BL_ERRLEN, "region %s has no vertices",
-               r <= FEMUR_SEG_NREGIONS ? femur_segment_region_names[r - 1] : "of the caller's markers");
+               r <= FEMUR_NREGIONS ? femur_region_names[r] : "of the caller's markers");
       return -1;
     }
   }
   return 0;
 }
 
-static void landmarks(ctx_t *c) {
+/* The femur's parameters and landmarks by measure_femur.h's definitions, on the seven regions (the caller's
+ * other regions count as unlabelled). measure_femur wants the surface outward: an inward-oriented scan is
+ * measured on a copy with its faces turned. */
+static int landmarks(ctx_t *c, char *err) {
   femur_segmentation_t *o = c->out;
-  static const int region[FEMUR_FP_COUNT] = {HEAD, GT, LT, MEDIAL, LATERAL};
-  const double *ctr = V(c, c->f->centre);
-  double best[FEMUR_FP_COUNT];
-  for (int k = 0; k < FEMUR_FP_COUNT; k++) best[k] = -INFINITY, o->features[k] = 0;
-  for (size_t v = 0; v < c->nv; v++)
-    for (int k = 0; k < FEMUR_FP_COUNT; k++) {
-      if (o->labels[v] != region[k]) continue;
-      double e[3] = {V(c, v)[0] - ctr[0], V(c, v)[1] - ctr[1], V(c, v)[2] - ctr[2]};
-      double score = region[k] == LT ? c->radial[v] : vec3_dot(e, e);
-      if (score > best[k]) best[k] = score, o->features[k] = (uint32_t)v;
+  int32_t *seven = (int32_t *)c->w; /* scratch of nv values */
+  for (size_t v = 0; v < c->nv; v++) seven[v] = o->labels[v] <= FEMUR_NREGIONS ? o->labels[v] : FEMUR_UNLABELLED;
+  mesh_t *turned = NULL;
+  if (mesh_volume(c->m) < 0) {
+    if (!(turned = mesh_copy(c->m))) {
+      snprintf(err, BL_ERRLEN, "not enough memory to segment a femur of %zu vertices", c->nv);
+      return -1;
     }
+    for (size_t f = 0; f < turned->nfaces; f++) {
+      uint32_t *t = turned->faces + 3 * f, k = t[1];
+      t[1] = t[2], t[2] = k;
+    }
+  }
+  const mesh_t *m = turned ? turned : c->m;
+  char why[BL_ERRLEN];
+  int status = measure_femur(m, seven, &o->measurement, why) == 0 &&
+                   measure_femur_landmarks(m, seven, &o->measurement, o->landmarks, why) == 0
+                 ? 0 : -1;
+  mesh_free(turned);
+  if (status != 0) snprintf(err, BL_ERRLEN, "the regions found do not measure as a femur: %.440s", why);
+  return status;
 }
 
 static double head_rms(ctx_t *c) {
   size_t n = 0;
   for (size_t v = 0; v < c->nv; v++)
-    if (c->out->labels[v] == HEAD) {
+    if (c->out->labels[v] == FEMUR_HEAD) {
       memcpy(c->pts + 3 * n, V(c, v), 3 * sizeof *c->pts);
       c->w[n++] = c->area[v];
     }
@@ -452,7 +459,7 @@ int femur_segment(geodesic_t *g, const features_t *f, const femur_segment_option
   c.mark = malloc(nv * sizeof *c.mark), c.ball = malloc(nv * sizeof *c.ball);
   c.stamp = calloc(nv, sizeof *c.stamp), c.head = malloc(nv);
   out->labels = malloc(nv * sizeof *out->labels);
-  out->nregions = FEMUR_SEG_NREGIONS;
+  out->nregions = FEMUR_NREGIONS;
   int status = -1;
   if (!c.area || !c.height || !c.radial || !c.dist || !c.pts || !c.w || !c.mark || !c.ball || !c.stamp ||
       !c.head || !out->labels) {
@@ -463,7 +470,7 @@ int femur_segment(geodesic_t *g, const features_t *f, const femur_segment_option
   if (frame(&c, err) != 0 || head(&c, o, err) != 0) goto done;
   sides(&c, o->side);
   if (auto_markers(&c, err) != 0 || user_markers(&c, o, err) != 0 || grow(&c, o, err) != 0) goto done;
-  landmarks(&c);
+  if (landmarks(&c, err) != 0) goto done;
   out->head_rms = head_rms(&c);
   status = 0;
 done:

@@ -34,9 +34,8 @@
  *   growth     the watershed from these markers, barriers at concave vertices (local depth above the boundary
  *              depth): the regions meet at the concave lines where they have them (intertrochanteric crest,
  *              intercondylar notch and trochlear groove) and between the markers elsewhere.
- *   landmarks  the paper's rule for salient points: head_top, greater_trochanter, medial_condyle and
- *              lateral_condyle are the vertices of their regions farthest from the centre point;
- *              lesser_trochanter the lesser trochanter's vertex farthest from the shaft axis.
+ *   landmarks  and parameters: measure_femur and measure_femur_landmarks (measure_femur.h, which owns the
+ *              region names and the landmark rules) on the seven regions found.
  * The caller's markers for a region replace the automatic ones ("moderate manual interaction"); markers of
  * other names are further regions (labels 8, 9, ...). */
 #ifndef BONELAB_FEMUR_SEGMENT_H
@@ -46,24 +45,11 @@
 
 #include "feature_points.h"
 #include "geodesic.h"
+#include "measure_femur.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-enum { FEMUR_SEG_NREGIONS = 7 };
-/* "head", "neck", ..., index r - 1 for label r, NULL-terminated */
-extern const char *const femur_segment_region_names[FEMUR_SEG_NREGIONS + 1];
-
-enum {
-  FEMUR_FP_HEAD_TOP,
-  FEMUR_FP_GREATER_TROCHANTER,
-  FEMUR_FP_LESSER_TROCHANTER,
-  FEMUR_FP_MEDIAL_CONDYLE,
-  FEMUR_FP_LATERAL_CONDYLE,
-  FEMUR_FP_COUNT
-};
-extern const char *const femur_feature_names[FEMUR_FP_COUNT + 1];
 
 typedef enum femur_side { FEMUR_SIDE_AUTO, FEMUR_SIDE_LEFT, FEMUR_SIDE_RIGHT } femur_side_t;
 
@@ -87,7 +73,8 @@ void femur_segment_options_defaults(femur_segment_options_t *o);
 typedef struct femur_segmentation {
   int32_t *labels;             /* nvertices region labels, owned */
   size_t nregions;             /* 7, plus the caller's other regions */
-  uint32_t features[FEMUR_FP_COUNT]; /* 0-based vertex indices */
+  uint32_t landmarks[FEMUR_NLANDMARKS]; /* 0-based vertex indices (measure_femur_landmarks) */
+  femur_measurement_t measurement;      /* measure_femur on the seven regions */
   femur_side_t side;           /* as found (or given): left or right */
   double shaft_axis[3], shaft_centre[3], length;
   double head_centre[3], head_radius, head_rms; /* the sphere of the head region, and its RMS residual */
@@ -96,7 +83,8 @@ typedef struct femur_segmentation {
 
 /* Segments g's mesh (closed, one component: the caller checks) with its features f (feature_points.h, made
  * with the same g). 0, or -1 with a message when the shape is not that of a femur (no head sphere, an empty
- * region), a caller's marker set is empty, or out of memory; out is then empty. */
+ * region, regions that measure_femur cannot measure), a caller's marker set is empty, or out of memory; out
+ * is then empty. */
 int femur_segment(geodesic_t *g, const features_t *f, const femur_segment_options_t *o, femur_segmentation_t *out,
                   char err[BL_ERRLEN]);
 void femur_segmentation_free(femur_segmentation_t *s);

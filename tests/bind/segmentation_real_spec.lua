@@ -91,8 +91,8 @@ local function sphere_rms(points)
 end
 
 local names = {"head", "neck", "greater_trochanter", "lesser_trochanter", "shaft", "medial_condyle", "lateral_condyle"}
-local feature_region = {head_top = 1, greater_trochanter = 3, lesser_trochanter = 4, medial_condyle = 6,
-                        lateral_condyle = 7}
+local feature_region = {head_top = 1, greater_trochanter_tip = 3, lesser_trochanter_tip = 4,
+                        medial_condyle_distal = 6, lateral_condyle_distal = 7}
 local worst = 0
 for _, b in ipairs(bones) do
   local m = assert(mesh.load(h.shared_data(b.path), {units = b.units}))

@@ -104,19 +104,25 @@ for i, n in ipairs(expect) do
   assert(fs.names[i] == n)
   assert(#fs:region(n) > 0, n)
   local lv = fs:labels()
-  local key = ({head = "head_top", greater_trochanter = "greater_trochanter", lesser_trochanter = "lesser_trochanter",
-               medial_condyle = "medial_condyle", lateral_condyle = "lateral_condyle"})[n]
+  local key = ({head = "head_top", greater_trochanter = "greater_trochanter_tip",
+               lesser_trochanter = "lesser_trochanter_tip", medial_condyle = "medial_condyle_distal",
+               lateral_condyle = "lateral_condyle_distal"})[n]
   if key then assert(lv[fs.femur[key]] == i, key .. " lies in " .. n) end
 end
 assert(fs.side == "left" or fs.side == "right")
 assert(fs.head.radius > 0 and fs.head.rms >= 0 and #fs.head.centre == 3 and fs.length > 200)
 local ff = segmentation.features(bone, {femur = true})
 assert(ff.femur.head_top == fs.femur.head_top)
+-- the landmarks and parameters are measure.femur's, by its rules, on the regions found
+local params, info = assert(measure.femur(bone, fs:labels()))
+for k, v in pairs(info.landmarks) do assert(fs.femur[k] == v, k) end
+for k, v in pairs(params) do assert(fs.params[k] == v, k) end
+assert(fs.femur.lesser_trochanter_shaft and fs.params.head_diameter > 0)
 -- the caller's markers: the lesser trochanter moved to the shaft's centre, a region added
-local custom = segmentation.femur(bone, {markers = {lesser_trochanter = {ff.centre}, nutrient = fs.femur.lesser_trochanter}})
+local custom = segmentation.femur(bone, {markers = {lesser_trochanter = {ff.centre}, nutrient = fs.femur.lesser_trochanter_tip}})
 assert(custom.names[8] == "nutrient")
 local cv = custom:labels()
-assert(cv[ff.centre] == 4 and cv[fs.femur.lesser_trochanter] == 8)
+assert(cv[ff.centre] == 4 and cv[fs.femur.lesser_trochanter_tip] == 8)
 assert(segmentation.femur(bone, {side = "right", name = "anatomy"}).label_set == "anatomy")
 -- hausdorff by region names, between the bone and a moved copy of it
 local copy = bone:copy():translate(1, 0, 0)

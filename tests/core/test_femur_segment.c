@@ -64,11 +64,11 @@ static void real_femurs_have_seven_connected_regions_and_a_spherical_head(void) 
     features_t f;
     segment(m, &o, &s, &g, &f);
     if (s.labels) {
-      for (int32_t l = 1; l <= FEMUR_SEG_NREGIONS; l++) CHECK(pieces(geodesic_adjacency(g), s.labels, l) == 1);
+      for (int32_t l = 1; l <= FEMUR_NREGIONS; l++) CHECK(pieces(geodesic_adjacency(g), s.labels, l) == 1);
       CHECK(s.head_rms < 1);
       CHECK(s.head_radius > 18 && s.head_radius < 30);
       CHECK(s.side == bones[b].side);
-      CHECK(s.labels[s.features[FEMUR_FP_HEAD_TOP]] == 1 && s.labels[s.features[FEMUR_FP_LESSER_TROCHANTER]] == 4);
+      CHECK(s.labels[s.landmarks[FEMUR_LM_HEAD_TOP]] == 1 && s.labels[s.landmarks[FEMUR_LM_LESSER_TROCHANTER_TIP]] == 4);
       fprintf(stderr, "%s: head radius %.2f mm, rms %.3f mm\n", bones[b].path, s.head_radius, s.head_rms);
     }
     femur_segmentation_free(&s);
@@ -88,7 +88,7 @@ static void markers_of_the_caller_replace_and_add_regions(void) {
   features_t f;
   segment(m, &o, &s, &g, &f);
   /* move the lesser trochanter's marker to the shaft's middle, and add a region at the centre point */
-  uint32_t lt[1] = {s.features[FEMUR_FP_LESSER_TROCHANTER]}, mid[1] = {f.centre};
+  uint32_t lt[1] = {s.landmarks[FEMUR_LM_LESSER_TROCHANTER_TIP]}, mid[1] = {f.centre};
   femur_segmentation_free(&s);
   femur_markers_t mk[2] = {{"lesser_trochanter", mid, 1}, {"nutrient_foramen", lt, 1}};
   o.markers = mk, o.nmarkers = 2;

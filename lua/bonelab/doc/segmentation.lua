@@ -43,8 +43,9 @@ below the lesser trochanter's level up, off the neck, and its tip (the highest l
 from 27% of the length up to 0.9 radii below the lesser trochanter's tip; each condyle below 15% of the
 length, medial or lateral of the distal end's middle. So the condyles take the distal fifth (epiphysis and
 metaphyseal flare) and the greater trochanter reaches down to the level of the lesser one (the vastus
-ridge). The watershed grows them; the feature points follow the paper's rule, the vertex of each region
-farthest from the centre point (the lesser trochanter's: farthest from the shaft axis). Where the automatic
+ridge). The watershed grows them. The femur's landmarks and parameters are measure.femur's, by its rules,
+on the regions found (the paper's rule for salient points: the vertex of each region farthest from the
+centre point; the lesser trochanter's: farthest from the shaft axis). Where the automatic
 result is wrong, markers = {[region] = vertices} replace that region's markers, and other names add
 regions: the paper's "moderate manual interaction", from a script or the REPL.
 
@@ -60,9 +61,9 @@ of every vertex from the centre (math.huge on another component); radius, the de
 opts: radius (mm; default 1% of the bounding box's diagonal and at least two mean edge lengths), smooth (2:
 1-ring averaging passes of the depth), salient_radius (mm; default 5% of the diagonal), salient_depth (0:
 salient points have depth below its negative), boundary_depth (mm; default radius / 10), method ("fmm", the
-paper's "dijkstra" or "heat"), femur (true: also femur = {head_top =, greater_trochanter =, lesser_trochanter =,
-medial_condyle =, lateral_condyle =}, the paper's rules applied to the automatic femur segmentation; the
-mesh must then be a closed bone in one piece).]]},
+paper's "dijkstra" or "heat"), femur (true: also femur = {head_top =, greater_trochanter_tip =, ...}, the
+landmarks of measure.femur on the automatic femur segmentation; the mesh must then be a closed bone in one
+piece).]]},
     {name = "segmentation.watershed", usage = "segmentation.watershed(m, markers [, opts]) -> seg",
      text = [[
 Regions grown from markers = {[name] = vertex | {vertices}, ...} (names are labelled 1, 2, ... in sorted
@@ -77,7 +78,10 @@ markers = {[region] = vertices} replace the automatic markers of a region, or ad
 name. side = "left" or "right" overrides the side found from the condyles (it decides which way is
 posterior, where the lesser trochanter is looked for). head_tolerance: the largest distance of a head
 vertex from the head's sphere (default 5% of its radius, at least 1 mm). radius: of the local depth. The
-result also has seg.femur (the five feature points), seg.side, seg.head = {centre, radius, rms} (the sphere
+result also has seg.femur (the landmarks, as measure.femur's: head_top, greater_trochanter_tip,
+lesser_trochanter_tip, the condyles' distal points and epicondyles, the border points), seg.params (the
+femur's parameters measured on the regions, as measure.femur's; a right femur's anteversion has the
+opposite sign), seg.side, seg.head = {centre, radius, rms} (the sphere
 fitted to the head region and its RMS residual, mm), seg.axis, seg.medial, seg.anterior (unit vectors of the
 bone's frame) and seg.length (mm). Raises on an open mesh ("needs a closed mesh (this one has 12 border
 edges: fill its holes first)"), several components, and a shape with no femoral head ("not a femur").]]},
