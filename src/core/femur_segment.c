@@ -218,21 +218,35 @@ static int head(ctx_t *c, const femur_segment_options_t *opt, char *err) {
   }
   fill_head(c);
   c->r = o->head_radius = r;
-  /* the neck axis: from the centroid of the head region's border to the head centre */
-  double j[3] = {0, 0, 0};
-  size_t nb = 0;
-  for (size_t v = 0; v < c->nv; v++) {
-    if (!c->head[v]) continue;
-    int border = 0;
-    for (uint32_t k = c->adj->vv_start[v]; k < c->adj->vv_start[v + 1] && !border; k++)
-      border = !c->head[c->adj->vv[k]];
-    if (!border) continue;
-    for (int k = 0; k < 3; k++) j[k] += V(c, v)[k];
-    nb++;
+  /* The neck axis n: from the centroid of the head region's border to the head centre. The head ends at
+   * the head-neck junction, the plane normal to n at FEMUR_HEAD_JUNCTION (polar angle from the pole h + r n)
+   * : the spherical surface beyond it is the neck's. The border of the cut region is a circle about n, so
+   * n from the cut region's border is n again: three rounds settle it. */
+  unsigned char *grown = (unsigned char *)c->pts; /* scratch of nv bytes (pts is 3 nv doubles) */
+  memcpy(grown, c->head, c->nv);
+  double lowest = cos(FEMUR_HEAD_JUNCTION * M_PI / 180) * r;
+  for (int round = 0; round < 4; round++) {
+    double j[3] = {0, 0, 0};
+    size_t nb = 0;
+    for (size_t v = 0; v < c->nv; v++) {
+      if (!c->head[v]) continue;
+      int border = 0;
+      for (uint32_t k = c->adj->vv_start[v]; k < c->adj->vv_start[v + 1] && !border; k++)
+        border = !c->head[c->adj->vv[k]];
+      if (!border) continue;
+      for (int k = 0; k < 3; k++) j[k] += V(c, v)[k];
+      nb++;
+    }
+    for (int k = 0; k < 3; k++) c->neck_axis[k] = h[k] - j[k] / (double)(nb ? nb : 1);
+    normalise(c->neck_axis);
+    if (nb == 0) memcpy(c->neck_axis, pole, sizeof pole);
+    if (round == 3) break;
+    for (size_t v = 0; v < c->nv; v++) {
+      double e[3];
+      vec3_sub(e, V(c, v), h);
+      c->head[v] = grown[v] && vec3_dot(e, c->neck_axis) >= lowest;
+    }
   }
-  for (int k = 0; k < 3; k++) c->neck_axis[k] = h[k] - j[k] / (double)(nb ? nb : 1);
-  normalise(c->neck_axis);
-  if (nb == 0) memcpy(c->neck_axis, pole, sizeof pole);
   return 0;
 }
 
@@ -381,6 +395,13 @@ static int user_markers(ctx_t *c, const femur_segment_options_t *o, char *err) {
   return 0;
 }
 
+/* Whether the caller's markers replace the automatic ones of region r. */
+static int caller_marks(const femur_segment_options_t *o, int32_t r) {
+  for (size_t i = 0; i < o->nmarkers; i++)
+    if (strcmp(o->markers[i].name, femur_region_names[r]) == 0) return 1;
+  return 0;
+}
+
 static int grow(ctx_t *c, const femur_segment_options_t *o, char *err) {
   size_t n = 0;
   int32_t *lab = (int32_t *)c->w; /* scratch of nv values */
@@ -402,6 +423,53 @@ static int grow(ctx_t *c, const femur_segment_options_t *o, char *err) {
     }
   }
   return 0;
+}
+
+/* The condyles by measure_femur.h's definition, in place of the watershed's border with the shaft: below
+ * the plane at FEMUR_CONDYLE_TOP_WIDTH W + FEMUR_CONDYLE_TOP_DEPTH (AP_m + AP_l) above the most distal
+ * vertex (W the condyles' extent along x, AP their extents along y), medial or lateral of the shaft axis
+ * along x, where x is the condylar axis normal to a (from the condyles' centroids; first the medial
+ * direction). Three rounds, each from the last one's condyles. */
+static void condyles(ctx_t *c) {
+  femur_segmentation_t *o = c->out;
+  int32_t *lab = o->labels;
+  double x[3], *a = o->shaft_axis, top = 0.22 * o->length;
+  memcpy(x, o->medial, sizeof x);
+  for (int round = 0; round < 3; round++) {
+    double y[3], sign = vec3_dot(o->anterior, (double[3]){a[1] * x[2] - a[2] * x[1], a[2] * x[0] - a[0] * x[2],
+                                                         a[0] * x[1] - a[1] * x[0]}) >= 0 ? 1 : -1;
+    y[0] = sign * (a[1] * x[2] - a[2] * x[1]), y[1] = sign * (a[2] * x[0] - a[0] * x[2]);
+    y[2] = sign * (a[0] * x[1] - a[1] * x[0]);
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t v = 0; v < c->nv; v++) {
+      if (c->height[v] >= top) continue;
+      double px = along(c, v, x), py = along(c, v, y);
+      int side = px > 0 ? 1 : 2;
+      lo[0] = fmin(lo[0], px), hi[0] = fmax(hi[0], px);
+      lo[side] = fmin(lo[side], py), hi[side] = fmax(hi[side], py);
+    }
+    top = FEMUR_CONDYLE_TOP_WIDTH * (hi[0] - lo[0]) + FEMUR_CONDYLE_TOP_DEPTH * (hi[1] - lo[1] + hi[2] - lo[2]);
+    double cm[3] = {0, 0, 0}, cl[3] = {0, 0, 0}, wm = 0, wl = 0;
+    for (size_t v = 0; v < c->nv; v++) {
+      int32_t l = lab[v];
+      if (l != FEMUR_SHAFT && l != FEMUR_MEDIAL_CONDYLE && l != FEMUR_LATERAL_CONDYLE) continue;
+      if (c->height[v] >= top) {
+        lab[v] = FEMUR_SHAFT;
+        continue;
+      }
+      int medial = along(c, v, x) > 0;
+      lab[v] = medial ? FEMUR_MEDIAL_CONDYLE : FEMUR_LATERAL_CONDYLE;
+      double *cc = medial ? cm : cl;
+      for (int k = 0; k < 3; k++) cc[k] += c->area[v] * V(c, v)[k];
+      *(medial ? &wm : &wl) += c->area[v];
+    }
+    if (!(wm > 0) || !(wl > 0)) return;
+    double k[3];
+    for (int q = 0; q < 3; q++) k[q] = cm[q] / wm - cl[q] / wl;
+    double t = vec3_dot(k, a);
+    for (int q = 0; q < 3; q++) x[q] = k[q] - t * a[q];
+    normalise(x);
+  }
 }
 
 /* The femur's parameters and landmarks by measure_femur.h's definitions, on the seven regions (the caller's
@@ -470,6 +538,8 @@ int femur_segment(geodesic_t *g, const features_t *f, const femur_segment_option
   if (frame(&c, err) != 0 || head(&c, o, err) != 0) goto done;
   sides(&c, o->side);
   if (auto_markers(&c, err) != 0 || user_markers(&c, o, err) != 0 || grow(&c, o, err) != 0) goto done;
+  if (!caller_marks(o, FEMUR_SHAFT) && !caller_marks(o, FEMUR_MEDIAL_CONDYLE) && !caller_marks(o, FEMUR_LATERAL_CONDYLE))
+    condyles(&c);
   if (landmarks(&c, err) != 0) goto done;
   out->head_rms = head_rms(&c);
   status = 0;

@@ -92,6 +92,22 @@ typedef enum femur_region {
   FEMUR_NREGIONS = FEMUR_LATERAL_CONDYLE
 } femur_region_t;
 
+/* The regions' borders, one definition for the synthetic femur's labels (synth_femur.h) and the
+ * segmentation's (femur_segment.h), in the femur frame (z the shaft axis from the most distal point, x
+ * medial, y anterior; r the head radius):
+ *   head         the head sphere's surface within FEMUR_HEAD_JUNCTION degrees (polar angle) of its pole on
+ *                the neck axis: the head-neck junction is the plane normal to the neck axis 0.62 r from the
+ *                head centre toward the neck, where the neck's waist leaves the sphere.
+ *   condyles     below the plane normal to the shaft axis at FEMUR_CONDYLE_TOP_WIDTH W + FEMUR_CONDYLE_TOP_DEPTH
+ *                (AP_m + AP_l) above the most distal point, W the condyle width and AP_m, AP_l the condyles'
+ *                depths (the parameters condyle_width, medial_ and lateral_condyle_ap, measured on the
+ *                condyles so defined): the epiphysis and the metaphyseal flare, about 1.2 condyle widths
+ *                high; medial and lateral of the plane through the shaft axis normal to x (the intercondylar
+ *                notch). The generator's border is a station of its layout, within 4 mm of that plane. */
+#define FEMUR_HEAD_JUNCTION 128.0
+#define FEMUR_CONDYLE_TOP_WIDTH 0.44
+#define FEMUR_CONDYLE_TOP_DEPTH 0.53
+
 /* The region names by value (index 0 is "unlabelled"), NULL-terminated. */
 extern const char *const femur_region_names[FEMUR_NREGIONS + 2];
 

@@ -50,7 +50,7 @@ typedef struct shape {
 #define NECK_SI 0.76     /* the neck's semi-axes over the head radius: supero-inferior, antero-posterior */
 #define NECK_AP 0.62
 #define NECK_FLARE 1.25  /* the neck's base over its waist */
-#define HEAD_JUNCTION (128 * RAD) /* polar angle, from the head's pole, of the head's border with the neck */
+#define HEAD_JUNCTION (FEMUR_HEAD_JUNCTION * RAD) /* the head's border with the neck (measure_femur.h) */
 #define DISTAL_SPAN 2.5  /* the distal part of the spine over the condyles' half width */
 #define CAP_DEPTH 0.23   /* the distal cap's depth over the sum of the condyles' depths */
 #define BOW 0.022        /* the anterior bow of the shaft (sagitta) over its length */
@@ -144,7 +144,9 @@ static double column_angle(const layout_t *l, size_t j) { return 2 * PI * (doubl
 
 static double wrap(double a) { return atan2(sin(a), cos(a)); }
 
-#define CONDYLE_TOP 0.62  /* the condyles' border with the shaft, as a station of the distal part */
+/* the condyles' border with the shaft, as a station of the distal part: within 4 mm of measure_femur.h's
+ * plane (FEMUR_CONDYLE_TOP_WIDTH, FEMUR_CONDYLE_TOP_DEPTH) on 30 random femurs */
+#define CONDYLE_TOP 0.62
 #define NECK_BASE 0.95    /* the neck's border with the greater trochanter, a station of the trochanteric part */
 #define NECK_BASE_LOW 0.70 /* and with the shaft, below the neck */
 

@@ -95,11 +95,14 @@ seg2:close()
 assert(tostring(seg2) == "segmentation (closed)")
 h.checkerr("attempt to use a closed segmentation", seg2.region, seg2, "north")
 
--- a femur: the seven regions on a synthetic pig femur (its shape is coarse, but every rule applies)
-local pig = synth.population("pig-femur", {n = 1})
-local bone = (pig[1] or pig:get(1)).mesh
-local fs = segmentation.femur(bone)
+-- a femur: the seven regions on a synthetic pig femur (its shape is coarse, but every rule applies), then
+-- on the synthetic human femur
 local expect = {"head", "neck", "greater_trochanter", "lesser_trochanter", "shaft", "medial_condyle", "lateral_condyle"}
+local pig = synth.population("pig-femur", {n = 1})
+local pig_seg = segmentation.femur((pig[1] or pig:get(1)).mesh)
+for i, n in ipairs(expect) do assert(pig_seg.names[i] == n and #pig_seg:region(n) > 0, n) end
+local bone = synth.femur({length = 430}, {vertices = 12000, variation = 0.03, seed = 3})
+local fs = segmentation.femur(bone)
 for i, n in ipairs(expect) do
   assert(fs.names[i] == n)
   assert(#fs:region(n) > 0, n)
