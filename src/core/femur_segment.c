@@ -334,38 +334,37 @@ static int auto_markers(ctx_t *c, char *err) {
     snprintf(err, BL_ERRLEN, "not a femur: no %s trochanter found", lt == UINT32_MAX ? "lesser" : "greater");
     return -1;
   }
-  /* The condyles: the distal fifth of the bone (the epiphysis and the flare of the metaphysis), each side of
-   * the distal end's middle; markers below 15% of the length, 15% of the half width off the middle. The
-   * shaft: from 27% of the length up to 0.9 r below the lesser trochanter's tip, and not within 0.6 r of
-   * the tip. The greater trochanter: from 0.1 r below that tip's height up, within 60 degrees of the
-   * lateral direction about the shaft axis. The borders fall between: at about a fifth of the length, and
-   * half a head radius below the lesser trochanter's tip (the level of the vastus ridge). */
+  /* By measure_femur.h's definitions, phi the angle about the shaft axis from medial (toward the head)
+   * toward anterior and h_t the height of the lesser trochanter's tip: the lesser trochanter's window
+   * (phi and heights from h_t), the greater trochanter's (phi, above its lower edge, off the neck), the
+   * shaft below both and beside them up to the lesser trochanter's top. The condyles: below 15% of the
+   * length each side of the distal end's middle (condyles() then draws their borders by their planes). */
   double xlo = INFINITY, xhi = -INFINITY, tip = c->height[lt];
   for (size_t v = 0; v < c->nv; v++)
     if (c->height[v] < 0.05 * L) xlo = fmin(xlo, along(c, v, o->medial)), xhi = fmax(xhi, along(c, v, o->medial));
   double mid = 0.5 * (xlo + xhi), half = 0.5 * (xhi - xlo);
-  const double *p = V(c, lt), *hc = o->head_centre, *n = c->neck_axis;
-  double lateral[3] = {-o->medial[0], -o->medial[1], -o->medial[2]};
+  const double *hc = o->head_centre, *n = c->neck_axis;
   /* where the neck axis passes nearest the shaft axis, from the head centre: the neck's reach */
   double w0[3] = {hc[0] - o->shaft_centre[0], hc[1] - o->shaft_centre[1], hc[2] - o->shaft_centre[2]};
   double an = vec3_dot(o->shaft_axis, n), reach = (vec3_dot(w0, n) - an * vec3_dot(w0, o->shaft_axis)) / fmax(1e-9, 1 - an * an);
   for (size_t v = 0; v < c->nv; v++) {
     if (c->head[v] || c->mark[v] == FEMUR_NECK) continue;
     double u = c->height[v] / L, hv = c->height[v];
-    double e[3] = {V(c, v)[0] - p[0], V(c, v)[1] - p[1], V(c, v)[2] - p[2]};
-    double side = along(c, v, lateral), far_lt = vec3_dot(e, e) > 0.36 * r * r;
-    if (u >= 0.27 && far_lt && hv <= tip - 0.9 * r) c->mark[v] = FEMUR_SHAFT;
+    double phi = atan2(along(c, v, o->anterior), along(c, v, o->medial)) * 180 / M_PI;
+    double g[3] = {V(c, v)[0] - hc[0], V(c, v)[1] - hc[1], V(c, v)[2] - hc[2]}, t = -vec3_dot(g, n);
+    int on_neck = t > 0 && t < 0.75 * reach && vec3_dot(g, g) - t * t < 1.44 * r * r;
+    int gt_side = femur_angle_within(phi, FEMUR_GT_ANGLE, FEMUR_GT_HALF_ANGLE);
+    int lt_side = !gt_side && femur_angle_within(phi, FEMUR_LT_ANGLE, FEMUR_LT_HALF_ANGLE);
+    if (gt_side && hv >= tip - FEMUR_GT_BELOW_LT_TIP * r && !on_neck) c->mark[v] = FEMUR_GREATER_TROCHANTER;
+    else if (lt_side && hv >= tip - FEMUR_LT_BELOW_TIP * r && hv <= tip + FEMUR_LT_ABOVE_TIP * r)
+      c->mark[v] = FEMUR_LESSER_TROCHANTER;
+    else if (u >= 0.27 && hv < tip + FEMUR_LT_ABOVE_TIP * r) c->mark[v] = FEMUR_SHAFT;
     if (u < 0.15) {
       double xm = along(c, v, o->medial) - mid;
       if (xm > 0.15 * half) c->mark[v] = FEMUR_MEDIAL_CONDYLE;
       if (xm < -0.15 * half) c->mark[v] = FEMUR_LATERAL_CONDYLE;
     }
-    /* within 60 degrees of the lateral direction about the shaft axis (cosine above 0.5), off the neck */
-    double g[3] = {V(c, v)[0] - hc[0], V(c, v)[1] - hc[1], V(c, v)[2] - hc[2]}, t = -vec3_dot(g, n);
-    int on_neck = t > 0 && t < 0.75 * reach && vec3_dot(g, g) - t * t < 1.44 * r * r;
-    if (hv >= tip - 0.1 * r && c->radial[v] > 0 && side > 0.5 * c->radial[v] && !on_neck) c->mark[v] = FEMUR_GREATER_TROCHANTER;
   }
-  mark_ball(c, lt, 0.25 * r, FEMUR_LESSER_TROCHANTER);
   mark_ball(c, gt, 0.5 * r, FEMUR_GREATER_TROCHANTER);
   for (size_t v = 0; v < c->nv; v++)
     if (c->head[v]) c->mark[v] = FEMUR_HEAD;

@@ -40,6 +40,13 @@ const char *const femur_landmark_names[FEMUR_NLANDMARKS + 1] = {
   "shaft_medial_condyle", "shaft_lateral_condyle", "medial_condyle_lateral_condyle", NULL,
 };
 
+int femur_angle_within(double phi, double centre, double half) {
+  double d = fmod(phi - centre, 360);
+  if (d > 180) d -= 360;
+  if (d < -180) d += 360;
+  return fabs(d) <= half;
+}
+
 int femur_param_is_angle(int k) { return k == FEMUR_NECK_SHAFT_ANGLE || k == FEMUR_ANTEVERSION; }
 
 int femur_set_labels(mesh_t *m, const int32_t *labels, char err[BL_ERRLEN]) {

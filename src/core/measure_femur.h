@@ -107,6 +107,27 @@ typedef enum femur_region {
 #define FEMUR_HEAD_JUNCTION 128.0
 #define FEMUR_CONDYLE_TOP_WIDTH 0.44
 #define FEMUR_CONDYLE_TOP_DEPTH 0.53
+/* The trochanters, by phi, the angle about the shaft axis from medial (the head's side, normal to the
+ * axis) toward anterior, in degrees, and heights along the axis in head radii r from the tip of the
+ * lesser trochanter (its vertex farthest from the shaft axis):
+ *   lesser trochanter  phi within FEMUR_LT_HALF_ANGLE of FEMUR_LT_ANGLE (posteromedial), from
+ *                      FEMUR_LT_BELOW_TIP r below the tip to FEMUR_LT_ABOVE_TIP r above it.
+ *   greater trochanter phi within FEMUR_GT_HALF_ANGLE of FEMUR_GT_ANGLE (lateral, turned posteriorly: the
+ *                      trochanter overhangs the intertrochanteric crest), from FEMUR_GT_BELOW_LT_TIP r
+ *                      below the lesser trochanter's tip (the level of the vastus ridge) up to the neck;
+ *                      it takes what both windows hold.
+ *   shaft              the rest between the condyles and the neck: the intertrochanteric surface in front
+ *                      of and below the neck belongs to it. */
+#define FEMUR_LT_ANGLE (-60.2)
+#define FEMUR_LT_HALF_ANGLE 31.5
+#define FEMUR_LT_BELOW_TIP 0.6
+#define FEMUR_LT_ABOVE_TIP 0.4
+#define FEMUR_GT_ANGLE 197.2
+#define FEMUR_GT_HALF_ANGLE 77.3
+#define FEMUR_GT_BELOW_LT_TIP 0.55
+
+/* Whether the angle phi (degrees) lies within half of centre, modulo 360. */
+int femur_angle_within(double phi, double centre, double half);
 
 /* The region names by value (index 0 is "unlabelled"), NULL-terminated. */
 extern const char *const femur_region_names[FEMUR_NREGIONS + 2];

@@ -265,6 +265,15 @@ static void measureFemurNamesAreComplete(void) {
   CHECK(!femur_param_is_angle(FEMUR_OFFSET));
 }
 
+static void femurAngleWithinWrapsAroundTheCircle(void) {
+  CHECK(femur_angle_within(-60, FEMUR_LT_ANGLE, FEMUR_LT_HALF_ANGLE));
+  CHECK(!femur_angle_within(0, FEMUR_LT_ANGLE, FEMUR_LT_HALF_ANGLE));
+  CHECK(femur_angle_within(-100, FEMUR_GT_ANGLE, FEMUR_GT_HALF_ANGLE)); /* 260 degrees */
+  CHECK(femur_angle_within(180, FEMUR_GT_ANGLE, FEMUR_GT_HALF_ANGLE));
+  CHECK(!femur_angle_within(90, FEMUR_GT_ANGLE, FEMUR_GT_HALF_ANGLE));
+  CHECK(femur_angle_within(350, -5, 20) && femur_angle_within(-350, 5, 20) && !femur_angle_within(30, -5, 20));
+}
+
 int main(void) {
   RUN(measureFemurGivesTheKnownParameters);
   RUN(measureFemurAnteversionIsSigned);
@@ -272,5 +281,6 @@ int main(void) {
   RUN(measureFemurLandmarksFollowTheirDefinitions);
   RUN(measureFemurRejectsBadLabels);
   RUN(measureFemurNamesAreComplete);
+  RUN(femurAngleWithinWrapsAroundTheCircle);
   return TEST_SUMMARY();
 }
