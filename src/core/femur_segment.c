@@ -12,6 +12,12 @@
 #include "vec3.h"
 #include "watershed.h"
 
+/* shaft markers in the lesser trochanter's window reach this many head radii above its tip: the shaft goes
+ * on up there to the neck (measure_femur.h), whose border the watershed finds */
+#define SHAFT_ABOVE_LT 0.7
+
+
+
 void femur_segment_options_defaults(femur_segment_options_t *o) {
   memset(o, 0, sizeof *o);
   o->barrier = 20;
@@ -347,10 +353,37 @@ static int auto_markers(ctx_t *c, char *err) {
   /* where the neck axis passes nearest the shaft axis, from the head centre: the neck's reach */
   double w0[3] = {hc[0] - o->shaft_centre[0], hc[1] - o->shaft_centre[1], hc[2] - o->shaft_centre[2]};
   double an = vec3_dot(o->shaft_axis, n), reach = (vec3_dot(w0, n) - an * vec3_dot(w0, o->shaft_axis)) / fmax(1e-9, 1 - an * an);
+  /* phi about the subtrochanteric axis: through the centroid of the surface between 1.6 and 1 head radii
+   * below the tip (a band of the tube of the shaft, clear of the bow of its middle) */
+  double sx = 0, sy = 0, phi0 = 0;
+  for (int round = 0; round < 2; round++) {
+    double sub[3] = {0, 0, 0}, sw = 0;
+    for (size_t v = 0; v < c->nv; v++)
+      if (c->height[v] >= tip - FEMUR_SUBTROCHANTER_LOW * r && c->height[v] <= tip - FEMUR_SUBTROCHANTER_HIGH * r) {
+        sw += c->area[v];
+        for (int k = 0; k < 3; k++) sub[k] += c->area[v] * (V(c, v)[k] - o->shaft_centre[k]);
+      }
+    sx = sw > 0 ? vec3_dot(sub, o->medial) / sw : 0, sy = sw > 0 ? vec3_dot(sub, o->anterior) / sw : 0;
+    /* medial: toward the head centre from that axis */
+    double e[3];
+    vec3_sub(e, hc, o->shaft_centre);
+    phi0 = atan2(vec3_dot(e, o->anterior) - sy, vec3_dot(e, o->medial) - sx) * 180 / M_PI;
+    if (round == 1) break;
+    /* the tip as the definition has it: the window's vertex farthest from the shaft axis */
+    double best = -1, t0 = tip;
+    for (size_t v = 0; v < c->nv; v++) {
+      double hv = c->height[v], phi = atan2(along(c, v, o->anterior) - sy, along(c, v, o->medial) - sx) * 180 / M_PI - phi0;
+      if (c->head[v] || c->mark[v] == FEMUR_NECK || hv < t0 - FEMUR_LT_BELOW_TIP * r || hv > t0 + FEMUR_LT_ABOVE_TIP * r ||
+          femur_angle_within(phi, FEMUR_GT_ANGLE, FEMUR_GT_HALF_ANGLE) ||
+          !femur_angle_within(phi, FEMUR_LT_ANGLE, FEMUR_LT_HALF_ANGLE) || !(c->radial[v] > best))
+        continue;
+      best = c->radial[v], tip = hv;
+    }
+  }
   for (size_t v = 0; v < c->nv; v++) {
     if (c->head[v] || c->mark[v] == FEMUR_NECK) continue;
     double u = c->height[v] / L, hv = c->height[v];
-    double phi = atan2(along(c, v, o->anterior), along(c, v, o->medial)) * 180 / M_PI;
+    double phi = atan2(along(c, v, o->anterior) - sy, along(c, v, o->medial) - sx) * 180 / M_PI - phi0;
     double g[3] = {V(c, v)[0] - hc[0], V(c, v)[1] - hc[1], V(c, v)[2] - hc[2]}, t = -vec3_dot(g, n);
     int on_neck = t > 0 && t < 0.75 * reach && vec3_dot(g, g) - t * t < 1.44 * r * r;
     int gt_side = femur_angle_within(phi, FEMUR_GT_ANGLE, FEMUR_GT_HALF_ANGLE);
@@ -358,7 +391,7 @@ static int auto_markers(ctx_t *c, char *err) {
     if (gt_side && hv >= tip - FEMUR_GT_BELOW_LT_TIP * r && !on_neck) c->mark[v] = FEMUR_GREATER_TROCHANTER;
     else if (lt_side && hv >= tip - FEMUR_LT_BELOW_TIP * r && hv <= tip + FEMUR_LT_ABOVE_TIP * r)
       c->mark[v] = FEMUR_LESSER_TROCHANTER;
-    else if (u >= 0.27 && hv < tip + FEMUR_LT_ABOVE_TIP * r) c->mark[v] = FEMUR_SHAFT;
+    else if (u >= 0.27 && (hv < tip + FEMUR_LT_ABOVE_TIP * r || (lt_side && hv < tip + SHAFT_ABOVE_LT * r))) c->mark[v] = FEMUR_SHAFT;
     if (u < 0.15) {
       double xm = along(c, v, o->medial) - mid;
       if (xm > 0.15 * half) c->mark[v] = FEMUR_MEDIAL_CONDYLE;

@@ -20,20 +20,19 @@
  *   medial     x: the direction from the shaft axis to h, normal to a. Posterior: the side of the shaft axis
  *              where the distal end (below 10% of the length) has its bulk (the condyles' posterior
  *              prominence); a left femur has y = a x x anterior (side "auto"), or the caller says.
+ *   borders    where measure_femur.h says the regions end (one definition for the synthetic femur's labels
+ *              and the segmentation): the head region is cut at the head-neck junction (FEMUR_HEAD_JUNCTION).
  *   markers    head: the head region. neck: the vertices up to 0.3 r (geodesically) beyond the head region all
- *              round it, and up to 0.8 r within 1.3 r of the neck axis (so the head ends where the surface
- *              leaves its sphere). lesser
- *              trochanter: the posteromedial vertex farthest out between 1.8 r and 4 r below h (its tip),
- *              and those within 0.25 r of it. greater trochanter: from 0.1 r below the lesser trochanter's
- *              tip up, the vertices within 60 degrees of the lateral direction about the shaft axis and off
- *              the neck, and those within 0.5 r of its tip (the lateral vertex highest along a). shaft: from
- *              27% of the length up to 0.9 r below the lesser trochanter's tip, not within 0.6 r of the tip.
- *              Condyles: below 15% of the length, medial or lateral of the distal end's middle by 15% of its
- *              half width. So the condyles take the distal fifth (epiphysis and metaphyseal flare) and the
- *              greater trochanter reaches down to about the level of the lesser one (the vastus ridge).
+ *              round it, and up to 0.8 r within 1.3 r of the neck axis. The trochanters and the shaft: their
+ *              windows of angle about the subtrochanteric axis and of height about the lesser trochanter's
+ *              tip (first the posteromedial vertex farthest out between 1.8 r and 4 r below h, then the
+ *              window's vertex farthest from the shaft axis), the greater trochanter's off the neck and with
+ *              the vertices within 0.5 r of its tip (the lateral vertex highest along a); the shaft's from
+ *              27% of the length up, beside the trochanters, and SHAFT_ABOVE_LT r above the lesser one's tip
+ *              in its window. Condyles: below 15% of the length, medial or lateral of the distal end's middle.
  *   growth     the watershed from these markers, barriers at concave vertices (local depth above the boundary
- *              depth): the regions meet at the concave lines where they have them (intertrochanteric crest,
- *              intercondylar notch and trochlear groove) and between the markers elsewhere.
+ *              depth): it draws the neck's borders. The condyles are then drawn by their planes
+ *              (measure_femur.h), unless the caller gives markers of the shaft or a condyle.
  *   landmarks  and parameters: measure_femur and measure_femur_landmarks (measure_femur.h, which owns the
  *              region names and the landmark rules) on the seven regions found.
  * The caller's markers for a region replace the automatic ones ("moderate manual interaction"); markers of

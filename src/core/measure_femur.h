@@ -107,9 +107,11 @@ typedef enum femur_region {
 #define FEMUR_HEAD_JUNCTION 128.0
 #define FEMUR_CONDYLE_TOP_WIDTH 0.44
 #define FEMUR_CONDYLE_TOP_DEPTH 0.53
-/* The trochanters, by phi, the angle about the shaft axis from medial (the head's side, normal to the
- * axis) toward anterior, in degrees, and heights along the axis in head radii r from the tip of the
- * lesser trochanter (its vertex farthest from the shaft axis):
+/* The trochanters, by phi, the angle from medial (the head's side, normal to the shaft axis) toward
+ * anterior, in degrees, about the subtrochanteric axis (the line along the shaft axis through the centroid
+ * of the surface between FEMUR_SUBTROCHANTER_LOW and _HIGH r below the lesser trochanter's tip: the
+ * shaft's own centre there, clear of the bow of its middle), and by heights along the axis in head radii r
+ * from the tip of the lesser trochanter (its vertex farthest from the shaft axis):
  *   lesser trochanter  phi within FEMUR_LT_HALF_ANGLE of FEMUR_LT_ANGLE (posteromedial), from
  *                      FEMUR_LT_BELOW_TIP r below the tip to FEMUR_LT_ABOVE_TIP r above it.
  *   greater trochanter phi within FEMUR_GT_HALF_ANGLE of FEMUR_GT_ANGLE (lateral, turned posteriorly: the
@@ -118,13 +120,15 @@ typedef enum femur_region {
  *                      it takes what both windows hold.
  *   shaft              the rest between the condyles and the neck: the intertrochanteric surface in front
  *                      of and below the neck belongs to it. */
-#define FEMUR_LT_ANGLE (-60.2)
-#define FEMUR_LT_HALF_ANGLE 31.5
-#define FEMUR_LT_BELOW_TIP 0.6
-#define FEMUR_LT_ABOVE_TIP 0.4
-#define FEMUR_GT_ANGLE 197.2
-#define FEMUR_GT_HALF_ANGLE 77.3
-#define FEMUR_GT_BELOW_LT_TIP 0.55
+#define FEMUR_SUBTROCHANTER_LOW 1.6
+#define FEMUR_SUBTROCHANTER_HIGH 1.0
+#define FEMUR_LT_ANGLE (-60.1606)   /* -1.05 radians */
+#define FEMUR_LT_HALF_ANGLE 31.5127 /* 0.55 radians */
+#define FEMUR_LT_BELOW_TIP 0.58
+#define FEMUR_LT_ABOVE_TIP 0.39
+#define FEMUR_GT_ANGLE 197.1887     /* pi + 0.30 radians */
+#define FEMUR_GT_HALF_ANGLE 77.3493 /* 1.35 radians */
+#define FEMUR_GT_BELOW_LT_TIP 0.53
 
 /* Whether the angle phi (degrees) lies within half of centre, modulo 360. */
 int femur_angle_within(double phi, double centre, double half);

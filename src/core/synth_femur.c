@@ -159,9 +159,12 @@ static int32_t region_of(const layout_t *l, size_t i, double th) {
   if (p == PART_CAP || (p == PART_DISTAL && u < CONDYLE_TOP))
     return cos(th) > 1e-9 ? FEMUR_MEDIAL_CONDYLE : FEMUR_LATERAL_CONDYLE;
   if (p != PART_TROCH) return FEMUR_SHAFT;
-  /* the greater trochanter on the outer side of the bend up to the neck, the lesser a posteromedial patch */
-  if (fabs(wrap(th - GT_ANGLE)) < 1.35 && u > 0.12) return FEMUR_GREATER_TROCHANTER;
-  if (fabs(wrap(th - LT_ANGLE)) < 0.55 && u > 0.10 && u < 0.42) return FEMUR_LESSER_TROCHANTER;
+  /* the trochanters' windows of measure_femur.h, the angles about the spine (the shaft axis where the
+   * lesser trochanter is) and the heights stations of the part (0.10, 0.12 and 0.42 lie within 0.05 head
+   * radii of the windows' heights from the lesser trochanter's tip) */
+  if (fabs(wrap(th - FEMUR_GT_ANGLE * RAD)) < FEMUR_GT_HALF_ANGLE * RAD && u > 0.12) return FEMUR_GREATER_TROCHANTER;
+  if (fabs(wrap(th - FEMUR_LT_ANGLE * RAD)) < FEMUR_LT_HALF_ANGLE * RAD && u > 0.10 && u < 0.42)
+    return FEMUR_LESSER_TROCHANTER;
   return FEMUR_SHAFT;
 }
 

@@ -90,6 +90,30 @@ hit, and that real femurs are measured by through a segmentation's labels:
                   2 sqrt(A / pi), A the area the plane's section encloses: sections every 0.025 length,
                   then a golden-section search, to 1e-6 length, about the least.
 
+Where the regions end: one anatomical definition, which synth.femur's labels and segmentation.femur both
+follow (r the head radius, heights along the shaft axis, phi the angle about the subtrochanteric axis from
+medial toward anterior; that axis is the line along a through the centroid of the surface from 1.6 to 1 r
+below the lesser trochanter's tip, the shaft's own centre clear of the bow of its middle):
+
+  head            the head sphere's surface within 128 degrees of its pole on the neck axis: the head-neck
+                  junction is the plane normal to the neck axis 0.62 r from the centre toward the neck.
+  neck            from that junction to the trochanters and the shaft.
+  lesser_trochanter  phi within 31.5 degrees of -60 (posteromedial), from 0.58 r below its tip (its vertex
+                  farthest from the shaft axis) to 0.39 r above it.
+  greater_trochanter  phi within 77.3 degrees of 197 (lateral, 17 degrees toward posterior: it overhangs
+                  the intertrochanteric crest), from 0.53 r below the lesser trochanter's tip (the level of
+                  the vastus ridge) up to the neck.
+  shaft           the rest between them and the condyles: the intertrochanteric surface in front of and
+                  below the neck belongs to it.
+  condyles        below the plane normal to a at 0.44 condyle_width + 0.53 (medial_condyle_ap +
+                  lateral_condyle_ap) above the most distal point (the epiphysis and the metaphyseal flare,
+                  about 1.2 condyle widths high), medial and lateral of the plane through the shaft axis
+                  normal to x (the intercondylar notch).
+
+synth.femur draws these on its layout (stations of its parts, angles about its spine): the head and the
+trochanters' angles exactly, the trochanters' heights within 0.05 r, the condyles' plane within 4 mm (30
+random femurs).
+
 info holds frame (the 4x4 rigid map into the femur frame), head_centre, neck_base, shaft_centre (s),
 shaft_axis (a) and condylar_axis (k), and landmarks {name = vertex index}, the paper's feature points:
 centre (the vertex nearest the mean of all vertices); head_top, greater_trochanter_tip,

@@ -35,23 +35,24 @@ other end reaches farther from the shaft axis by a quarter; the shaft axis from 
 and 70% of the length; the head: a sphere grown from the proximal vertex farthest from the shaft axis over
 the connected vertices within head_tolerance of it (the narrower neck stops it), a fovea inside it
 included; medial is toward the head; posterior is where the distal end has its bulk (the condyles'
-posterior prominence), which tells a left femur from a right one. The markers: the head region; the neck
-all round it (0.3 head radii) and along the neck axis (0.8 radii, within 1.3 of the axis); the lesser
-trochanter's tip (the posteromedial vertex farthest out, 1.8 to 4 head radii below the head centre) and its
-surroundings; the greater trochanter: the vertices within 60 degrees of the lateral direction from just
-below the lesser trochanter's level up, off the neck, and its tip (the highest lateral vertex); the shaft
-from 27% of the length up to 0.9 radii below the lesser trochanter's tip; each condyle below 15% of the
-length, medial or lateral of the distal end's middle. So the condyles take the distal fifth (epiphysis and
-metaphyseal flare) and the greater trochanter reaches down to the level of the lesser one (the vastus
-ridge). The watershed grows them. The femur's landmarks and parameters are measure.femur's, by its rules,
-on the regions found (the paper's rule for salient points: the vertex of each region farthest from the
-centre point; the lesser trochanter's: farthest from the shaft axis). Where the automatic
+posterior prominence), which tells a left femur from a right one. The regions end where measure.femur
+says (one definition for synthetic and segmented femurs): the head is cut at the head-neck junction; the
+markers of the lesser and greater trochanters and of the shaft are their windows of angle and height
+about the lesser trochanter's tip (the posteromedial vertex farthest out, 1.8 to 4 head radii below the
+head centre); the neck's markers ring the head (0.3 head radii) and follow the neck axis (0.8 radii,
+within 1.3 of the axis). The watershed grows them, so it draws the neck's borders; the condyles are then
+drawn by their planes. The femur's landmarks and parameters are measure.femur's, by its rules, on the
+regions found (the paper's rule for salient points: the vertex of each region farthest from the centre
+point; the lesser trochanter's: farthest from the shaft axis). Where the automatic
 result is wrong, markers = {[region] = vertices} replace that region's markers, and other names add
 regions: the paper's "moderate manual interaction", from a script or the REPL.
 
-Measured on the 21 real femurs of bonelab's data (femur-ct, femur-pca, the VHP femurs in metres): all seven
+Measured on 6 synthetic femurs (3 seeds, posed, 0.1 mm noise, 11k to 47k vertices; the spec
+segmentation_accuracy_spec) against their true labels, intersection over union by area: head 0.997, neck
+0.853, greater trochanter 0.890, lesser trochanter 0.791 (0.66 at worst), shaft 0.954, condyles 0.969; mean
+0.918; the salient landmarks within 4.3 mm of the true ones. Measured on the 21 real femurs of bonelab's data (femur-ct, femur-pca, the VHP femurs in metres): all seven
 regions found and connected, the side right on all, a sphere fitted to the head region with an RMS residual
-of 0.50 to 0.77 mm; about 0.05 s for 12k vertices, 1.2 s of CPU for 100k.]],
+of 0.42 to 0.77 mm; about 0.05 s for 12k vertices, 1.2 s of CPU for 100k.]],
   entries = {
     {name = "segmentation.features", usage = "segmentation.features(m [, opts]) -> {centre =, salient =, boundary =, depth =, distance =, radius = [, femur =]}",
      text = [[
