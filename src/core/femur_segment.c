@@ -189,38 +189,82 @@ static void fill_head(ctx_t *c) {
   for (size_t v = 0; v < c->nv; v++) c->head[v] = c->head[v] != 2;
 }
 
-static int head(ctx_t *c, const femur_segment_options_t *opt, char *err) {
+/* The head sphere grown from p0 into c->head, its centre h, radius r and pole; -1 when there is none. */
+static int sphere_from(ctx_t *c, uint32_t p0, const femur_segment_options_t *opt, double h[3], double *r,
+                       double pole[3], char *err) {
   femur_segmentation_t *o = c->out;
   double L = o->length;
-  uint32_t p0 = 0;
-  double best = -1;
-  for (size_t v = 0; v < c->nv; v++)
-    if (c->height[v] > 0.75 * L && c->radial[v] > best) best = c->radial[v], p0 = (uint32_t)v;
   /* a first sphere through the vertices near p0 (as wide as a head, so that a pit at p0 does not matter) */
   memset(c->head, 0, c->nv);
   size_t n = feature_ball(c->m, c->adj, p0, 0.04 * L, c->stamp, &c->tick, c->ball);
   for (size_t i = 0; i < n; i++) c->head[c->ball[i]] = 1;
-  double *h = o->head_centre, r;
-  if (fit_selected(c, c->head, h, &r, err) != 0 || !(r > 0.02 * L && r < 0.12 * L)) {
-    snprintf(err, BL_ERRLEN, "not a femur: no head sphere at the proximal end");
-    return -1;
-  }
+  if (fit_selected(c, c->head, h, r, err) != 0 || !(*r > 0.02 * L && *r < 0.12 * L)) return -1;
   /* the pole: medial, tilted 40 degrees up the shaft (a neck-shaft angle of 130 degrees) */
-  double pole[3], *a = o->shaft_axis, *s = o->shaft_centre;
+  double *a = o->shaft_axis, *s = o->shaft_centre;
   double d[3] = {h[0] - s[0], h[1] - s[1], h[2] - s[2]}, t = vec3_dot(d, a);
   for (int k = 0; k < 3; k++) pole[k] = d[k] - t * a[k];
   normalise(pole);
   for (int k = 0; k < 3; k++) pole[k] = cos(40 * M_PI / 180) * pole[k] + sin(40 * M_PI / 180) * a[k];
   size_t prev = 0;
   for (int it = 0; it < 12; it++) {
-    c->tol = opt->head_tolerance > 0 ? opt->head_tolerance : fmax(1, 0.05 * r);
-    n = grow_head(c, h, r, pole);
-    if (n < 20 || fit_selected(c, c->head, h, &r, err) != 0 || !(r > 0.02 * L && r < 0.12 * L)) {
-      snprintf(err, BL_ERRLEN, "not a femur: no head sphere at the proximal end");
-      return -1;
-    }
+    c->tol = opt->head_tolerance > 0 ? opt->head_tolerance : fmax(1, 0.05 * *r);
+    n = grow_head(c, h, *r, pole);
+    if (n < 20 || fit_selected(c, c->head, h, r, err) != 0 || !(*r > 0.02 * L && *r < 0.12 * L)) return -1;
     if (n == prev) break;
     prev = n;
+  }
+  return 0;
+}
+
+/* The share of its sphere's area that the grown region covers: most of it on a head (beyond the junction
+ * and on), a patch on the greater trochanter. */
+static double sphere_share(const ctx_t *c, double r) {
+  double area = 0;
+  for (size_t v = 0; v < c->nv; v++)
+    if (c->head[v]) area += c->area[v];
+  return area / (4 * M_PI * r * r);
+}
+
+static int head(ctx_t *c, const femur_segment_options_t *opt, char *err) {
+  femur_segmentation_t *o = c->out;
+  double L = o->length;
+  /* The proximal vertex farthest from the shaft axis, and the farthest on the other side of the axis:
+   * the head and the greater trochanter, one or the other (a short neck on a small head reaches less far
+   * than a broad trochanter). The one whose sphere covers more of itself is the head. */
+  uint32_t p[2] = {UINT32_MAX, UINT32_MAX};
+  double best = -1, dir[3] = {0, 0, 0};
+  for (size_t v = 0; v < c->nv; v++)
+    if (c->height[v] > 0.75 * L && c->radial[v] > best) best = c->radial[v], p[0] = (uint32_t)v;
+  if (p[0] != UINT32_MAX) {
+    double t = 0;
+    vec3_sub(dir, V(c, p[0]), o->shaft_centre);
+    t = vec3_dot(dir, o->shaft_axis);
+    for (int k = 0; k < 3; k++) dir[k] -= t * o->shaft_axis[k];
+  }
+  best = -1;
+  for (size_t v = 0; v < c->nv; v++) {
+    double e[3];
+    vec3_sub(e, V(c, v), o->shaft_centre);
+    if (c->height[v] > 0.75 * L && vec3_dot(e, dir) < 0 && c->radial[v] > best) best = c->radial[v], p[1] = (uint32_t)v;
+  }
+  double *h = o->head_centre, r = 0, pole[3], hk[3], rk, polek[3], share = -1;
+  unsigned char *keep = malloc(c->nv);
+  if (!keep) {
+    snprintf(err, BL_ERRLEN, "not enough memory to segment a femur of %zu vertices", c->nv);
+    return -1;
+  }
+  for (int k = 0; k < 2; k++) {
+    if (p[k] == UINT32_MAX || sphere_from(c, p[k], opt, hk, &rk, polek, err) != 0) continue;
+    double sh = sphere_share(c, rk);
+    if (sh <= share) continue;
+    share = sh, r = rk;
+    memcpy(h, hk, sizeof hk), memcpy(pole, polek, sizeof polek), memcpy(keep, c->head, c->nv);
+  }
+  if (share >= 0) memcpy(c->head, keep, c->nv);
+  free(keep);
+  if (share < 0) {
+    snprintf(err, BL_ERRLEN, "not a femur: no head sphere at the proximal end");
+    return -1;
   }
   fill_head(c);
   c->r = o->head_radius = r;
@@ -291,11 +335,11 @@ static int neck_markers(ctx_t *c, char *err) {
   size_t nh = 0;
   for (size_t v = 0; v < c->nv; v++)
     if (c->head[v]) c->ball[nh++] = (uint32_t)v;
-  geodesic_query_t q = {GEODESIC_FMM, c->ball, nh, NULL, NULL, 0.9 * c->r};
+  geodesic_query_t q = {GEODESIC_FMM, c->ball, nh, NULL, NULL, 1.1 * c->r};
   if (geodesic_march(c->g, &q, c->dist, NULL, err) != 0) return -1;
   const double *h = c->out->head_centre, *n = c->neck_axis;
   for (size_t v = 0; v < c->nv; v++) {
-    if (c->head[v] || !(c->dist[v] <= 0.8 * c->r)) continue;
+    if (c->head[v] || !(c->dist[v] <= 1.0 * c->r)) continue;
     double e[3] = {V(c, v)[0] - h[0], V(c, v)[1] - h[1], V(c, v)[2] - h[2]}, t = vec3_dot(e, n);
     /* a ring all round the head's border (so the head's front stops there), then along the neck axis */
     if (c->dist[v] <= 0.3 * c->r || (t < 0 && vec3_dot(e, e) - t * t < 1.69 * c->r * c->r)) c->mark[v] = FEMUR_NECK;

@@ -12,8 +12,9 @@
  *              condyles carry more surface). The shaft axis a is the principal axis of the vertices between
  *              30% and 70% of the length, through their area-weighted centroid s. Heights are along a, from
  *              the most distal vertex; L is the length.
- *   head       the proximal vertex farthest from the shaft axis lies on the head; a sphere fitted to the
- *              vertices near it, refitted to the connected vertices within head_tolerance of the sphere
+ *   head       the proximal vertex farthest from the shaft axis lies on the head or the greater trochanter
+ *              (both sides of the axis are tried: the head is the sphere that covers more of itself); a
+ *              sphere fitted to the vertices near it, refitted to the connected vertices within head_tolerance of the sphere
  *              (the neck is narrower than the head, so its vertices fall inside and stop the growth), gives
  *              the head region (its holes, a fovea, filled), its centre h and radius r. The neck axis n runs
  *              from the centroid of the head region's border to h.

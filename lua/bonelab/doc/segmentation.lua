@@ -34,7 +34,8 @@ long axis from the principal axes of the surface, its proximal end by their thir
 other end reaches farther from the shaft axis by a quarter; the shaft axis from the vertices between 30%
 and 70% of the length; the head: a sphere grown from the proximal vertex farthest from the shaft axis over
 the connected vertices within head_tolerance of it (the narrower neck stops it), a fovea inside it
-included; medial is toward the head; posterior is where the distal end has its bulk (the condyles'
+included (both sides of the axis are tried, as a broad greater trochanter may reach farther than a short
+neck: the head is the sphere that covers more of itself); medial is toward the head; posterior is where the distal end has its bulk (the condyles'
 posterior prominence), which tells a left femur from a right one. The regions end where measure.femur
 says (one definition for synthetic and segmented femurs): the head is cut at the head-neck junction; the
 markers of the lesser and greater trochanters and of the shaft are their windows of angle and height
@@ -47,12 +48,13 @@ point; the lesser trochanter's: farthest from the shaft axis). Where the automat
 result is wrong, markers = {[region] = vertices} replace that region's markers, and other names add
 regions: the paper's "moderate manual interaction", from a script or the REPL.
 
-Measured on 6 synthetic femurs (3 seeds, posed, 0.1 mm noise, 11k to 47k vertices; the spec
-segmentation_accuracy_spec) against their true labels, intersection over union by area: head 0.997, neck
-0.853, greater trochanter 0.890, lesser trochanter 0.791 (0.66 at worst), shaft 0.954, condyles 0.969; mean
-0.918; the salient landmarks within 4.3 mm of the true ones. Measured on the 21 real femurs of bonelab's data (femur-ct, femur-pca, the VHP femurs in metres): all seven
+Measured on 12 synthetic femurs (6 seeds, posed, 0.1 mm noise, 11k to 58k vertices; the spec
+segmentation_accuracy_spec) against their true labels, intersection over union by area, mean (worst):
+head 0.996 (0.984), neck 0.865 (0.764), greater trochanter 0.900 (0.851), lesser trochanter 0.777
+(0.625), shaft 0.960 (0.940), condyles 0.974 (0.966); mean 0.921; the salient landmarks within 4.3 mm of
+the true ones. Measured on the 21 real femurs of bonelab's data (femur-ct, femur-pca, the VHP femurs in metres): all seven
 regions found and connected, the side right on all, a sphere fitted to the head region with an RMS residual
-of 0.42 to 0.77 mm; about 0.05 s for 12k vertices, 1.2 s of CPU for 100k.]],
+of 0.41 to 0.77 mm; about 0.05 s for 12k vertices, 0.5 s of CPU for 100k.]],
   entries = {
     {name = "segmentation.features", usage = "segmentation.features(m [, opts]) -> {centre =, salient =, boundary =, depth =, distance =, radius = [, femur =]}",
      text = [[
