@@ -150,7 +150,8 @@ static int l_lattice_info(lua_State *L) {
 }
 
 static const char *const fit_options[] = {"method", "rounds", "iterations", "tolerance", "loss", "loss_scale",
-                                          "regularize", "backward_weight", "reject", "start", "threads", "samples", NULL};
+                                          "regularize", "backward_weight", "reject", "start", "threads", "samples",
+                                          "scale_quantile", NULL};
 static const char *const methods[] = {"lsq", "descent", NULL};
 static const char *const losses[] = {"none", "huber", "cauchy", NULL};
 
@@ -169,6 +170,9 @@ static int l_lattice_fit(lua_State *L) {
   o.backward_weight = bl_optnumber(L, 3, "backward_weight", o.backward_weight);
   o.reject = bl_optnumber(L, 3, "reject", o.reject);
   o.threads = bl_optint(L, 3, "threads", o.threads);
+  o.scale_quantile = bl_optnumber(L, 3, "scale_quantile", o.scale_quantile);
+  luaL_argcheck(L, o.scale_quantile >= 0 && o.scale_quantile <= 1, 3,
+                "option 'scale_quantile' must be between 0 and 1 (0: the loss scale stays loss_scale)");
   lua_Integer samples = bl_optinteger(L, 3, "samples", (lua_Integer)o.samples);
   luaL_argcheck(L, samples >= 0, 3, "samples must not be negative (0: every vertex)");
   o.samples = (size_t)samples;
@@ -190,11 +194,18 @@ static int l_lattice_fit(lua_State *L) {
   char err[BL_ERRLEN];
   if (lattice_fit(lat, target, &o, x, &r, err) != 0) return luaL_error(L, "cannot fit the lattice: %s", err);
   bl_pushpoints(L, x, nc);
-  lua_createtable(L, 0, 12);
+  lua_createtable(L, 0, 20);
   bl_setnumber(L, "max", r.max);
   bl_setnumber(L, "p95", r.p95);
   bl_setnumber(L, "mean", r.mean);
+  bl_setnumber(L, "start_max", r.start_max);
+  bl_setnumber(L, "start_p95", r.start_p95);
   bl_setnumber(L, "start_mean", r.start_mean);
+  bl_setboolean(L, "worse", r.worse);
+  bl_setnumber(L, "forward_start", r.forward_start);
+  bl_setnumber(L, "forward_mean", r.forward_mean);
+  bl_setinteger(L, "best_round", r.best_round);
+  bl_setnumber(L, "scale", r.scale);
   bl_setinteger(L, "rounds", r.rounds);
   bl_setinteger(L, "iterations", r.iterations);
   bl_setnumber(L, "time", r.seconds);

@@ -15,6 +15,7 @@
 #include "mesh_check.h"
 #include "mesh_edges.h"
 #include "mesh_geometry.h"
+#include "stats.h"
 #include "vec3.h"
 
 static double diagonal(const mesh_t *m) {
@@ -385,6 +386,7 @@ void lattice_fit_defaults(lattice_fit_options_t *o, lattice_method_t method) {
   o->threads = 2;
   o->samples = 5000;
   o->direct = 0;
+  o->scale_quantile = 0.9;
 }
 
 /* Correspondences of one round: forward (template vertex p to a point c of the target) and backward
@@ -427,6 +429,8 @@ typedef struct fit_state {
   int loss;
   double *lambda_p, *scratch, *grad; /* descent */
   double *xtry;
+  double *fdist;                    /* the forward distance of every template vertex (correspond) */
+  double *xbest;                    /* the control points of the best round so far (fit_rounds) */
   terms_t terms; /* lsq */
 } fit_state_t;
 
@@ -466,7 +470,7 @@ static void deform_into(fit_state_t *s, const double *x, double *frames) {
 }
 
 /* Finds the correspondences for the current s->def; returns the mean forward distance through fmean. */
-static int correspond(fit_state_t *s, int round, double *fmean, double *fmedian, char err[BL_ERRLEN]) {
+static int correspond(fit_state_t *s, int round, double *fmean, char err[BL_ERRLEN]) {
   mesh_t *def = s->def, *tg = s->target;
   closest_batch(s->tix, def->vertices, def->nvertices, 0, s->fh);
   closest_index_t *dix = closest_index_get(def, CLOSEST_FACES, err);
@@ -476,7 +480,7 @@ static int correspond(fit_state_t *s, int round, double *fmean, double *fmedian,
   corr_t *c = &s->c;
   c->nf = c->nb = 0;
   double sum = 0;
-  for (size_t p = 0; p < def->nvertices; p++) sum += s->fh[p].distance;
+  for (size_t p = 0; p < def->nvertices; p++) sum += s->fdist[p] = s->fh[p].distance;
   /* the terms of a round: every stride-th correspondence, from an offset that changes with the round */
   size_t fstride = s->samples && def->nvertices > s->samples ? (def->nvertices + s->samples - 1) / s->samples : 1;
   size_t bstride = s->samples && tg->nvertices > s->samples ? (tg->nvertices + s->samples - 1) / s->samples : 1;
@@ -491,19 +495,6 @@ static int correspond(fit_state_t *s, int round, double *fmean, double *fmedian,
     c->nf++;
   }
   *fmean = def->nvertices ? sum / (double)def->nvertices : 0;
-  /* median of the forward distances, for the alignment check (a copy: nth element by partial sort) */
-  if (fmedian) {
-    size_t n = def->nvertices, step = n > 2001 ? n / 2001 : 1, k = 0;
-    double sample[2002];
-    for (size_t p = 0; p < n && k < 2002; p += step) sample[k++] = s->fh[p].distance;
-    for (size_t i = 1; i < k; i++)
-      for (size_t j = i; j > 0 && sample[j - 1] > sample[j]; j--) {
-        double t = sample[j];
-        sample[j] = sample[j - 1];
-        sample[j - 1] = t;
-      }
-    *fmedian = k ? sample[k / 2] : 0;
-  }
   for (size_t t = (size_t)round % bstride; t < tg->nvertices; t += bstride) {
     const closest_hit_t *h = s->bh + t;
     double n[3];
@@ -515,6 +506,20 @@ static int correspond(fit_state_t *s, int round, double *fmean, double *fmedian,
     memcpy(c->bn + 3 * c->nb, s->tnormals + 3 * t, 3 * sizeof(double));
     c->nb++;
   }
+  return 0;
+}
+
+/* The quantiles q[0..nq) (0..1, nearest rank as stats.h defines it) of the forward distances of the last
+ * correspond(): the median for the alignment check, an upper quantile for the loss scale of a round. */
+static int forward_quantiles(const fit_state_t *s, const double *q, double *out, int nq, char err[BL_ERRLEN]) {
+  stats_segment_t seg = {s->fdist, NULL, s->def->nvertices};
+  stats_sorted_t *sorted = stats_sort(&seg, 1, 0);
+  if (!sorted) {
+    snprintf(err, BL_ERRLEN, "not enough memory");
+    return -1;
+  }
+  for (int k = 0; k < nq; k++) out[k] = s->def->nvertices ? stats_percentile(sorted, 100 * q[k]) : 0;
+  stats_sorted_free(sorted);
   return 0;
 }
 
@@ -830,6 +835,8 @@ static int fit_state_init(fit_state_t *s, arena_t *a, lattice_t *lat, mesh_t *ta
   s->grad = arena_alloc(a, 3 * nc, sizeof *s->grad);
   s->xtry = arena_alloc(a, 3 * nc, sizeof *s->xtry);
   s->frames = arena_alloc(a, 3 * nfc, sizeof *s->frames);
+  s->fdist = arena_alloc(a, np, sizeof *s->fdist);
+  s->xbest = arena_alloc(a, 3 * nc, sizeof *s->xbest);
   if (!s->def || a->failed) {
     snprintf(err, BL_ERRLEN, "not enough memory");
     return -1;
@@ -841,29 +848,48 @@ static int fit_state_init(fit_state_t *s, arena_t *a, lattice_t *lat, mesh_t *ta
 }
 
 /* Rounds of correspondences and a minimisation with them fixed, until a round improves the mean distance by
- * less than the tolerance; refuses a target whose median distance says it is not aligned. */
+ * less than the tolerance; refuses a target whose median distance says it is not aligned.
+ *
+ * The loss scale of a round is max(loss_scale, the scale_quantile quantile of its forward distances): a
+ * graduated robustness. With a fixed scale far below the distances that the fit must close (the ends of a
+ * bone shorter than the template: 5-10 mm against a scale of 0.5 mm), the robust weights treat the true
+ * signal as outliers and each round closes a few percent of it (bone 13 of the chicken experiment: 16.5 mm
+ * max after 10 rounds, against 0.7 mm with the graduated scale); the scale shrinks to loss_scale as the fit
+ * closes in. The median as the scale is too small (it is about the distance of the part already matched).
+ * The rounds keep the control points of the best round by the forward mean, measured with the next round's
+ * correspondences, so a round that made things worse is never returned. */
 static int fit_rounds(fit_state_t *s, double *x, const lattice_fit_options_t *o, lattice_fit_report_t *r,
                       char err[BL_ERRLEN]) {
-  double fmean = 0, prev = INFINITY, median = 0;
-  for (int round = 0; round < o->rounds; round++) {
+  size_t nbytes = 3 * s->lat->control->nvertices * sizeof *x;
+  double fmean = 0, prev = INFINITY, best = INFINITY, base_scale = s->delta;
+  /* one more correspondence after the last solve: it measures the last round's result */
+  for (int round = 0; round <= o->rounds; round++) {
     deform_into(s, x, s->frames);
     double tc = clock_seconds();
-    if (correspond(s, round, &fmean, round == 0 ? &median : NULL, err) != 0) return -1;
+    if (correspond(s, round, &fmean, err) != 0) return -1;
     r->correspond_seconds += clock_seconds() - tc;
-    if (round == 0) {
-      r->start_mean = fmean;
-      if (median > 0.1 * s->diag) {
-        snprintf(err, BL_ERRLEN, "the target is far from the template (median distance %.4g mm, %.0f%% of the "
-                 "template's size): not aligned; align it to the template first", median, 100 * median / s->diag);
-        return -1;
-      }
+    double q[2] = {0.5, o->scale_quantile}, qv[2] = {0, 0};
+    int nq = round == 0 ? 2 : 1;
+    if (forward_quantiles(s, round == 0 ? q : q + 1, round == 0 ? qv : qv + 1, nq, err) != 0) return -1;
+    if (round == 0 && qv[0] > 0.1 * s->diag) {
+      snprintf(err, BL_ERRLEN, "the target is far from the template (median distance %.4g mm, %.0f%% of the "
+               "template's size): not aligned; align it to the template first", qv[0], 100 * qv[0] / s->diag);
+      return -1;
     }
-    if (prev - fmean < o->tolerance * prev) break;
+    if (round == 0) r->forward_start = fmean;
+    if (fmean < best) {
+      best = fmean;
+      memcpy(s->xbest, x, nbytes);
+      r->best_round = round;
+    }
+    if (round == o->rounds || prev - fmean < o->tolerance * prev) break;
     prev = fmean;
     if (s->c.nf + s->c.nb == 0) {
       snprintf(err, BL_ERRLEN, "no correspondences between the template and the target (every pair rejected)");
       return -1;
     }
+    if (s->loss != LATTICE_LOSS_NONE && o->scale_quantile > 0) s->delta = fmax(base_scale, qv[1]);
+    r->scale = s->delta;
     int its = 0;
     double ts = clock_seconds();
     if (o->method == LATTICE_DESCENT) its = descent_round(s, x, o->iterations, s->frames);
@@ -872,23 +898,31 @@ static int fit_rounds(fit_state_t *s, double *x, const lattice_fit_options_t *o,
     r->iterations += its;
     r->rounds++;
   }
+  memcpy(x, s->xbest, nbytes);
+  r->forward_mean = best;
   return 0;
 }
 
-/* The energy at x and the symmetric deviation (max, mean, 95%) of the deformed template from the target. */
-static int fit_deviation(fit_state_t *s, const double *x, lattice_fit_report_t *r, char err[BL_ERRLEN]) {
+/* The symmetric deviation (max, mean, 95%) of the template deformed by x from the target. */
+static int deviation(fit_state_t *s, const double *x, double *max, double *p95, double *mean, char err[BL_ERRLEN]) {
   deform_into(s, x, s->frames);
-  r->energy = energy(s, x, NULL);
   hd_options_t ho;
   hd_options_init(&ho);
   hd_result_t *hd = hd_compute(s->def, s->target, &ho, err);
   if (!hd) return -1;
   const stats_summary_t *sm = hd_summary(hd, HD_SYMMETRIC, 0);
-  r->max = sm->max;
-  r->mean = sm->mean;
-  int rc = hd_percentile(hd, HD_SYMMETRIC, 95, &r->p95, err);
+  *max = sm->max;
+  *mean = sm->mean;
+  int rc = hd_percentile(hd, HD_SYMMETRIC, 95, p95, err);
   hd_result_free(hd);
   return rc;
+}
+
+/* A fit ended worse than its start when its max, 95% or mean deviation exceeds the start's by more than 1e-4 of
+ * the template's diagonal (a fit of the template to itself starts at 0 and ends at a few micrometres). */
+static int ended_worse(const lattice_fit_report_t *r, double diag) {
+  double eps = 1e-4 * diag;
+  return r->max > r->start_max + eps || r->p95 > r->start_p95 + eps || r->mean > r->start_mean + eps;
 }
 
 int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, double *x,
@@ -899,9 +933,13 @@ int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, 
   arena_t a = ARENA_INIT;
   fit_state_t s;
   int status = -1;
-  if (fit_state_init(&s, &a, lat, target, o, diag, err) == 0 && fit_rounds(&s, x, o, r, err) == 0 &&
-      fit_deviation(&s, x, r, err) == 0)
+  if (fit_state_init(&s, &a, lat, target, o, diag, err) == 0 &&
+      deviation(&s, x, &r->start_max, &r->start_p95, &r->start_mean, err) == 0 && fit_rounds(&s, x, o, r, err) == 0 &&
+      deviation(&s, x, &r->max, &r->p95, &r->mean, err) == 0) {
+    r->energy = energy(&s, x, NULL);
+    r->worse = ended_worse(r, diag);
     status = 0;
+  }
   mesh_free(s.def);
   terms_free(&s.terms);
   arena_free(&a);

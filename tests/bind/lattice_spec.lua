@@ -65,6 +65,9 @@ do
   assert(#p == 17 and r.method == "lsq" and r.rounds >= 1 and r.iterations >= 1 and r.time > 0)
   assert(r.p95 < 0.01 * 40, "lsq p95 " .. r.p95)
   assert(r.mean < 0.1 * r.start_mean)
+  -- the guard's fields: the start's deviation, the best round, the last loss scale
+  assert(r.worse == false and r.start_max >= r.start_p95 and r.start_p95 > r.p95)
+  assert(r.forward_mean <= r.forward_start and r.best_round >= 0 and r.best_round <= r.rounds and r.scale > 0)
   local p2, r2 = lat:fit(target, {method = "descent", rounds = 3, iterations = 20})
   assert(#p2 == 17 and r2.method == "descent")
   assert(r.p95 <= r2.p95)
@@ -126,6 +129,8 @@ do
   -- were read as their defaults
   checkerr("option 'reject' must not be negative", lat.fit, lat, t, {reject = -1})
   checkerr("option 'threads' must be at least 1", lat.fit, lat, t, {threads = -2})
+  checkerr("option 'scale_quantile' must be between 0 and 1", lat.fit, lat, t, {scale_quantile = 1.5})
+  checkerr("option 'scale_quantile' must be between 0 and 1", lat.fit, lat, t, {scale_quantile = -0.1})
   t:translate(1, 0, 0)
   checkerr("the template changed since the lattice was made", lat.deform, lat, lat:control():vertices())
   lat:close()

@@ -239,6 +239,97 @@ static void foldedTermsReachTheDirectMinimum(void) {
   mesh_free(t);
 }
 
+/* A fit from rest as the models make it (regularize 1e-3), with the graduated loss scale or a fixed one. */
+static int fit_from_rest(lattice_t *lat, mesh_t *target, double backward_weight, int fixed, double *x,
+                         lattice_fit_report_t *r) {
+  lattice_fit_options_t o;
+  lattice_fit_defaults(&o, LATTICE_LSQ);
+  o.regularize = 1e-3;
+  o.backward_weight = backward_weight;
+  if (fixed) o.scale_quantile = 0;
+  memcpy(x, lat->control->vertices, 3 * lat->control->nvertices * sizeof *x);
+  char err[BL_ERRLEN];
+  int rc = lattice_fit(lat, target, &o, x, r, err);
+  CHECK(rc == 0);
+  if (rc != 0) fprintf(stderr, "fit: %s\n", err);
+  return rc;
+}
+
+/* A target 20% shorter than the template: its ends are 10 mm from the template's, far beyond the default loss
+ * scale (0.005 of the diagonal, about 0.6 mm). With the scale fixed, the robust weights treat the ends as
+ * outliers and the rounds crawl (issue 15: bone 13 of the chicken experiment); the graduated scale
+ * (scale_quantile) closes them. */
+static void shortTargetsAreFitByTheGraduatedScale(void) {
+  mesh_t *t;
+  lattice_t *lat = bone_lattice(9, &t);
+  if (!lat) return;
+  mesh_t *target = bone(3000, 80);
+  double *x = malloc(3 * lat->control->nvertices * sizeof *x);
+  lattice_fit_report_t r[2];
+  int failed = !target;
+  for (int fixed = 0; !failed && fixed < 2; fixed++) {
+    failed = fit_from_rest(lat, target, 1, fixed, x, &r[fixed]) != 0;
+    if (!failed)
+      fprintf(stderr, "%s scale: start p95 %.4g max %.4g, end p95 %.4g max %.4g, %d rounds, last scale %.3g\n",
+              fixed ? "fixed" : "graduated", r[fixed].start_p95, r[fixed].start_max, r[fixed].p95, r[fixed].max,
+              r[fixed].rounds, r[fixed].scale);
+  }
+  if (!failed) {
+    CHECK(r[0].p95 < 0.05 * r[0].start_p95);
+    CHECK(r[0].max < 0.1 * r[0].start_max);
+    CHECK(!r[0].worse);
+    CHECK(r[1].p95 > 4 * r[0].p95); /* the fixed scale is the defect: it must show */
+  }
+  free(x);
+  mesh_free(target);
+  lattice_free(lat);
+  mesh_free(t);
+}
+
+/* The mean template-to-target distance of the template deformed by x. */
+static double forward_mean(const lattice_t *lat, const double *x, mesh_t *target) {
+  char err[BL_ERRLEN];
+  mesh_t *d = lattice_deform(lat, x, err);
+  closest_index_t *ix = closest_index_get(target, CLOSEST_FACES, err);
+  closest_hit_t *h = malloc(d->nvertices * sizeof *h);
+  closest_batch(ix, d->vertices, d->nvertices, 0, h);
+  double s = 0;
+  for (size_t i = 0; i < d->nvertices; i++) s += h[i].distance;
+  s /= (double)d->nvertices;
+  free(h);
+  mesh_free(d);
+  return s;
+}
+
+/* The fit returns the best round's control points, measured by the forward mean: never a round that made the
+ * fit worse, never worse than the start. A heavy backward weight on a short target made the old stop rule end
+ * on a round that got worse, and return it (issue 15). */
+static void theBestRoundIsReturned(void) {
+  mesh_t *t;
+  lattice_t *lat = bone_lattice(9, &t);
+  if (!lat) return;
+  mesh_t *target = bone(3000, 80);
+  double *x = malloc(3 * lat->control->nvertices * sizeof *x);
+  const double weights[] = {1, 3, 10};
+  for (size_t k = 0; target && k < sizeof weights / sizeof *weights; k++) {
+    for (int fixed = 0; fixed < 2; fixed++) {
+      lattice_fit_report_t r;
+      if (fit_from_rest(lat, target, weights[k], fixed, x, &r) != 0) continue;
+      double fm = forward_mean(lat, x, target);
+      fprintf(stderr, "backward weight %g, %s scale: forward mean %.4g -> %.4g (measured %.4g), best round %d of %d\n",
+              weights[k], fixed ? "fixed" : "graduated", r.forward_start, r.forward_mean, fm, r.best_round, r.rounds);
+      CHECK(fabs(fm - r.forward_mean) < 1e-9 * (1 + fm));
+      CHECK(r.forward_mean <= r.forward_start);
+      CHECK(fm <= r.forward_start); /* the old stop rule returned the worse round 1 with weight 10, fixed scale */
+      CHECK(r.best_round >= 0 && r.best_round <= r.rounds);
+    }
+  }
+  free(x);
+  mesh_free(target);
+  lattice_free(lat);
+  mesh_free(t);
+}
+
 static void farTargetsAreRefused(void) {
   mesh_t *t = bone(2000, 100);
   if (!t) return;
@@ -266,6 +357,8 @@ int main(void) {
   RUN(userControlMeshesAreBound);
   RUN(fitRecoversAKnownDeformation);
   RUN(foldedTermsReachTheDirectMinimum);
+  RUN(shortTargetsAreFitByTheGraduatedScale);
+  RUN(theBestRoundIsReturned);
   RUN(farTargetsAreRefused);
   return TEST_SUMMARY();
 }
