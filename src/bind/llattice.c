@@ -206,6 +206,7 @@ static int l_lattice_fit(lua_State *L) {
   bl_setnumber(L, "forward_mean", r.forward_mean);
   bl_setinteger(L, "best_round", r.best_round);
   bl_setnumber(L, "scale", r.scale);
+  bl_setboolean(L, "graduated", r.graduated);
   bl_setinteger(L, "rounds", r.rounds);
   bl_setinteger(L, "iterations", r.iterations);
   bl_setnumber(L, "time", r.seconds);

@@ -425,12 +425,14 @@ typedef struct fit_state {
   double *frames;                   /* nfacets by 3: W of every control facet (tffd_frames) */
   double diag;                      /* the template's bounding-box diagonal */
   double wf, wb, lambda, delta, reject;
+  double loss_scale;                /* the user's (delta is the scale of the current round) */
   size_t samples;
   int loss;
   double *lambda_p, *scratch, *grad; /* descent */
   double *xtry;
   double *fdist;                    /* the forward distance of every template vertex (correspond) */
   double *xbest;                    /* the control points of the best round so far (fit_rounds) */
+  double *xpath;                    /* of the second path (fit_paths) */
   terms_t terms; /* lsq */
 } fit_state_t;
 
@@ -815,7 +817,7 @@ static int fit_state_init(fit_state_t *s, arena_t *a, lattice_t *lat, mesh_t *ta
   s->wb = o->backward_weight;
   s->lambda = o->regularize;
   s->loss = o->loss;
-  s->delta = o->loss_scale > 0 ? o->loss_scale : 0.005 * diag;
+  s->delta = s->loss_scale = o->loss_scale > 0 ? o->loss_scale : 0.005 * diag;
   s->reject = o->reject > 0 ? o->reject : 0.1 * diag;
   s->samples = o->samples;
   s->def = mesh_new(np, tm->nfaces);
@@ -837,6 +839,7 @@ static int fit_state_init(fit_state_t *s, arena_t *a, lattice_t *lat, mesh_t *ta
   s->frames = arena_alloc(a, 3 * nfc, sizeof *s->frames);
   s->fdist = arena_alloc(a, np, sizeof *s->fdist);
   s->xbest = arena_alloc(a, 3 * nc, sizeof *s->xbest);
+  s->xpath = arena_alloc(a, 3 * nc, sizeof *s->xpath);
   if (!s->def || a->failed) {
     snprintf(err, BL_ERRLEN, "not enough memory");
     return -1;
@@ -848,20 +851,15 @@ static int fit_state_init(fit_state_t *s, arena_t *a, lattice_t *lat, mesh_t *ta
 }
 
 /* Rounds of correspondences and a minimisation with them fixed, until a round improves the mean distance by
- * less than the tolerance; refuses a target whose median distance says it is not aligned.
- *
- * The loss scale of a round is max(loss_scale, the scale_quantile quantile of its forward distances): a
- * graduated robustness. With a fixed scale far below the distances that the fit must close (the ends of a
- * bone shorter than the template: 5-10 mm against a scale of 0.5 mm), the robust weights treat the true
- * signal as outliers and each round closes a few percent of it (bone 13 of the chicken experiment: 16.5 mm
- * max after 10 rounds, against 0.7 mm with the graduated scale); the scale shrinks to loss_scale as the fit
- * closes in. The median as the scale is too small (it is about the distance of the part already matched).
- * The rounds keep the control points of the best round by the forward mean, measured with the next round's
- * correspondences, so a round that made things worse is never returned. */
-static int fit_rounds(fit_state_t *s, double *x, const lattice_fit_options_t *o, lattice_fit_report_t *r,
-                      char err[BL_ERRLEN]) {
+ * less than the tolerance; refuses a target whose median distance says it is not aligned. With `graduated`,
+ * the loss scale of a round is max(loss_scale, the scale_quantile quantile of its forward distances), else
+ * loss_scale. The rounds keep the control points of the best round by the forward mean, measured with the
+ * next round's correspondences, so a round that made things worse is never returned. */
+static int fit_rounds(fit_state_t *s, double *x, const lattice_fit_options_t *o, int graduated,
+                      lattice_fit_report_t *r, char err[BL_ERRLEN]) {
   size_t nbytes = 3 * s->lat->control->nvertices * sizeof *x;
-  double fmean = 0, prev = INFINITY, best = INFINITY, base_scale = s->delta;
+  double fmean = 0, prev = INFINITY, best = INFINITY, base_scale = s->loss_scale;
+  s->delta = base_scale;
   /* one more correspondence after the last solve: it measures the last round's result */
   for (int round = 0; round <= o->rounds; round++) {
     deform_into(s, x, s->frames);
@@ -882,13 +880,16 @@ static int fit_rounds(fit_state_t *s, double *x, const lattice_fit_options_t *o,
       memcpy(s->xbest, x, nbytes);
       r->best_round = round;
     }
-    if (round == o->rounds || prev - fmean < o->tolerance * prev) break;
+    /* while the scale still shrinks the energy changes from round to round: a round that did not improve
+     * does not end the fit until the scale has reached loss_scale */
+    double scale = graduated ? fmax(base_scale, qv[1]) : base_scale;
+    if (round == o->rounds || (prev - fmean < o->tolerance * prev && s->delta <= base_scale)) break;
     prev = fmean;
     if (s->c.nf + s->c.nb == 0) {
       snprintf(err, BL_ERRLEN, "no correspondences between the template and the target (every pair rejected)");
       return -1;
     }
-    if (s->loss != LATTICE_LOSS_NONE && o->scale_quantile > 0) s->delta = fmax(base_scale, qv[1]);
+    s->delta = scale;
     r->scale = s->delta;
     int its = 0;
     double ts = clock_seconds();
@@ -900,6 +901,36 @@ static int fit_rounds(fit_state_t *s, double *x, const lattice_fit_options_t *o,
   }
   memcpy(x, s->xbest, nbytes);
   r->forward_mean = best;
+  return 0;
+}
+
+/* The fit from x by two paths, keeping the better by the forward mean: the graduated scale and loss_scale
+ * fixed. The graduated scale closes what a fixed scale far below the distances only crawls toward (issue 15:
+ * bone 13 of the chicken experiment, 9 control vertices, 16.5 mm max after 10 rounds with the fixed scale,
+ * 0.69 mm graduated); but its first rounds are nearly plain least squares, which on other targets slides
+ * the control vertices into a worse minimum (a 70.8 mm metatarsus without individual variation, 17 control
+ * vertices: mean 0.17 mm graduated, 0.058 mm fixed), and no single quantile avoids both (0.7 and 0.75
+ * crawl on the first, 0.85 and above slide on the second, 0.8 slides on bone 10 with 17 vertices). */
+static int fit_paths(fit_state_t *s, double *x, const lattice_fit_options_t *o, lattice_fit_report_t *r,
+                     char err[BL_ERRLEN]) {
+  if (s->loss == LATTICE_LOSS_NONE || !(o->scale_quantile > 0)) return fit_rounds(s, x, o, 0, r, err);
+  size_t nbytes = 3 * s->lat->control->nvertices * sizeof *x;
+  memcpy(s->xpath, x, nbytes);
+  lattice_fit_report_t fixed = *r;
+  if (fit_rounds(s, x, o, 1, r, err) != 0 || fit_rounds(s, s->xpath, o, 0, &fixed, err) != 0) return -1;
+  r->graduated = fixed.forward_mean >= r->forward_mean;
+  fixed.iterations += r->iterations;
+  fixed.correspond_seconds += r->correspond_seconds;
+  fixed.solve_seconds += r->solve_seconds;
+  fixed.graduated = r->graduated;
+  if (!r->graduated) {
+    memcpy(x, s->xpath, nbytes);
+    *r = fixed;
+  } else {
+    r->iterations = fixed.iterations;
+    r->correspond_seconds = fixed.correspond_seconds;
+    r->solve_seconds = fixed.solve_seconds;
+  }
   return 0;
 }
 
@@ -934,7 +965,7 @@ int lattice_fit(lattice_t *lat, mesh_t *target, const lattice_fit_options_t *o, 
   fit_state_t s;
   int status = -1;
   if (fit_state_init(&s, &a, lat, target, o, diag, err) == 0 &&
-      deviation(&s, x, &r->start_max, &r->start_p95, &r->start_mean, err) == 0 && fit_rounds(&s, x, o, r, err) == 0 &&
+      deviation(&s, x, &r->start_max, &r->start_p95, &r->start_mean, err) == 0 && fit_paths(&s, x, o, r, err) == 0 &&
       deviation(&s, x, &r->max, &r->p95, &r->mean, err) == 0) {
     r->energy = energy(&s, x, NULL);
     r->worse = ended_worse(r, diag);

@@ -25,11 +25,13 @@
  * (src/shim/fit_solver.h: the robust loss as weights rho' taken at the start of the round, the weighted
  * terms folded exactly into a few hundred residuals), method LATTICE_DESCENT by the paper's steepest descent (gradient through
  * tffd_adjoint, Armijo backtracking). Rounds stop after `rounds`, or when a round improves the mean
- * template-to-target distance by less than `tolerance` (relative). The loss scale of a round is
- * max(loss_scale, the scale_quantile quantile of its template-to-target distances), so that the robust loss
- * does not treat the far parts that the fit must close as outliers; the result is the control points of the
- * round with the smallest mean template-to-target distance (the start included), never a round that made the
- * fit worse. */
+ * template-to-target distance by less than `tolerance` (relative). The fit runs by two paths from the
+ * same start and keeps the better by the mean template-to-target distance: loss_scale fixed, and graduated
+ * (the loss scale of a round max(loss_scale, the scale_quantile quantile of its template-to-target
+ * distances), so that the robust loss does not treat the far parts that the fit must close as outliers;
+ * a graduated round that did not improve ends the path only once the scale is down to loss_scale). Each
+ * path returns the control points of its round with the smallest mean template-to-target distance (the
+ * start included), never a round that made the fit worse. */
 #ifndef BONELAB_LATTICE_H
 #define BONELAB_LATTICE_H
 
@@ -100,8 +102,8 @@ typedef struct lattice_fit_options {
                                 that changes with the round (default 5000; 0: all) */
   int direct;                /* lsq: one Ceres residual per correspondence instead of the folded block of
                                 fit_solver.h (the same minimum, slower; for tests and comparisons; default 0) */
-  double scale_quantile;     /* the loss scale of a round is max(loss_scale, this quantile (0..1) of the round's
-                                forward distances): graduated robustness (default 0.9; 0: loss_scale throughout) */
+  double scale_quantile;     /* the graduated path's loss scale of a round is max(loss_scale, this quantile
+                                (0..1) of the round's forward distances) (default 0.9; 0: only the fixed path) */
 } lattice_fit_options_t;
 
 typedef struct lattice_fit_report {
@@ -113,6 +115,7 @@ typedef struct lattice_fit_report {
   double forward_mean;       /* ... of the returned control points: the best round's, never above the start */
   int best_round;            /* the round whose result is returned (0: the start itself) */
   double scale;              /* the loss scale of the last round made (mm) */
+  int graduated;             /* 1 when the graduated path's result was kept, 0 the fixed scale's */
   int rounds, iterations;    /* rounds made, solver iterations summed over them */
   double seconds;            /* wall time of the whole fit, the final deviation included */
   double correspond_seconds; /* of which finding closest points */

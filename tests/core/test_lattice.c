@@ -239,7 +239,7 @@ static void foldedTermsReachTheDirectMinimum(void) {
   mesh_free(t);
 }
 
-/* A fit from rest as the models make it (regularize 1e-3), with the graduated loss scale or a fixed one. */
+/* A fit from rest as the models make it (regularize 1e-3): by both paths, or (fixed) the fixed scale's alone. */
 static int fit_from_rest(lattice_t *lat, mesh_t *target, double backward_weight, int fixed, double *x,
                          lattice_fit_report_t *r) {
   lattice_fit_options_t o;
@@ -257,8 +257,8 @@ static int fit_from_rest(lattice_t *lat, mesh_t *target, double backward_weight,
 
 /* A target 20% shorter than the template: its ends are 10 mm from the template's, far beyond the default loss
  * scale (0.005 of the diagonal, about 0.6 mm). With the scale fixed, the robust weights treat the ends as
- * outliers and the rounds crawl (issue 15: bone 13 of the chicken experiment); the graduated scale
- * (scale_quantile) closes them. */
+ * outliers and the rounds crawl (issue 15: bone 13 of the chicken experiment); the graduated path
+ * (scale_quantile) closes them, and the fit keeps it. */
 static void shortTargetsAreFitByTheGraduatedScale(void) {
   mesh_t *t;
   lattice_t *lat = bone_lattice(9, &t);
@@ -277,7 +277,7 @@ static void shortTargetsAreFitByTheGraduatedScale(void) {
   if (!failed) {
     CHECK(r[0].p95 < 0.05 * r[0].start_p95);
     CHECK(r[0].max < 0.1 * r[0].start_max);
-    CHECK(!r[0].worse);
+    CHECK(!r[0].worse && r[0].graduated);
     CHECK(r[1].p95 > 4 * r[0].p95); /* the fixed scale is the defect: it must show */
   }
   free(x);

@@ -65,24 +65,28 @@ problem that Ceres solves folded to a few hundred residuals) or "descent" (the p
 a backtracking line search); rounds (10); iterations per round (10 for lsq, 50 for descent); tolerance (1e-3:
 stop when a round improves the mean distance by less, relative); loss = "huber" (default), "cauchy" or
 "none"; loss_scale (mm, default 0.005 of the template's bounding-box diagonal); scale_quantile (0.9: the
-loss scale of a round is the larger of loss_scale and this quantile of the round's template-to-target
-distances; 0: loss_scale throughout); regularize (1e-6); backward_weight (1); reject (mm: drop pairs farther
-apart, default 0.1 of the diagonal); samples (5000: correspondences per direction and round; 0: every
-vertex); start (control points to start from, default the control mesh); threads (2).
+graduated path's loss scale of a round is the larger of loss_scale and this quantile of the round's
+template-to-target distances; 0: the fixed path alone); regularize (1e-6); backward_weight (1); reject (mm:
+drop pairs farther apart, default 0.1 of the diagonal); samples (5000: correspondences per direction and
+round; 0: every vertex); start (control points to start from, default the control mesh); threads (2).
 
-The graduated scale keeps the robust loss from treating as outliers the far parts that the fit must close:
-with a fixed scale of 0.46 mm, the 9-vertex fit of bone 13 of the chicken experiment (70.8 mm long, the
-template 89.5 mm) closed a few percent of its ends' distance a round and ended at 16.5 mm max; with the
-graduated scale it ends at 0.69 mm, as the paper's descent does (scripts/bench/fit measures both on every
-sample). The result is the control points of the round with the smallest mean template-to-target distance,
-the start included: a round that made the fit worse is never returned.
+The fit runs by two paths from the same start and keeps the better by the mean template-to-target
+distance: the loss scale fixed, and graduated. A fixed scale far below the distances that the fit must
+close treats them as outliers, and the rounds crawl: before the graduated path, the 9-vertex fit of bone 13
+of the chicken experiment (70.8 mm long, the template 89.5 mm) ended at 16.5 mm max, now 0.69 mm. The
+graduated path's first rounds are nearly plain least squares, which on other targets slides the control
+vertices into a worse minimum than the fixed scale finds; no single quantile avoids both, hence the two
+paths (scripts/bench/fit compares the result with the paper's descent on every sample of the paper-1
+populations and of ../shared/data/femur-ct). Each path returns its round with the smallest mean
+template-to-target distance, the start included: a round that made the fit worse is never returned.
 
 report: max, p95 and mean symmetric deviation of the fitted template from the target (as hausdorff measures
 it, mm), start_max, start_p95 and start_mean (the same before the fit), worse (true when the fit ended
 worse than its start: a max, p95 or mean above the start's by more than 1e-4 of the template's diagonal),
 forward_start and forward_mean (the mean template-to-target distance before and after, the rounds'
 measure), best_round (the round whose result is returned, 0: the start), scale (the loss scale of the last
-round, mm), rounds, iterations, time (s, closest_time and solve_time of it), energy, method.]]},
+round, mm), graduated (true when the graduated path's result was kept), rounds (of that path), iterations
+(of both paths), iterations, time (s, closest_time and solve_time of it), energy, method.]]},
     {name = "lat:close", usage = "lat:close()",
      text = [[Frees the lattice now. Calling it again does nothing; a closed lattice raises on use.]]},
   },
