@@ -65,6 +65,7 @@ local new_options = {
   {"align", {"true, false or a table of align.dataset options", test.boolean_or_table}},
   {"models", true},
   {"measure", {"\"auto\", \"given\" or \"measured\"", test.one_of("auto", "given", "measured")}},
+  {"fit_check", {"\"auto\", \"descent\" or \"start\"", test.one_of("auto", "descent", "start")}},
   {"name", true}, {"quiet", true},
 }
 local model_options = {
@@ -169,7 +170,7 @@ function experiment.new(opts)
     data = ds, template = template, models = models, metrics = metrics, evaluate = evaluate,
     dir = opts.dir or default_dir(name), align = opts.align, measure = how, fit = opts.fit or {},
     distance = opts.distance or {}, beta = opts.beta or 2, name = name, quiet = opts.quiet,
-    results = nil,
+    fit_check = opts.fit_check or "auto", results = nil,
   }, meta)
 end
 
@@ -252,7 +253,7 @@ local function prepare(ex, extra)
   for k, v in pairs(require("bonelab.model").fit_defaults or {}) do fit[k] = v end
   for k, v in pairs(ex.fit) do fit[k] = v end
   local task = {version = experiment.VERSION, dir = ex.dir, samples = samples, template = ex.template,
-                beta = ex.beta, fit = fit, distance = ex.distance}
+                beta = ex.beta, fit = fit, fit_check = ex.fit_check, distance = ex.distance}
   ex.prepared = {work = work, rows = rows, source = source, hashes = hashes, task = task}
   return ex.prepared
 end
@@ -309,11 +310,22 @@ function Experiment.run(ex, opts)
   end
   if not prep then return nil, phases end
   -- every result, by model, evaluation and sample
-  local results = {lattices = {}, fits = {}}
+  local results = {lattices = {}, fits = {}, warnings = {}}
   for _, c in ipairs(phases[1].cells) do
     local v = cells.read(ex.dir, c.key)
     if not v then error(string.format("the result of the lattice of %d vertices is missing or unreadable", c.vertices), 2) end
     results.lattices[c.vertices] = v
+  end
+  -- every fit's deviation (the floor of a prediction) by size and sample, and the guard's warnings
+  for _, c in ipairs(phases[2].cells) do
+    local v = cells.read(ex.dir, c.key)
+    if not v then error(string.format("the result of the fit of sample %d (%d vertices) is missing or unreadable", c.sample, c.vertices), 2) end
+    results.fits[c.vertices] = results.fits[c.vertices] or {}
+    results.fits[c.vertices][c.sample] = v
+    if v.warning then
+      results.warnings[#results.warnings + 1] = {vertices = c.vertices, sample = c.sample, message = v.warning}
+      if not ex.quiet then io.stderr:write("experiment: warning: ", v.warning, "\n") end
+    end
   end
   for _, e in ipairs(ex.evaluate) do
     results[e] = {}
@@ -360,7 +372,7 @@ function Experiment.model(ex, j, leave_out)
   local samples = leave_out and grid.training(m, leave_out, "loo") or m.samples
   return w.model.train{data = ds, template = ex.template, vertices = m.vertices, beta = ex.beta,
                        params = m.names, regression = m.regression, samples = samples, align = false,
-                       measure = "given", fit = prep.task.fit, cache = w.cache, quiet = true}
+                       measure = "given", fit = prep.task.fit, fit_check = ex.fit_check, cache = w.cache, quiet = true}
 end
 
 -- ex:sample(i) -> the sample's mesh as the experiment uses it (aligned), its parameters and name | nil, message

@@ -8,9 +8,10 @@ local core = require "bonelab.experiment_core"
 local store = require "bonelab.store"
 local hausdorff = require "bonelab.hausdorff"
 local dataset = require "bonelab.dataset"
+local guard = require "bonelab.fit_guard"
 
 local grid = {}
-grid.VERSION = 1 -- part of every key: a change of what a cell computes must change this
+grid.VERSION = 2 -- part of every key: a change of what a cell computes must change this (2: issue 15's fit)
 
 local to_text = store.to_text
 
@@ -25,7 +26,7 @@ end
 
 local function fit_key(task, N, i)
   return core.sha256("fit", tostring(grid.VERSION), task.samples[task.template].hash, tostring(N),
-                     to_text(task.beta), task.samples[i].hash, to_text(task.fit))
+                     to_text(task.beta), task.samples[i].hash, to_text(task.fit), task.fit_check)
 end
 
 -- grid.training(m, i, e) -> the training set of model m for evaluating sample i in mode e ("all", "loo")
@@ -141,8 +142,9 @@ function Worker.compute(w, cell)
   if not sample then return nil, err end
   if cell.kind == "fit" then
     local lat, lkey = w.cache:lattice(template, cell.vertices, task.beta)
-    local _, report = w.cache:fit(lat, lkey, sample, task.fit)
-    return {max = report.max, p95 = report.p95, mean = report.mean, time = report.time}
+    local _, report = w.cache:fit(lat, lkey, sample, task.fit, task.fit_check)
+    return {max = report.max, p95 = report.p95, mean = report.mean, time = report.time,
+            warning = guard.warning(task.samples[cell.sample].name, cell.vertices, report)}
   end
   local mkey = to_text({cell.vertices, cell.names, cell.regression, cell.samples})
   local mdl = w.models[mkey]
@@ -153,7 +155,7 @@ function Worker.compute(w, cell)
     local ok, m = pcall(w.model.train, {data = ds, template = task.template, vertices = cell.vertices,
                                         beta = task.beta, params = cell.names, regression = cell.regression,
                                         samples = cell.samples, align = false, measure = "given", fit = task.fit,
-                                        cache = w.cache, quiet = true})
+                                        fit_check = task.fit_check, cache = w.cache, quiet = true})
     if not ok then return {error = tostring(m)} end
     mdl = m
     w.models = {[mkey] = mdl} -- one at a time: cells come grouped by model

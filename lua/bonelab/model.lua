@@ -16,6 +16,7 @@ local progress = require "bonelab.progress"
 
 local align = require "bonelab.align"
 local measure = require "bonelab.measure"
+local guard = require "bonelab.fit_guard"
 
 local model = {}
 model.hash = core.hash
@@ -125,19 +126,43 @@ function Cache.lattice(c, template, vertices, beta)
   return lat, key
 end
 
-local report_fields = {"max", "p95", "mean", "start_mean", "rounds", "iterations", "time"}
+local report_fields = {"max", "p95", "mean", "start_max", "start_p95", "start_mean", "worse", "rounds", "best_round",
+                       "iterations", "time"}
 
--- cache:fit(lat, key, target [, fit options]) -> control points, report, hit
-function Cache.fit(c, lat, key, target, opts)
+-- Part of every fit's key: a change of what lat:fit returns must change it (2: the graduated loss scale and
+-- the best round of issue 15), so that no cache serves the fits of an older fit.
+local FIT_VERSION = 2
+
+-- cache:fit(lat, key, target [, fit options [, check]]) -> control points, report, hit. check is the guard's
+-- mode (fit_guard.lua, default "auto"): when it asks, the report's descent field holds the paper's descent
+-- from the same start ({max, p95, mean}, a fit of its own in the cache).
+function Cache.fit(c, lat, key, target, opts, check)
   argcheck.self(c, Cache, "fit")
-  local fkey = string.format("fit|%s|%s|%s", key, core.hash(target), to_text(opts or {}))
+  opts = opts or {}
+  check = check or "auto"
+  local fkey = string.format("fit%d|%s|%s|%s", FIT_VERSION, key, core.hash(target), to_text(opts))
   local v = c:get(fkey)
-  if v then return v.control, v.report, true end
-  local points, r = lat:fit(target, opts)
-  local report = {}
-  for _, k in ipairs(report_fields) do report[k] = r[k] end
-  c:put(fkey, {control = points, report = report})
-  return points, report, false
+  local points, report, hit
+  if v then
+    points, report, hit = v.control, v.report, true
+  else
+    local r
+    points, r = lat:fit(target, opts)
+    report = {}
+    for _, k in ipairs(report_fields) do report[k] = r[k] end
+    c:put(fkey, {control = points, report = report})
+    hit = false
+  end
+  if not report.descent and guard.needs_descent(check, report, opts) then
+    local dopts = {}
+    for k, x in pairs(opts) do dopts[k] = x end
+    dopts.method, dopts.iterations = "descent", nil
+    local _, d = c:fit(lat, key, target, dopts, "start")
+    local copy = {descent = {max = d.max, p95 = d.p95, mean = d.mean}}
+    for k, x in pairs(report) do copy[k] = x end
+    report = copy
+  end
+  return points, report, hit
 end
 
 -- The cache of models trained without one: every model of a session shares its fits.
@@ -170,6 +195,7 @@ local train_options = {
   {"template", true},
   {"use", {"\"mesh\" or \"clean\"", test.one_of("mesh", "clean")}},
   {"measure", {"\"auto\", \"given\" or \"measured\"", test.one_of("auto", "given", "measured")}},
+  {"fit_check", {"\"auto\", \"descent\" or \"start\"", test.one_of("auto", "descent", "start")}},
   {"cache", true}, {"quiet", true}, {"name", true},
 }
 
@@ -282,10 +308,10 @@ function model.train(opts)
   local fit_opts = {}
   for k, v in pairs(model.fit_defaults) do fit_opts[k] = v end
   for k, v in pairs(opts.fit or {}) do fit_opts[k] = v end
-  local P, Y, fits, hits = {}, {}, {}, 0
+  local P, Y, fits, hits, fit_warnings = {}, {}, {}, 0, {}
   local p = progress.new("fits", #samples, {unit = "samples", quiet = opts.quiet})
   for r, i in ipairs(samples) do
-    local ok, points, report, hit = pcall(cache.fit, cache, lat, lkey, work[i].mesh, fit_opts)
+    local ok, points, report, hit = pcall(cache.fit, cache, lat, lkey, work[i].mesh, fit_opts, opts.fit_check)
     if not ok then
       if progress.interrupted(points) then error(p:stopped(points, r - 1), 0) end
       p:abandon()
@@ -293,6 +319,7 @@ function model.train(opts)
     end
     if hit then hits = hits + 1 end
     P[r], Y[r], fits[r] = rows[i], flatten(points), report
+    fit_warnings[#fit_warnings + 1] = guard.warning(work[i].name or ("sample" .. i), vertices, report)
     p:update(r)
   end
   p:finish(#samples)
@@ -313,9 +340,11 @@ function model.train(opts)
     samples = samples, sample_names = sample_names, fits = fits, fit_hits = hits, source = source,
     data = work, rows = rows, warnings = {}, cache = cache,
   }, Model)
-  for i, w in ipairs(reg.warnings) do
-    mdl.warnings[i] = w
-    if not opts.quiet then io.stderr:write("model.train: warning: ", w, "\n") end
+  for _, list in ipairs({fit_warnings, reg.warnings}) do
+    for _, w in ipairs(list) do
+      mdl.warnings[#mdl.warnings + 1] = w
+      if not opts.quiet then io.stderr:write("model.train: warning: ", w, "\n") end
+    end
   end
   return mdl
 end

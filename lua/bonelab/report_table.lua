@@ -18,7 +18,7 @@ local latex_colours = {training = "green!25", template = "yellow!60"}
 
 local argcheck = require "bonelab.argcheck"
 local table_options = {{"metric", true}, {"metrics", true}, {"evaluate", true}, {"models", true}, {"title", true},
-                       {"digits", true}}
+                       {"digits", true}, {"fits", true}}
 
 -- The label of each row: the sample's name (2008_1489_l), or "bone" and its number when the data has no
 -- names of its own: names that are only a common prefix and the sample's number, as the synthetic
@@ -41,7 +41,22 @@ local function row_labels(ds)
   return labels
 end
 
--- report_table.new(ex, {metric = | metrics =, evaluate =, models =, title =, digits = 2}) -> tbl
+-- The guard's warnings (fit_guard.lua) about the fits that the table's models use, in the results' order.
+local function fit_warnings(ex, models)
+  local used = {}
+  for _, j in ipairs(models) do
+    for _, s in ipairs(ex.models[j].samples) do used[ex.models[j].vertices .. "|" .. s] = true end
+  end
+  local out = {}
+  for _, w in ipairs(ex.results.warnings or {}) do
+    if used[w.vertices .. "|" .. w.sample] then out[#out + 1] = w.message end
+  end
+  return out
+end
+
+-- report_table.new(ex, {metric = | metrics =, evaluate =, models =, title =, digits = 2, fits = false}) -> tbl;
+-- fits = true: the deviation of each sample's fit at each model's control-mesh size instead of the model's
+-- prediction (the floor a prediction can reach; "-" for a sample that no model of that size fits)
 function report_table.new(ex, opts)
   opts = opts or {}
   argcheck.options(opts, table_options, "table")
@@ -74,7 +89,7 @@ function report_table.new(ex, opts)
   end
   local n = #ex.data
   local t = setmetatable({metrics = metrics, evaluate = e, models = {}, rows = {}, digits = digits,
-                          grouped = #metrics > 1 or opts.metrics ~= nil}, Table)
+                          grouped = #metrics > 1 or opts.metrics ~= nil, warnings = fit_warnings(ex, models)}, Table)
   for c, j in ipairs(models) do
     local m = ex.models[j]
     local lat = ex.results.lattices[m.vertices] or {}
@@ -87,6 +102,7 @@ function report_table.new(ex, opts)
     local row = {label = labels[i], name = tostring(ex.data[i].name or i), cells = {}}
     for c, j in ipairs(models) do
       local r = ex.results[e][j][i]
+      if opts.fits then r = (ex.results.fits[ex.models[j].vertices] or {})[i] or {} end
       local role = i == ex.template and "template" or t.models[c].training[i] and "training" or nil
       for k, metric in ipairs(metrics) do
         row.cells[(c - 1) * #metrics + k] = {value = r[metric], error = r.error, role = role}
@@ -106,8 +122,10 @@ function report_table.new(ex, opts)
   t.average = avg
   local how = e == "loo" and "leave-one-out: each training sample predicted by the model trained without it"
       or "every sample predicted by the model trained on its training samples"
-  t.title = opts.title or string.format("%s deviation between the predicted and the actual bone (mm; %s)",
-                                        #metrics == 1 and metric_titles[metrics[1]] or "Maximum, 95% and mean", how)
+  local what = #metrics == 1 and metric_titles[metrics[1]] or "Maximum, 95% and mean"
+  t.title = opts.title or opts.fits and string.format("%s deviation between each sample and the template fitted to "
+      .. "it at the model's number of control vertices (mm): the floor of a prediction", what)
+      or string.format("%s deviation between the predicted and the actual bone (mm; %s)", what, how)
   return t
 end
 
@@ -209,6 +227,7 @@ function Table.markdown(t)
   if any_role(t, "template") then legend[#legend + 1] = marks.template .. " the template bone (yellow in the paper)" end
   local out = t.title .. "\n\n" .. table.concat(lines, "\n") .. "\n"
   if #legend > 0 then out = out .. "\n" .. table.concat(legend, "; ") .. ".\n" end
+  for _, w in ipairs(t.warnings) do out = out .. "\nwarning: " .. w .. "\n" end
   return out
 end
 
@@ -288,6 +307,7 @@ function Table.latex(t)
   out[#out + 1] = table.concat(parts, " & ") .. " \\\\"
   out[#out + 1] = "\\hline"
   out[#out + 1] = "\\end{tabular}"
+  for _, w in ipairs(t.warnings) do out[#out + 1] = "\\par warning: " .. latex_escape(w) end
   out[#out + 1] = "\\end{table}"
   return table.concat(out, "\n") .. "\n"
 end
@@ -348,6 +368,7 @@ function Table.html(t)
     legend[#legend + 1] = string.format("<span style=\"background:%s\">the template bone</span>", colours.template)
   end
   if #legend > 0 then out[#out + 1] = "<p>" .. table.concat(legend, " ") .. "</p>" end
+  for _, w in ipairs(t.warnings) do out[#out + 1] = "<p>warning: " .. html_escape(w) .. "</p>" end
   return table.concat(out, "\n") .. "\n"
 end
 

@@ -46,7 +46,7 @@ dataset's own (ds[i].params, e.g. a synthetic population's ground truth or param
 them, else measured on the aligned meshes (measure.rows, as model.train reads them); measure = "given" or
 "measured" forces either.]],
   entries = {
-    {name = "experiment.new", usage = "experiment.new{data =, template =, models = {...} [, evaluate =, metrics =, dir =, sets =, align =, measure =, fit =, distance =, beta =, name =, quiet =]} -> ex",
+    {name = "experiment.new", usage = "experiment.new{data =, template =, models = {...} [, evaluate =, metrics =, dir =, sets =, align =, measure =, fit =, fit_check =, distance =, beta =, name =, quiet =]} -> ex",
      text = [[
 An experiment (nothing is computed yet). data: a dataset; template: the index of the template sample
 (default 1); models: a list of {vertices = N, params = set name or list of names, samples = n (the first n,
@@ -56,8 +56,9 @@ metrics of ex:table's grouped layout (default {"max", "p95", "mean"}). dir: the 
 $BONELAB_RESULTS/NAME or results/NAME, NAME from the samples' names). align: nil aligns the samples
 (align.dataset onto the template) unless every sample has an identity pose (a synthetic population in its
 canonical frame); true, false or align options force it. measure: "auto", "given" or "measured". fit: the
-options of lat:fit; distance: the options of hausdorff; beta: the lattice's range (2). quiet = true: no
-progress. Raises on misuse, naming the model and the option: an unknown set, too few training samples for
+options of lat:fit; fit_check: the guard of the fits, as model.train's ("auto", "descent" or "start");
+distance: the options of hausdorff; beta: the lattice's range (2). quiet = true: no progress and no
+warnings on stderr. Raises on misuse, naming the model and the option: an unknown set, too few training samples for
 the parameters (at least parameters + 1), an index that is not a sample.]]},
     {name = "experiment.sets", usage = "experiment.sets[name] -> {parameter names}",
      text = [[
@@ -74,7 +75,10 @@ terminal one line updated in place (done of the step's total, elapsed, remaining
 every 5 seconds and one when the step is done. Ctrl-C ends the run with "interrupted: STEP: N of M cells
 done and kept; run again to resume", an error object that the program prints without a traceback (its
 __tostring is the message); running again resumes. ex.stats then says {cells,
-cached, computed, time}. Returns nil and a message when the results folder cannot be made or written. A
+cached, computed, time}; ex.results.fits[N][i] the deviation of sample i's fit with N control vertices
+{max, p95, mean, time, warning}, and ex.results.warnings the guard's warnings about the fits ({vertices,
+sample, message}, also written to stderr unless quiet). Returns nil and a message when the results folder
+cannot be made or written. A
 worker that stops (killed, or out of memory) leaves its cells undone: the run raises "N of M cells were not
 computed (a worker stopped); run again to resume" with the end of the worker's log; what the workers
 finished is kept.]]},
@@ -86,7 +90,7 @@ by sample name (MeshLab and ParaView open it), and their parameters, given or me
 params.csv last.]]},
     {name = "ex:result", usage = "ex:result(model, sample [, evaluate]) -> {max =, p95 =, mean =, rms =} | {error =}",
      text = [[The deviation of one cell (mm). A model that cannot be trained (a singular design) gives {error = message}.]]},
-    {name = "ex:table", usage = "ex:table{metric = \"max\" | metrics = {...} [, evaluate =, models =, title =, digits = 2]} -> tbl",
+    {name = "ex:table", usage = "ex:table{metric = \"max\" | metrics = {...} [, evaluate =, models =, title =, digits = 2, fits = false]} -> tbl",
      text = [[
 The results as a table. With one metric, Table 1's layout: a column per model under the header rows
 "# control facets", "# control vertices", "set of parameter", "no. of sample"; a row per bone; an "Average"
@@ -94,7 +98,11 @@ row (the mean over every bone). With metrics = {"max", "p95", "mean"}, Table 3's
 columns per model and a "Deviation" row naming the metric of each column. Training samples and the template
 are marked: in Markdown "(s)" and "(t)" with a legend, in LaTeX \cellcolor (green, yellow; needs
 \usepackage[table]{xcolor}), in HTML background colours; CSV has the numbers only. evaluate: "all" or "loo"
-(default the experiment's first); models: the columns, as indices (default all).]]},
+(default the experiment's first); models: the columns, as indices (default all). fits = true: the same
+layout with each sample's fit error at each model's number of control vertices (the deviation of the
+template fitted to the sample: the floor a prediction can reach; "-" where no model of that size fits the
+sample). Under the table, Markdown, LaTeX and HTML list the guard's warnings about the fits its models use
+("warning: the fit of sample '...' ...").]]},
     {name = "tbl.markdown", usage = "tbl:markdown(), tbl:csv(), tbl:latex(), tbl:html() -> text; tbl:format(name) -> text",
      text = [[The table in one format; tostring(tbl) and print(tbl) give Markdown.]]},
     {name = "tbl.save", usage = "tbl:save(path) -> true | nil, message",

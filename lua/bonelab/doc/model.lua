@@ -66,16 +66,23 @@ Options:
   measure = "auto"    where parameters come from: "given" (ds[i].params), "measured" (measure.params on
                       the aligned meshes), "auto": given where every sample has the value, else measured
   fit = {...}         lat:fit's options, over model.fit_defaults
+  fit_check = "auto"  the guard of the fits: a fit that ended worse than its start, or whose 95% deviation
+                      is more than 1.1 times that of the paper's descent from the same start, gets a warning
+                      naming the sample (in mdl.warnings). "auto" runs the descent (about 15 times the cost
+                      of a fit, cached) only for a suspect fit: worse than its start, or still improving when
+                      its rounds ran out; "descent": for every fit; "start": never
   cache               a model.cache, a folder name, or false (a fresh cache); default model.default_cache;
                       the alignment's transforms are kept in it too (align.dataset's cache)
   units = {...}       units by parameter name (default "deg" for names ending in _angle, else "mm")
   quiet = false       true: no progress of the alignment and the fits on stderr ("fits  3 of 13 samples
-                      elapsed 0:04  remaining 0:13"), and the regression's warnings only in mdl.warnings
+                      elapsed 0:04  remaining 0:13"), and the fits' and the regression's warnings only in
+                      mdl.warnings
   name                what the model says it was trained on (default: the sample names' stem)
 Raises on misuse, naming the option or the sample: an unknown option or parameter name, a parameter that is
 missing, not a number or not finite in a sample, fewer training samples than parameters + 1, a fit that
 fails. The model's fields: template, lattice, regression, params, units, vertices, samples (indices),
-sample_names, fits (the fit reports), fit_hits (fits served by the cache), rows (every sample's
+sample_names, fits (the fit reports: lat:fit's max, p95, mean, start_max, start_p95, start_mean, worse,
+rounds, best_round, iterations, time, and descent {max, p95, mean} when the guard ran it), fit_hits (fits served by the cache), rows (every sample's
 parameters), data (the aligned dataset), warnings.]]},
     {name = "mdl:predict", usage = "mdl:predict(params | i) -> mesh",
      text = [[
@@ -114,8 +121,8 @@ from the folder and stored. Its methods serve other modules too (the experiment'
      text = [[Stores a value of numbers, strings, booleans and tables of them under the string key.]]},
     {name = "cache:lattice", usage = "cache:lattice(template, N [, beta]) -> lat, key",
      text = [[The lattice of the template with N control vertices, made once; its control mesh is stored, so a later session binds the same one.]]},
-    {name = "cache:fit", usage = "cache:fit(lat, key, target [, fit options]) -> points, report, hit",
-     text = [[The fitted control points of lat (key from cache:lattice) to the target mesh, and the fit report {max, p95, mean, start_mean, rounds, iterations, time}; hit says whether it came from the cache.]]},
+    {name = "cache:fit", usage = "cache:fit(lat, key, target [, fit options [, check]]) -> points, report, hit",
+     text = [[The fitted control points of lat (key from cache:lattice) to the target mesh, and the fit report (as in mdl.fits); hit says whether it came from the cache. check is model.train's fit_check (default "auto"): when it asks, the report's descent field holds the descent fit from the same start, itself a cache entry.]]},
     {name = "cache:clear", usage = "cache:clear()", text = [[Forgets what is in memory (the folder stays).]]},
     {name = "model.hash", usage = "model.hash(mesh | string) -> hex",
      text = [[The SHA-256 (64 hexadecimal digits) of a mesh's counts, vertices and faces, or of a string: the cache's keys, the same hash that keys the experiment's results.]]},
