@@ -1,7 +1,7 @@
 -- scripts/paper1/chicken.lua [RESULTS]: reproduces Section 4.1 of the first paper ("parametric FFD skeletal
 -- models") on the synthetic chicken population: Table 1 (maximum deviation) and Table 2 (95% deviation) of the
 -- 13 models of its Table 1 (9, 17 and 53 control vertices; parameter sets 3, 4a, 4b, 5a, 5b; 6 to 13 training
--- samples; bone 7 the template), Figure 6 (95% deviation by number of control vertices), Figure 7 (by set of
+-- samples; bone 7 the template), each bone's fit error (the floor a prediction can reach), Figure 6 (95% deviation by number of control vertices), Figure 7 (by set of
 -- parameters) and Figure 4 (the deviation map of bone 10); then the same grid evaluated leave-one-out, which
 -- the paper does not report. Results, tables and figures go to RESULTS/paper1-chicken (default: results/);
 -- a second run reads them from there.
@@ -46,6 +46,12 @@ section("Table 2: 95% deviation (all samples)")
 local t2 = ex:table{metric = "p95", title = "Tab. 2: 95% deviation between the predicted and the actual bone (mm)"}
 print(t2)
 save(t2, "table2-p95")
+section("Fit error: the floor of a prediction")
+-- one model per size: 2, 8 and 13 are trained on every bone, so each column has every bone's fit
+local fe = ex:table{metrics = {"max", "p95"}, fits = true, models = {2, 8, 13},
+                    title = "Maximum and 95% deviation between each bone and the template fitted to it (mm): no prediction can do better"}
+print(fe)
+save(fe, "fit-error")
 
 local figs = {}
 local function keep(f, err)

@@ -2,7 +2,8 @@
 -- models") on the synthetic pig femurs: Table 3 (maximum, 95% and mean deviation between actual and predicted
 -- bones) with the paper's four models (17 control vertices with 1 parameter and 8 samples, 3 parameters and
 -- 8 or 10 samples; 52 control vertices with 3 parameters and 8 samples), and Figure 8 (the deviation map of
--- bone 10); then the same grid evaluated leave-one-out. The paper does not name its pig template: bone 1 is.
+-- bone 10); then the same grid evaluated leave-one-out, and each bone's fit error (the floor a prediction can
+-- reach). The paper does not name its pig template: bone 1 is.
 -- Results, tables and figures go to RESULTS/paper1-pig (default: results/).
 local bl = require "bonelab"
 local args = dofile(arg[0]:match("^(.*/)") .. "args.lua")
@@ -36,6 +37,12 @@ local l3 = ex:table{metrics = {"max", "p95", "mean"}, evaluate = "loo",
                     title = "Deviation between actual and predicted pig bones (mm), leave-one-out"}
 print(l3)
 save(l3, "table3-loo")
+print("\n## Fit error: the floor of a prediction\n")
+-- models 3 and 4: 17 control vertices on every bone, 52 on the first 8
+local fe = ex:table{metrics = {"max", "p95", "mean"}, fits = true, models = {3, 4},
+                    title = "Deviation between each pig bone and the template fitted to it (mm): no prediction can do better"}
+print(fe)
+save(fe, "fit-error")
 args.check("pig.lua", ex:deviation_map{model = 2, bone = 10, path = dir .. "/figures/fig8-bone10"})
 
 local s = ex.stats

@@ -1,6 +1,7 @@
 # The program: its command line (cli_test.sh), the stand-alone interpreter case by case as Lua's own test
 # of lua(1) checks it (interpreter_test.sh), the REPL over a pseudo-terminal (repl_test.py, one ctest a
-# case), help (help_spec.lua), the man page (man_test.sh) and the documentation's coverage of the modules.
+# case), help (help_spec.lua), the man page (man_test.sh), the documentation's coverage of the modules and
+# the README's excerpt of the tables (readme_excerpt_test.sh).
 set(PROGRAM_TESTS ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_test(NAME program/cli COMMAND sh ${PROGRAM_TESTS}/cli_test.sh $<TARGET_FILE:bonelab>)
@@ -34,3 +35,9 @@ add_test(NAME program/paper1_scripts
          COMMAND sh ${PROGRAM_TESTS}/paper1_scripts_test.sh $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR})
 add_test(NAME program/interrupt COMMAND sh ${PROGRAM_TESTS}/interrupt_test.sh $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(program/interrupt PROPERTIES TIMEOUT 300)
+# The README's excerpt of Tables 1 and 2 against a run of the main example (slow on its first run after a
+# build: the whole chicken grid).
+add_test(NAME program/readme_excerpt
+         COMMAND sh ${PROGRAM_TESTS}/readme_excerpt_test.sh $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(program/readme_excerpt PROPERTIES TIMEOUT 1800 LABELS slow)
