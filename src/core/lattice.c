@@ -904,8 +904,8 @@ static int fit_rounds(fit_state_t *s, double *x, const lattice_fit_options_t *o,
   return 0;
 }
 
-/* The fit from x by two paths, keeping the better by the forward mean: the graduated scale and loss_scale
- * fixed. The graduated scale closes what a fixed scale far below the distances only crawls toward (issue 15:
+/* The least-squares fit from x by two paths, keeping the better by the forward mean: the graduated scale and
+ * loss_scale fixed. The graduated scale closes what a fixed scale far below the distances only crawls toward (issue 15:
  * bone 13 of the chicken experiment, 9 control vertices, 16.5 mm max after 10 rounds with the fixed scale,
  * 0.69 mm graduated); but its first rounds are nearly plain least squares, which on other targets slides
  * the control vertices into a worse minimum (a 70.8 mm metatarsus without individual variation, 17 control
@@ -913,7 +913,10 @@ static int fit_rounds(fit_state_t *s, double *x, const lattice_fit_options_t *o,
  * crawl on the first, 0.85 and above slide on the second, 0.8 slides on bone 10 with 17 vertices). */
 static int fit_paths(fit_state_t *s, double *x, const lattice_fit_options_t *o, lattice_fit_report_t *r,
                      char err[BL_ERRLEN]) {
-  if (s->loss == LATTICE_LOSS_NONE || !(o->scale_quantile > 0)) return fit_rounds(s, x, o, 0, r, err);
+  /* the paper's descent takes many small steps and does not crawl: it stays one path, the reference of the
+   * guard (fit_guard.lua), at half the cost */
+  if (o->method == LATTICE_DESCENT || s->loss == LATTICE_LOSS_NONE || !(o->scale_quantile > 0))
+    return fit_rounds(s, x, o, 0, r, err);
   size_t nbytes = 3 * s->lat->control->nvertices * sizeof *x;
   memcpy(s->xpath, x, nbytes);
   lattice_fit_report_t fixed = *r;

@@ -25,8 +25,8 @@
  * (src/shim/fit_solver.h: the robust loss as weights rho' taken at the start of the round, the weighted
  * terms folded exactly into a few hundred residuals), method LATTICE_DESCENT by the paper's steepest descent (gradient through
  * tffd_adjoint, Armijo backtracking). Rounds stop after `rounds`, or when a round improves the mean
- * template-to-target distance by less than `tolerance` (relative). The fit runs by two paths from the
- * same start and keeps the better by the mean template-to-target distance: loss_scale fixed, and graduated
+ * template-to-target distance by less than `tolerance` (relative). The least-squares fit runs by two paths
+ * from the same start and keeps the better by the mean template-to-target distance: loss_scale fixed, and graduated
  * (the loss scale of a round max(loss_scale, the scale_quantile quantile of its template-to-target
  * distances), so that the robust loss does not treat the far parts that the fit must close as outliers;
  * a graduated round that did not improve ends the path only once the scale is down to loss_scale). Each
@@ -103,7 +103,8 @@ typedef struct lattice_fit_options {
   int direct;                /* lsq: one Ceres residual per correspondence instead of the folded block of
                                 fit_solver.h (the same minimum, slower; for tests and comparisons; default 0) */
   double scale_quantile;     /* the graduated path's loss scale of a round is max(loss_scale, this quantile
-                                (0..1) of the round's forward distances) (default 0.9; 0: only the fixed path) */
+                                (0..1) of the round's forward distances) (default 0.9; 0: only the fixed path;
+                                descent takes the fixed path alone) */
 } lattice_fit_options_t;
 
 typedef struct lattice_fit_report {

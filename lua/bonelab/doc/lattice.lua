@@ -70,8 +70,8 @@ template-to-target distances; 0: the fixed path alone); regularize (1e-6); backw
 drop pairs farther apart, default 0.1 of the diagonal); samples (5000: correspondences per direction and
 round; 0: every vertex); start (control points to start from, default the control mesh); threads (2).
 
-The fit runs by two paths from the same start and keeps the better by the mean template-to-target
-distance: the loss scale fixed, and graduated. A fixed scale far below the distances that the fit must
+The least-squares fit runs by two paths from the same start and keeps the better by the mean
+template-to-target distance: the loss scale fixed, and graduated (descent takes the fixed path alone). A fixed scale far below the distances that the fit must
 close treats them as outliers, and the rounds crawl: before the graduated path, the 9-vertex fit of bone 13
 of the chicken experiment (70.8 mm long, the template 89.5 mm) ended at 16.5 mm max, now 0.69 mm. The
 graduated path's first rounds are nearly plain least squares, which on other targets slides the control
