@@ -72,8 +72,9 @@ round; 0: every vertex); start (control points to start from, default the contro
 
 The least-squares fit runs by two paths from the same start and keeps the better by the mean
 template-to-target distance: the loss scale fixed, and graduated (descent takes the fixed path alone). A fixed scale far below the distances that the fit must
-close treats them as outliers, and the rounds crawl: before the graduated path, the 9-vertex fit of bone 13
-of the chicken experiment (70.8 mm long, the template 89.5 mm) ended at 16.5 mm max, now 0.69 mm. The
+close treats them as outliers, and the rounds crawl: the 9-vertex fit of bone 13 of the chicken experiment
+(70.8 mm long, the template 89.5 mm; regularize = 1e-3 as the models fit) ends at 16.5 mm max with
+scale_quantile = 0, the fixed path alone, and at 0.69 mm by default. The
 graduated path's first rounds are nearly plain least squares, which on other targets slides the control
 vertices into a worse minimum than the fixed scale finds; no single quantile avoids both, hence the two
 paths (scripts/bench/fit compares the result with the paper's descent on every sample of the paper-1
