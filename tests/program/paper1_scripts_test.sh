@@ -102,17 +102,17 @@ written() {
 gp="(the data and the script are kept): gnuplot: broken on purpose"
 mkdir -p "$tmp/res/paper1-chicken/figures/fig4-bone10.png" "$tmp/res/paper1-pig/figures/fig8-bone10.png" \
   "$tmp/res/paper1-pig/tables/table3.md"
-expect "chicken, figures fail" 1 "chicken.lua: 5 of 21 results failed (see above)" -- $broken "$BONELAB" "$S/chicken.lua" "$tmp/res"
+expect "chicken, figures fail" 1 "chicken.lua: 5 of 25 results failed (see above)" -- $broken "$BONELAB" "$S/chicken.lua" "$tmp/res"
 has "chicken.lua: gnuplot failed on '$tmp/res/paper1-chicken/figures/fig6-control-vertices.gp' $gp" \
     "chicken.lua: gnuplot failed on '$tmp/res/paper1-chicken/figures/fig7-parameter-sets-loo.gp' $gp" \
     "chicken.lua: cannot write '$tmp/res/paper1-chicken/figures/fig4-bone10.png': is a directory"
-written "$tmp/res/paper1-chicken" 16
+written "$tmp/res/paper1-chicken" 20
 [ -s "$tmp/res/paper1-chicken/figures/fig7-parameter-sets-loo.dat" ] || fail "chicken: the last figure's data is missing"
-expect "pig, a table and the map fail" 1 "pig.lua: 2 of 9 results failed (see above)" -- \
+expect "pig, a table and the map fail" 1 "pig.lua: 2 of 13 results failed (see above)" -- \
   $broken "$BONELAB" "$S/pig.lua" "$tmp/res"
 has "pig.lua: cannot write '$tmp/res/paper1-pig/tables/table3.md': is a directory" \
     "pig.lua: cannot write '$tmp/res/paper1-pig/figures/fig8-bone10.png': is a directory"
-written "$tmp/res/paper1-pig" 7
+written "$tmp/res/paper1-pig" 11
 echo 'assert(synth.population("chicken-metatarsus", {n = 7, seed = 3, vertices = 500}):save(...))' |
   "$BONELAB" - "$tmp/scans7" || fail "cannot write the scans"
 expect "scans, figures fail" 1 "scans.lua: 4 of 22 results failed (see above)" -- \
@@ -144,7 +144,7 @@ expect "pig, again" 0 "0 computed" -- env BONELAB_INIT="$tiny" "$BONELAB" "$S/pi
 grep -q "failed" "$tmp/out" && fail "pig, again: a failure: $(cat "$tmp/out")"
 # a figures folder that cannot be made is a failure of the deviation map, not a traceback
 rm -r "$tmp/res/paper1-pig/figures" && : >"$tmp/res/paper1-pig/figures"
-expect "pig, no figures folder" 1 "pig.lua: 1 of 9 results failed (see above)" -- \
+expect "pig, no figures folder" 1 "pig.lua: 1 of 13 results failed (see above)" -- \
   env BONELAB_INIT="$tiny" "$BONELAB" "$S/pig.lua" "$tmp/res"
 has "pig.lua: cannot make folder '$tmp/res/paper1-pig/figures': a file of that name exists"
 
