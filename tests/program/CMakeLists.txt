@@ -36,8 +36,12 @@ add_test(NAME program/paper1_scripts
 add_test(NAME program/interrupt COMMAND sh ${PROGRAM_TESTS}/interrupt_test.sh $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(program/interrupt PROPERTIES TIMEOUT 300)
 # The README's excerpt of Tables 1 and 2 against a run of the main example (slow on its first run after a
-# build: the whole chicken grid).
-add_test(NAME program/readme_excerpt
-         COMMAND sh ${PROGRAM_TESTS}/readme_excerpt_test.sh $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(program/readme_excerpt PROPERTIES TIMEOUT 1800 LABELS slow)
+# build: the whole chicken grid). It checks figures, not memory: the release build runs it, and the
+# sanitizer build, which computes the same figures several times slower, leaves it to the release build
+# (paper1_scripts runs the same code there on a small grid).
+if(NOT BONELAB_SANITIZE)
+  add_test(NAME program/readme_excerpt
+           COMMAND sh ${PROGRAM_TESTS}/readme_excerpt_test.sh $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(program/readme_excerpt PROPERTIES TIMEOUT 1800 LABELS slow)
+endif()
