@@ -21,6 +21,7 @@ add_library(bonelab_core STATIC
   core/mesh_io.c
   core/mesh_stl.c
   core/mesh_precheck.c
+  core/decimal.c
   core/mesh_ply_labels.c
   core/mesh_vtp.c
   core/mesh_blm.c

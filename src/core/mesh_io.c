@@ -1,4 +1,4 @@
-/* mesh_io: checks around OpenMesh's parsers, binary STL in C, atomic saves (see mesh_io.h).
+/* mesh_io: checks around OpenMesh's parsers, STL in C, atomic saves (see mesh_io.h).
  *
  * OpenMesh trusts what a file says, and a FIFO or a device would make it wait for ever. So the file is
  * examined here first (kind, size) and by mesh_precheck (its contents against what it declares); the shim's
@@ -158,21 +158,17 @@ mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL
 
   mesh_t *m = NULL;
   ply_extras_t extras = {0};
-  int status = 0, weld = 0;
+  int status = 0;
   if (strcmp(format, "stl") == 0) {
     int binary = 0;
     uint32_t ntri = 0;
     status = precheck_stl(head, nhead, size, &binary, &ntri, problem);
-    if (status == 0 && binary) {
-      if (fseek(f, 84, SEEK_SET) != 0) {
-        snprintf(problem, BL_ERRLEN, "%s", system_error(errno, sys));
-        status = -1;
-      } else {
-        m = stl_read_binary(f, ntri, problem);
-        if (!m) status = -1;
-      }
+    if (status == 0 && fseek(f, binary ? 84 : 0, SEEK_SET) != 0) {
+      snprintf(problem, BL_ERRLEN, "%s", system_error(errno, sys));
+      status = -1;
     }
-    weld = 1;
+    if (status == 0 && !(m = binary ? stl_read_binary(f, ntri, problem) : stl_read_ascii(f, size, problem)))
+      status = -1;
   } else if (strcmp(format, "ply") == 0) {
     status = precheck_ply(f, head, nhead, size, &extras, problem);
   } else if (strcmp(format, "off") == 0) {
@@ -204,13 +200,6 @@ mesh_t *mesh_load(const char *path, const mesh_load_options_t *opts, char err[BL
   }
   if (status == 0 && extras.nints) status = ply_labels_apply(m, &extras, problem);
   ply_extras_free(&extras);
-  /* Binary STL is welded while read. OpenMesh's ASCII STL reader merges equal corners itself (checked by
-   * asciiStlCornersAreWelded); the weld runs anyway, so that both kinds follow one rule (bit-identical
-   * coordinates, -0 = +0) whatever OpenMesh's epsilon does. Welding twice changes nothing. */
-  if (status == 0 && weld && mesh_weld(m) != 0) {
-    snprintf(problem, BL_ERRLEN, "not enough memory");
-    status = -1;
-  }
   if (status == 0) {
     double scale = opts && opts->scale != 0 ? opts->scale : 1;
     if (scale != 1)

@@ -3,8 +3,8 @@
  * Formats, chosen by the file's extension (case-insensitive):
  *   .stl  binary and ASCII. A file of exactly 84 + 50 n bytes (n = the triangle count at byte 80) is binary,
  *         even when its header starts with "solid"; otherwise a text file starting with "solid" is ASCII.
- *         Corners are welded (bit-identical coordinates merged; OpenMesh's ASCII reader already merges, the
- *         weld runs anyway). Binary STL is read in C (mesh_stl.h says why). Saved binary unless binary = 0.
+ *         Both are read in C (mesh_stl.h says why), corners welded (bit-identical coordinates merged) as
+ *         they are read. Saved binary unless binary = 0.
  *   .ply  ASCII and binary (OpenMesh); polygons become triangle fans. Saved binary unless binary = 0; with
  *         opts->field, that field is written as a float vertex property of its name and as RGB vertex colours
  *         through the colour map (colormap.h), which MeshLab shows. Label sets are written as int vertex
@@ -27,6 +27,7 @@
  *   empty file
  *   truncated binary STL (684 bytes expected, 300 found)
  *   binary STL of 12 triangles should be 684 bytes, but it is 700
+ *   line 4: vertex coordinate is not a finite number ('nan')  (and the other problems of ASCII STL, mesh_stl.h)
  *   not a PLY file (it does not start with 'ply') | PLY header does not end (no end_header)
  *   PLY header line 6 is not understood ('propert] float z') | PLY header has no format line
  *   PLY header declares -5 vertices | PLY header declares 4000000000 faces, more than 120 bytes can hold

@@ -1,8 +1,15 @@
-/* mesh_stl: binary STL reader with a hash weld (see mesh_stl.h for why it is not OpenMesh's). */
+/* mesh_stl: binary and ASCII STL readers with a hash weld (see mesh_stl.h for why not OpenMesh's). */
+#ifndef _DEFAULT_SOURCE
+#define _DEFAULT_SOURCE /* getline */
+#endif
 #include "mesh_stl.h"
 
+#include <ctype.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/types.h>
+
+#include "decimal.h"
 
 /* Open addressing with linear probing over vertex indices; UINT32_MAX marks an empty slot. The table is
  * kept at most half full. */
@@ -137,6 +144,222 @@ nomem:
   snprintf(err, BL_ERRLEN, "not enough memory");
 fail:
   free(buf);
+  weld_free(&w);
+  mesh_free(m);
+  return NULL;
+}
+
+/* ---- ASCII STL ---- */
+
+enum { STLA_WORDS = 6, STLA_SHOWN = 40 };
+
+/* The reader's place in the file: the current line, its first words NUL-terminated in place, and the line
+ * as it was read (cut to STLA_SHOWN characters) for messages. */
+typedef struct stla {
+  FILE *f;
+  char *line;
+  size_t cap, number;
+  char *word[STLA_WORDS];
+  size_t nwords; /* all the words of the line, also those past STLA_WORDS */
+  char shown[STLA_SHOWN + 1];
+} stla_t;
+
+/* The next line with a word: 1, or 0 at the end of the file, -1 for a line with a NUL byte. */
+static int stla_next(stla_t *s) {
+  for (;;) {
+    ssize_t n = getline(&s->line, &s->cap, s->f);
+    if (n < 0) return 0;
+    s->number++;
+    if (memchr(s->line, '\0', (size_t)n)) return -1;
+    char *p = s->line;
+    while (*p && isspace((unsigned char)*p)) p++;
+    size_t len = 0;
+    while (len < STLA_SHOWN && p[len] && (unsigned char)p[len] >= 32) len++;
+    while (len > 0 && isspace((unsigned char)p[len - 1])) len--;
+    memcpy(s->shown, p, len);
+    s->shown[len] = '\0';
+    s->nwords = 0;
+    while (*p) {
+      char *w = p;
+      while (*p && !isspace((unsigned char)*p)) p++;
+      if (*p) *p++ = '\0';
+      if (s->nwords < STLA_WORDS) s->word[s->nwords] = w;
+      s->nwords++;
+      while (*p && isspace((unsigned char)*p)) p++;
+    }
+    if (s->nwords) return 1;
+  }
+}
+
+/* word i of the line is the keyword k, in any case */
+static int stla_is(const stla_t *s, size_t i, const char *k) {
+  if (i >= s->nwords || i >= STLA_WORDS) return 0;
+  const char *w = s->word[i];
+  for (; *w && *k; w++, k++)
+    if (tolower((unsigned char)*w) != *k) return 0;
+  return *w == *k;
+}
+
+/* A facet normal is recomputed when needed, never read: any three numbers do, even "nan", which some
+ * exporters write for a facet of no area. */
+static int stla_normal_ok(const stla_t *s) {
+  if (s->nwords != 5 || !stla_is(s, 1, "normal")) return 0;
+  for (size_t k = 2; k < 5; k++) {
+    float v;
+    if (decimal_float(s->word[k], &v) == DECIMAL_NOT_A_NUMBER) return 0;
+  }
+  return 1;
+}
+
+/* The three coordinates of a "vertex x y z" line, finite floats (what binary STL holds). */
+static int stla_vertex(const stla_t *s, double p[3], char err[BL_ERRLEN]) {
+  if (s->nwords != 4) {
+    snprintf(err, BL_ERRLEN, "line %zu: a vertex needs 3 numbers, not %zu ('%s')", s->number, s->nwords - 1,
+             s->shown);
+    return -1;
+  }
+  for (int k = 0; k < 3; k++) {
+    float v;
+    decimal_status_t d = decimal_float(s->word[k + 1], &v);
+    if (d != DECIMAL_OK) {
+      snprintf(err, BL_ERRLEN, "line %zu: vertex coordinate is %s ('%.*s')", s->number,
+               decimal_problem(d, "float"), STLA_SHOWN, s->word[k + 1]);
+      return -1;
+    }
+    p[k] = v;
+  }
+  return 0;
+}
+
+static int stla_expected(const stla_t *s, const char *what, char err[BL_ERRLEN]) {
+  snprintf(err, BL_ERRLEN, "line %zu: expected %s, found '%s'", s->number, what, s->shown);
+  return -1;
+}
+
+/* The faces read so far, 3 indices each. */
+typedef struct stla_faces {
+  uint32_t *v;
+  size_t n, cap;
+} stla_faces_t;
+
+static int stla_add_face(stla_faces_t *t, const uint32_t corner[3]) {
+  if (t->n == t->cap) {
+    size_t cap = t->cap ? 2 * t->cap : 1024;
+    uint32_t *v = realloc(t->v, cap * 3 * sizeof *v);
+    if (!v) return -1;
+    t->v = v;
+    t->cap = cap;
+  }
+  memcpy(t->v + 3 * t->n++, corner, 3 * sizeof *corner);
+  return 0;
+}
+
+/* One line of the grammar, in the state the previous lines left. The states are where the reader
+ * stands: outside a solid, in a solid between facets, after "facet normal", after "outer loop" with
+ * *corners vertices read, after the third vertex, after "endloop". Returns 0, 1 for "out of memory",
+ * or -1 with the problem in err. */
+enum { STLA_OUTSIDE, STLA_SOLID, STLA_FACET, STLA_LOOP, STLA_ENDLOOP, STLA_ENDFACET };
+
+static int stla_line(const stla_t *s, int *state, int *corners, uint32_t corner[3], weld_t *w, stla_faces_t *t,
+                     char err[BL_ERRLEN]) {
+  double p[3];
+  switch (*state) {
+  case STLA_OUTSIDE:
+    if (!stla_is(s, 0, "solid")) return stla_expected(s, "'solid'", err);
+    *state = STLA_SOLID;
+    return 0;
+  case STLA_SOLID:
+    if (stla_is(s, 0, "endsolid")) {
+      *state = STLA_OUTSIDE;
+      return 0;
+    }
+    if (!stla_is(s, 0, "facet")) return stla_expected(s, "'facet normal' or 'endsolid'", err);
+    if (!stla_normal_ok(s)) {
+      snprintf(err, BL_ERRLEN, "line %zu: a facet normal needs 3 numbers ('%s')", s->number, s->shown);
+      return -1;
+    }
+    *state = STLA_FACET;
+    return 0;
+  case STLA_FACET:
+    if (!stla_is(s, 0, "outer") || !stla_is(s, 1, "loop") || s->nwords != 2)
+      return stla_expected(s, "'outer loop'", err);
+    *state = STLA_LOOP;
+    *corners = 0;
+    return 0;
+  case STLA_LOOP:
+    if (stla_is(s, 0, "endloop")) {
+      snprintf(err, BL_ERRLEN, "line %zu: a facet of %d vertices (STL facets are triangles)", s->number, *corners);
+      return -1;
+    }
+    if (!stla_is(s, 0, "vertex")) return stla_expected(s, "'vertex'", err);
+    if (stla_vertex(s, p, err) != 0) return -1;
+    if (weld_add(w, p, &corner[*corners]) != 0) return 1;
+    if (++*corners == 3) *state = STLA_ENDLOOP;
+    return 0;
+  case STLA_ENDLOOP:
+    if (stla_is(s, 0, "vertex")) {
+      snprintf(err, BL_ERRLEN, "line %zu: a facet of more than 3 vertices (STL facets are triangles)", s->number);
+      return -1;
+    }
+    if (!stla_is(s, 0, "endloop") || s->nwords != 1) return stla_expected(s, "'endloop'", err);
+    *state = STLA_ENDFACET;
+    return 0;
+  default:
+    if (!stla_is(s, 0, "endfacet") || s->nwords != 1) return stla_expected(s, "'endfacet'", err);
+    if (stla_add_face(t, corner) != 0) return 1;
+    *state = STLA_SOLID;
+    return 0;
+  }
+}
+
+mesh_t *stl_read_ascii(FILE *f, size_t size, char err[BL_ERRLEN]) {
+  stla_t s = {.f = f};
+  stla_faces_t t = {0};
+  weld_t w = {0};
+  mesh_t *m = NULL;
+  int state = STLA_OUTSIDE, corners = 0;
+  uint32_t corner[3];
+  /* a facet takes about 250 bytes of text; a closed mesh has half as many vertices as facets */
+  if (weld_init(&w, size / 500 + 3) != 0) goto nomem;
+  for (int r; (r = stla_next(&s)) != 0;) {
+    if (r < 0) {
+      snprintf(err, BL_ERRLEN, "line %zu holds a NUL byte: not a text file", s.number);
+      goto fail;
+    }
+    r = stla_line(&s, &state, &corners, corner, &w, &t, err);
+    if (r == 1) goto nomem;
+    if (r != 0) goto fail;
+  }
+  if (ferror(f)) {
+    snprintf(err, BL_ERRLEN, "read error");
+    goto fail;
+  }
+  if (state == STLA_SOLID) {
+    snprintf(err, BL_ERRLEN, "the file ends before 'endsolid'");
+    goto fail;
+  }
+  if (state != STLA_OUTSIDE) {
+    snprintf(err, BL_ERRLEN, "the file ends inside a facet (line %zu)", s.number);
+    goto fail;
+  }
+  if (!(m = mesh_new(0, 0))) goto nomem;
+  if (t.n) { /* the faces become the mesh's array, trimmed to size */
+    uint32_t *v = realloc(t.v, t.n * 3 * sizeof *v);
+    free(m->faces);
+    m->faces = v ? v : t.v;
+    m->nfaces = t.n;
+    t.v = NULL;
+  }
+  weld_hand_over(&w, m);
+  free(s.line);
+  free(t.v);
+  weld_free(&w);
+  return m;
+nomem:
+  snprintf(err, BL_ERRLEN, "not enough memory");
+fail:
+  free(s.line);
+  free(t.v);
   weld_free(&w);
   mesh_free(m);
   return NULL;

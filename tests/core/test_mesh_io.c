@@ -147,6 +147,16 @@ static void asciiStlCornersAreWelded(void) {
   mesh_free(m);
 }
 
+/* issue 16: through OpenMesh's reader these loaded, with coordinates that changed from run to run */
+static void asciiStlGarbageCoordinatesAreRefused(void) {
+  check_load_fails(write_text("n.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex nan 0 0\nvertex 1 0 0\n"
+                                       "vertex 0 1 0\nendloop\nendfacet\nendsolid x\n"),
+                   "line 4: vertex coordinate is not a finite number ('nan')");
+  check_load_fails(write_text("two.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 1 0\nvertex 1 0 0\n"
+                                         "vertex 0 1 0\nendloop\nendfacet\nendsolid x\n"),
+                   "line 4: a vertex needs 3 numbers, not 2 ('vertex 1 0')");
+}
+
 static void unitsScaleCoordinates(void) {
   unsigned char buf[84 + 100];
   size_t n = binary_stl(buf, "metres", two_triangles, 2);
@@ -520,6 +530,7 @@ int main(void) {
   RUN(binaryStlWithSolidHeaderIsBinary);
   RUN(binaryStlCornersAreWelded);
   RUN(asciiStlCornersAreWelded);
+  RUN(asciiStlGarbageCoordinatesAreRefused);
   RUN(unitsScaleCoordinates);
   RUN(objPolygonsAreFans);
   RUN(nonManifoldFacesAreKept);

@@ -1,5 +1,7 @@
 /* test_mesh_stl: the binary STL reader (its corners welded into shared vertices, block after block, and a
- * file cut short refused), and the weld that merges bit-identical vertices (-0 with +0, nothing nearer). */
+ * file cut short refused), the ASCII STL reader (what it builds from valid text, and how it names what it
+ * refuses: the line and the words), and the weld that merges bit-identical vertices (-0 with +0, nothing
+ * nearer). */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -115,10 +117,165 @@ static void weldMergesBitIdenticalVerticesOnly(void) {
   mesh_free(m);
 }
 
+static char problem[BL_ERRLEN];
+
+static mesh_t *read_text(const char *text) {
+  FILE *f = fmemopen((void *)text, strlen(text), "r");
+  problem[0] = '\0';
+  mesh_t *m = f ? stl_read_ascii(f, strlen(text), problem) : NULL;
+  if (f) fclose(f);
+  return m;
+}
+
+static void check_refused(const char *text, const char *expected) {
+  mesh_t *m = read_text(text);
+  CHECK(m == NULL);
+  CHECK(strcmp(problem, expected) == 0);
+  if (strcmp(problem, expected) != 0) fprintf(stderr, "  got      %s\n  expected %s\n", problem, expected);
+  mesh_free(m);
+}
+
+#define FACET(a, b, c) "facet normal 0 0 1\n outer loop\n  vertex " a "\n  vertex " b "\n  vertex " c \
+                       "\n endloop\nendfacet\n"
+
+static void asciiVerticesComeInTheOrderOfFirstOccurrence(void) {
+  mesh_t *m = read_text("solid t\n" FACET("0 0 0", "1 0 0", "0 1 0") FACET("1 0 0", "1 1 0", "0 1 0")
+                        "endsolid t\n");
+  CHECK(m && m->nvertices == 4 && m->nfaces == 2);
+  if (!m) return;
+  const double v[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+  const uint32_t f[] = {0, 1, 2, 1, 3, 2};
+  CHECK(memcmp(m->vertices, v, sizeof v) == 0);
+  CHECK(memcmp(m->faces, f, sizeof f) == 0);
+  mesh_free(m);
+}
+
+static void asciiCoordinatesAreFloats(void) {
+  mesh_t *m = read_text("solid t\n" FACET("0.1 -2.5e-3 1E2", "1 0 0", "0 1 0") "endsolid t\n");
+  CHECK(m != NULL);
+  if (!m) return;
+  CHECK(m->vertices[0] == (double)0.1f && m->vertices[1] == (double)-2.5e-3f && m->vertices[2] == 100);
+  mesh_free(m);
+}
+
+static void asciiMinusZeroIsWeldedWithZero(void) {
+  mesh_t *m = read_text("solid t\n" FACET("0 0 0", "1 0 0", "0 1 0") FACET("-0 0 0", "0 1 0", "0 0 1")
+                        "endsolid t\n");
+  CHECK(m && m->nvertices == 4);
+  mesh_free(m);
+}
+
+static void asciiAcceptsCaseIndentationCrlfAndSeveralSolids(void) {
+  mesh_t *m = read_text("SOLID one\r\n\r\n\tFACET NORMAL 0 0 1\r\n OUTER LOOP\r\nVERTEX 0 0 0\r\nVertex 1 0 0\r\n"
+                        "vertex 0 1 0\r\nENDLOOP\r\nEndFacet\r\nENDSOLID one\r\n"
+                        "solid two\n" FACET("0 0 1", "1 0 1", "0 1 1") "endsolid\n\n");
+  CHECK(m && m->nvertices == 6 && m->nfaces == 2);
+  mesh_free(m);
+}
+
+static void asciiNormalMayBeAnyNumbers(void) {
+  mesh_t *m = read_text("solid t\nfacet normal nan -nan inf\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n"
+                        "  vertex 0 1 0\n endloop\nendfacet\nendsolid\n");
+  CHECK(m && m->nfaces == 1);
+  mesh_free(m);
+  check_refused("solid t\nfacet normal 0 0\n outer loop\n", "line 2: a facet normal needs 3 numbers ('facet normal 0 0')");
+  check_refused("solid t\nfacet normal 0 0 x\n", "line 2: a facet normal needs 3 numbers ('facet normal 0 0 x')");
+}
+
+/* like binary STL: a facet whose corners coincide is kept, for mesh_check to report */
+static void asciiDegenerateFacetIsKept(void) {
+  mesh_t *m = read_text("solid t\n" FACET("0 0 0", "0 0 0", "0 1 0") "endsolid\n");
+  CHECK(m && m->nvertices == 2 && m->nfaces == 1);
+  mesh_free(m);
+}
+
+static void asciiEmptySolidHasNoFaces(void) {
+  mesh_t *m = read_text("solid empty\nendsolid empty\n");
+  CHECK(m && m->nvertices == 0 && m->nfaces == 0);
+  mesh_free(m);
+}
+
+/* issue 16: these loaded with uninitialised coordinates through OpenMesh's reader */
+static void asciiCoordinateMustBeAFiniteNumber(void) {
+  check_refused("solid x\nfacet normal 0 0 1\nouter loop\nvertex nan 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+                "endloop\nendfacet\nendsolid x\n",
+                "line 4: vertex coordinate is not a finite number ('nan')");
+  check_refused("solid x\n" FACET("0 0 0", "1 -inf 0", "0 1 0"), "line 5: vertex coordinate is not a finite number ('-inf')");
+  check_refused("solid x\n" FACET("0 0 0", "1 0 0", "0 1 1e999"), "line 6: vertex coordinate is too large for a float ('1e999')");
+  check_refused("solid x\n" FACET("1e39 0 0", "1 0 0", "0 1 0"), "line 4: vertex coordinate is too large for a float ('1e39')");
+  check_refused("solid x\n" FACET("0 0 abc", "1 0 0", "0 1 0"), "line 4: vertex coordinate is not a number ('abc')");
+  check_refused("solid x\n" FACET("0x1p3 0 0", "1 0 0", "0 1 0"), "line 4: vertex coordinate is not a number ('0x1p3')");
+}
+
+static void asciiVertexNeedsThreeNumbers(void) {
+  check_refused("solid x\n" FACET("1 0", "1 0 0", "0 1 0"), "line 4: a vertex needs 3 numbers, not 2 ('vertex 1 0')");
+  check_refused("solid x\n" FACET("1 0 0 1", "1 0 0", "0 1 0"),
+                "line 4: a vertex needs 3 numbers, not 4 ('vertex 1 0 0 1')");
+}
+
+static void asciiFacetsAreTriangles(void) {
+  check_refused("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n",
+                "line 6: a facet of 2 vertices (STL facets are triangles)");
+  check_refused("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+                "vertex 1 1 0\nendloop\n",
+                "line 7: a facet of more than 3 vertices (STL facets are triangles)");
+}
+
+static void asciiKeywordsInTheirPlace(void) {
+  check_refused("solid x\nfacet normal 0 0 1\nvertex 0 0 0\n", "line 3: expected 'outer loop', found 'vertex 0 0 0'");
+  check_refused("solid x\nfacet normal 0 0 1\nouter\n", "line 3: expected 'outer loop', found 'outer'");
+  check_refused("solid x\nfacet normal 0 0 1\nouter loop\nendfacet\n", "line 4: expected 'vertex', found 'endfacet'");
+  check_refused("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendfacet\n",
+                "line 7: expected 'endloop', found 'endfacet'");
+  check_refused("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
+                "endsolid\n",
+                "line 8: expected 'endfacet', found 'endsolid'");
+  check_refused("solid x\nvertex 0 0 0\n", "line 2: expected 'facet normal' or 'endsolid', found 'vertex 0 0 0'");
+  check_refused("solid x\nendsolid x\njunk after the end of a solid\n",
+                "line 3: expected 'solid', found 'junk after the end of a solid'");
+  check_refused("solidx\nendsolid\n", "line 1: expected 'solid', found 'solidx'");
+}
+
+static void asciiLongLinesAreCutInMessages(void) {
+  check_refused("solid x\nfacet normal 0 0 1\nouter loop and a great deal more that nobody needs to read\n",
+                "line 3: expected 'outer loop', found 'outer loop and a great deal more that no'");
+}
+
+static void asciiFileCutShort(void) {
+  check_refused("solid x\n" FACET("0 0 0", "1 0 0", "0 1 0"), "the file ends before 'endsolid'");
+  check_refused("solid x\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0",
+                "line 5: a vertex needs 3 numbers, not 2 ('vertex 1 0')");
+  check_refused("solid x\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n",
+                "the file ends inside a facet (line 4)");
+}
+
+static void asciiNulByteIsNotText(void) {
+  static const char text[] = "solid x\nfacet normal 0 0 1\nouter\0loop\n";
+  FILE *f = fmemopen((void *)text, sizeof text - 1, "r");
+  mesh_t *m = stl_read_ascii(f, sizeof text - 1, problem);
+  fclose(f);
+  CHECK(m == NULL);
+  CHECK(strcmp(problem, "line 3 holds a NUL byte: not a text file") == 0);
+}
+
 int main(void) {
   RUN(binaryCornersAreWeldedAcrossBlocks);
   RUN(binarySoupKeepsEveryCorner);
   RUN(binaryCutShortIsRefused);
   RUN(weldMergesBitIdenticalVerticesOnly);
+  RUN(asciiVerticesComeInTheOrderOfFirstOccurrence);
+  RUN(asciiCoordinatesAreFloats);
+  RUN(asciiMinusZeroIsWeldedWithZero);
+  RUN(asciiAcceptsCaseIndentationCrlfAndSeveralSolids);
+  RUN(asciiNormalMayBeAnyNumbers);
+  RUN(asciiDegenerateFacetIsKept);
+  RUN(asciiEmptySolidHasNoFaces);
+  RUN(asciiCoordinateMustBeAFiniteNumber);
+  RUN(asciiVertexNeedsThreeNumbers);
+  RUN(asciiFacetsAreTriangles);
+  RUN(asciiKeywordsInTheirPlace);
+  RUN(asciiLongLinesAreCutInMessages);
+  RUN(asciiFileCutShort);
+  RUN(asciiNulByteIsNotText);
   return TEST_SUMMARY();
 }
