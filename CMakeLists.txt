@@ -30,6 +30,13 @@ function(bonelab_target_options target)
                            -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  # The fuzz build (build-fuzz): every target of ours gets libFuzzer's coverage and the sanitizers, so that
+  # tests/fuzz links the core library itself rather than a list of its sources that rots.
+  if(BONELAB_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                           -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
 endfunction()
 
 find_package(PkgConfig REQUIRED)
