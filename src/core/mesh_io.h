@@ -32,12 +32,16 @@
  *   PLY header line 6 is not understood ('propert] float z') | PLY header has no format line
  *   PLY header declares -5 vertices | PLY header declares 4000000000 faces, more than 120 bytes can hold
  *   PLY file ends after 2 of 6 vertices | PLY face 3 has fewer values than the header declares (and more,
- *   a value that is not a float, a list of 4000000000 values, more than the file holds)
+ *   a list of 4000000000 values, more than the file holds)
+ *   PLY vertex 1: x is too large for a float ('1e300') | PLY vertex 2: y is not a number ('0x1p3') (a value
+ *   is also "not a finite number", "not an integer", "out of the range of a uchar"; numbers: decimal.h)
  *   not an OFF file (it does not start with 'OFF') | OFF header declares three vertices
  *   OFF header declares 4000000000 vertices, more than 120 bytes can hold | OFF comments are not supported
  *   OFF file ends after 1 of 2 faces | OFF face 2 (line 9) is not 3 vertex numbers
+ *   OFF vertex 1 (line 3): a coordinate is too large for a float ('1e308') (or a normal; not a number, ...)
  *   binary OFF files are not supported (save it as ASCII OFF, PLY or STL)
- *   OBJ line 4: a vertex needs 3 numbers | OBJ line 9: a face corner needs a vertex number ('/2')
+ *   OBJ line 4: a vertex needs 3 numbers | OBJ line 4: vertex coordinate is not a number ('0x1p3')
+ *   OBJ line 9: a face corner needs a vertex number ('/2')
  *   the file declares more vertices than it can hold        (met while parsing, beyond the file's size)
  *   not a valid PLY file (openmesh's first message)          (the parser gave up; likewise STL, OBJ, OFF)
  *   face 3 refers to vertex 10, but there are 4 vertices     (triangles after fan triangulation, 1-based)

@@ -13,6 +13,8 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
+#include "decimal.h"
+
 /* ---- STL ---- */
 
 static uint32_t le_u32(const unsigned char *b) {
@@ -58,8 +60,6 @@ int precheck_stl(const char *head, size_t nhead, size_t size, int *binary, uint3
              (unsigned long)*ntri, expected, size);
   return -1;
 }
-
-static int obj_float_ok(const char *w);
 
 /* ---- shared by PLY and OFF ---- */
 
@@ -314,22 +314,51 @@ static int ply_parse_header(const char *head, size_t nhead, size_t size, ply_hea
   return -1;
 }
 
-/* A word of an ASCII body as C++'s >> reads it into the property's type: it must be all of the word (or
- * the next read starts in its middle) and in range (or the stream fails). */
-static int ply_word_ok(const char *w, const ply_type_t *t, double *value) {
+/* The type as which OpenMesh's ASCII reader reads a property of an element with >>, which may not be the
+ * header's: vertex coordinates, normals and texture coordinates go into floats whatever their type
+ * (so a double 1e300 fails the stream), colours into ints unless they are floats (so a double 0.5 is
+ * read as 0, and ".5" as the next value). Everything else as the header declares it. */
+static const ply_type_t *ply_read_as(const ply_element_t *e, const ply_property_t *p) {
+  static const char *const floats[] = {"x", "y", "z", "nx", "ny", "nz", "u", "v", "s", "t", "texture_u",
+                                       "texture_v", "texture_s", "texture_t"};
+  static const char *const colours[] = {"red", "green", "blue", "alpha", "diffuse_red", "diffuse_green",
+                                        "diffuse_blue", "diffuse_alpha"};
+  if (p->count || strcmp(e->name, "vertex") != 0) return p->type;
+  for (size_t i = 0; i < sizeof floats / sizeof floats[0]; i++)
+    if (word_is(p->name, p->name_len, floats[i])) return ply_type("float", 5);
+  for (size_t i = 0; i < sizeof colours / sizeof colours[0]; i++)
+    if (word_is(p->name, p->name_len, colours[i]))
+      return p->type->floating == 4 ? p->type : ply_type("int", 3);
+  return p->type;
+}
+
+/* A word of an ASCII body as C++'s >> reads it into type t: it must be all of the word (or the next read
+ * starts in its middle) and in range (or the stream fails). Returns 0, or -1 with what is wrong with it
+ * ("not a number", "too large for a float", "out of the range of a uchar") in why. */
+static int ply_word_ok(const char *w, const ply_type_t *t, double *value, char why[64]) {
+  if (t->floating) {
+    float f;
+    decimal_status_t d = t->floating == 4 ? decimal_float(w, &f) : decimal_double(w, value);
+    if (d != DECIMAL_OK) {
+      snprintf(why, 64, "%s", decimal_problem(d, t->floating == 4 ? "float" : "double"));
+      return -1;
+    }
+    if (t->floating == 4) *value = f;
+    return 0;
+  }
   char *end;
   errno = 0;
-  if (t->floating) {
-    double v = strtod(w, &end);
-    if (end == w || *end || errno || !isfinite(v)) return 0;
-    if (t->floating == 4 && v != 0 && (fabs(v) > FLT_MAX || fabs(v) < FLT_MIN)) return 0;
-    *value = v;
-    return 1;
-  }
   long long v = strtoll(w, &end, 10);
-  if (end == w || *end || errno || (double)v < t->min || (double)v > t->max) return 0;
+  if (end == w || *end) {
+    snprintf(why, 64, "not an integer");
+    return -1;
+  }
+  if (errno || (double)v < t->min || (double)v > t->max) {
+    snprintf(why, 64, "out of the range of a%s %s", t->name[0] == 'i' ? "n" : "", t->name);
+    return -1;
+  }
   *value = (double)v;
-  return 1;
+  return 0;
 }
 
 /* What the body checks collect: the values of the vertex element's scalar integer properties. */
@@ -415,10 +444,14 @@ static int ply_check_ascii(FILE *f, const ply_header_t *h, const ply_collector_t
           char saved = *p;
           *p = '\0';
           double v;
-          int ok = ply_word_ok(w, c < 0 ? pr->count : pr->type, &v);
-          if (!ok) {
-            snprintf(problem, BL_ERRLEN, "PLY %s has a value that is not a %s ('%.20s')", item,
-                     (c < 0 ? pr->count : pr->type)->name, w);
+          char why[64], as[96] = "";
+          const ply_type_t *t = c < 0 ? pr->count : ply_read_as(el, pr);
+          if (ply_word_ok(w, t, &v, why) != 0) {
+            if (t != (c < 0 ? pr->count : pr->type))
+              snprintf(as, sizeof as, ": bonelab reads %.*s as a%s %s %s", (int)pr->name_len, pr->name,
+                       t->floating ? "" : "n", t->name, t->floating ? "whatever its type" : "unless it is a float");
+            snprintf(problem, BL_ERRLEN, "PLY %s: %s%.*s is %s ('%.20s')%s", item, c < 0 ? "the count of " : "",
+                     (int)pr->name_len, pr->name, why, w, as);
             goto done;
           }
           *p = saved;
@@ -630,8 +663,6 @@ static const char *off_token(const off_scan_t *s, size_t i) {
   return p;
 }
 
-static int off_float_ok(const char *w) { return obj_float_ok(w); }
-
 static int off_unsigned_ok(const char *w, unsigned long long *v) {
   char *end;
   errno = 0;
@@ -714,11 +745,19 @@ int precheck_off(FILE *f, const char *head, size_t size, char *problem) {
       snprintf(problem, BL_ERRLEN, "OFF comments are not supported (line %zu)", s.number);
       goto done;
     }
-    int ok = s.ntok >= per_vertex;
-    for (size_t k = 0; ok && k < per_vertex; k++) ok = off_float_ok(off_token(&s, k));
-    if (!ok) {
+    if (s.ntok < per_vertex) {
       snprintf(problem, BL_ERRLEN, "OFF vertex %llu (line %zu) is not %zu numbers", i + 1, s.number, per_vertex);
       goto done;
+    }
+    for (size_t k = 0; k < per_vertex; k++) {
+      const char *w = off_token(&s, k);
+      float v;
+      decimal_status_t d = decimal_float(w, &v); /* OpenMesh reads them into floats with >> */
+      if (d != DECIMAL_OK) {
+        snprintf(problem, BL_ERRLEN, "OFF vertex %llu (line %zu): %s is %s ('%.20s')", i + 1, s.number,
+                 k < 3 ? "a coordinate" : "a normal", decimal_problem(d, "float"), w);
+        goto done;
+      }
     }
     if (colours) {
       const char *last = off_token(&s, per_vertex - 1);
@@ -775,13 +814,6 @@ done:
  * without a vertex index ("f /1/2"), silently skips a "v" line whose numbers do not parse (which shifts the
  * numbering of every later vertex), reuses the previous index when one overflows an int, and reads any file
  * an "mtllib" line names, /dev/zero included. So, line by line, as it reads them: */
-static int obj_float_ok(const char *w) {
-  char *end;
-  errno = 0;
-  double v = strtod(w, &end);
-  return end != w && *end == '\0' && !errno && isfinite(v) && fabs(v) <= FLT_MAX && (v == 0 || fabs(v) >= FLT_MIN);
-}
-
 static int obj_int_ok(const char *w, size_t len) {
   char buf[24], *end;
   if (len == 0 || len >= sizeof buf) return 0;
@@ -817,9 +849,15 @@ int precheck_obj(FILE *f, const char *path, char *problem) {
         while (*p && !isspace((unsigned char)*p)) p++;
         char saved = *p;
         *p = '\0';
-        int ok = obj_float_ok(w);
+        float v;
+        decimal_status_t d = decimal_float(w, &v); /* OpenMesh reads them into floats with >> */
+        if (d != DECIMAL_OK && w != p) {
+          snprintf(problem, BL_ERRLEN, "OBJ line %zu: vertex coordinate is %s ('%.20s')", number,
+                   decimal_problem(d, "float"), w);
+          goto done;
+        }
         *p = saved;
-        if (!ok) {
+        if (d != DECIMAL_OK) {
           snprintf(problem, BL_ERRLEN, "OBJ line %zu: a vertex needs 3 numbers", number);
           goto done;
         }

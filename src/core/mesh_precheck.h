@@ -7,12 +7,13 @@
  * files whose every element is where the header says and whose every count fits in the file:
  *   STL  binary or ASCII by size (binary when exactly 84 + 50 n bytes), truncation by size
  *   PLY  the whole header (keywords, types, counts), then the body: ASCII line by line (each element one line,
- *        as many numbers as its properties say, each parseable by C++ streams in its type's range), binary
+ *        as many numbers as its properties say, each a decimal (decimal.h) in the range of the type OpenMesh
+ *        reads it as: a float for coordinates, normals and texture coordinates, whatever the header says), binary
  *        byte by byte (list counts against the bytes left), from the offset where OpenMesh will start;
  *        on the way it keeps the integer vertex properties and the comments (label sets, mesh_ply_labels.h)
- *   OFF  the header, then ASCII bodies line by line (3 numbers a vertex, k and k integers a face); binary
+ *   OFF  the header, then ASCII bodies line by line (3 floats a vertex, k and k integers a face); binary
  *        OFF is refused
- *   OBJ  every "v" line has 3 numbers, every face corner a vertex number, an "mtllib" names a regular file
+ *   OBJ  every "v" line has 3 floats, every face corner a vertex number, an "mtllib" names a regular file
  * Each function returns 0, or -1 with a problem (no file name; mesh_io adds it) in problem[BL_ERRLEN].
  * head is the file's first nhead bytes, NUL-terminated; size is the file's size; f is the open file (its
  * position is changed). */

@@ -296,6 +296,29 @@ static void negativeCounts(void) {
                    "PLY header declares -1 faces");
 }
 
+#define PLY_HEAD(type) "ply\nformat ascii 1.0\nelement vertex 3\nproperty " type " x\nproperty " type " y\n" \
+                       "property " type " z\n"
+#define PLY_FACE "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+
+/* issue 16: a PLY double 1e300 said "no faces" and an OFF 1e308 "is not 3 numbers" (OpenMesh reads every
+ * coordinate into a float with >>, which fails beyond a float's range; test_mesh_precheck has the other
+ * cases); a value too small for a float loads, as 0 or a subnormal, as >> reads it. */
+static void textNumbersSayWhatIsWrong(void) {
+  check_load_fails(write_text("big-double.ply", PLY_HEAD("double") PLY_FACE "1e300 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                   "PLY vertex 1: x is too large for a float ('1e300'): bonelab reads x as a float whatever its type");
+  check_load_fails(write_text("big.off", "OFF\n3 1 0\n1e308 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                   "OFF vertex 1 (line 3): a coordinate is too large for a float ('1e308')");
+  const char *tiny[] = {write_text("tiny.ply", PLY_HEAD("double") PLY_FACE "1e-40 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                        write_text("tiny.off", "OFF\n3 1 0\n1e-40 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                        write_text("tiny.obj", "v 1e-40 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")};
+  for (int i = 0; i < 3; i++) {
+    char err[BL_ERRLEN];
+    mesh_t *m = mesh_load(tiny[i], NULL, err);
+    CHECK(m && m->vertices[0] == (double)1e-40f);
+    mesh_free(m);
+  }
+}
+
 static void truncatedAsciiFiles(void) {
   /* each of these must fail with a message, not hang, not crash */
   const char *cases[][2] = {
@@ -547,6 +570,7 @@ int main(void) {
   RUN(noFaces);
   RUN(hugeCounts);
   RUN(negativeCounts);
+  RUN(textNumbersSayWhatIsWrong);
   RUN(truncatedAsciiFiles);
   RUN(saveErrors);
   RUN(plyFieldIsPropertyAndColour);

@@ -145,7 +145,46 @@ static void plyAsciiBodyDamageIsRefused(void) {
   CHECK_CONTAINS(problem, "PLY vertex 2 has more values than the header declares");
   snprintf(text, sizeof text, "%s0 0 0\n1 zero 0\n0 1 0\n", header);
   CHECK(ply(text, problem) == -1);
-  CHECK_CONTAINS(problem, "PLY vertex 2 has a value that is not a float ('zero')");
+  CHECK_CONTAINS(problem, "PLY vertex 2: y is not a number ('zero')");
+}
+
+/* issue 16: OpenMesh reads coordinates, normals and texture coordinates into floats with >> whatever their
+ * type, colours into ints unless they are floats; >> fails beyond the type's range (and the stream with it),
+ * and stops at the x of a hex float, so that the rest is read as the next value. Words are checked as that. */
+static void plyNumbersAreCheckedAsOpenMeshReadsThem(void) {
+  const char *cases[][2] = {
+      {"property double x\nproperty double y\nproperty double z\nend_header\n1e300 0 0\n",
+       "PLY vertex 1: x is too large for a float ('1e300'): bonelab reads x as a float whatever its type"},
+      {"property float x\nproperty float y\nproperty float z\nend_header\n1 1e39 0\n",
+       "PLY vertex 1: y is too large for a float ('1e39')"},
+      {"property float x\nproperty float y\nproperty float z\nend_header\n0x1p3 0 0\n",
+       "PLY vertex 1: x is not a number ('0x1p3')"},
+      {"property float x\nproperty float y\nproperty float z\nend_header\n0 nan 0\n",
+       "PLY vertex 1: y is not a finite number ('nan')"},
+      {"property double x\nproperty double y\nproperty double z\nproperty double nx\nend_header\n0 0 0 1e300\n",
+       "PLY vertex 1: nx is too large for a float ('1e300'): bonelab reads nx as a float whatever its type"},
+      {"property float x\nproperty float y\nproperty float z\nproperty double red\nend_header\n0 0 0 0.5\n",
+       "PLY vertex 1: red is not an integer ('0.5'): bonelab reads red as an int unless it is a float"},
+      {"property float x\nproperty float y\nproperty float z\nproperty uchar part\nend_header\n0 0 0 300\n",
+       "PLY vertex 1: part is out of the range of a uchar ('300')"},
+      {"property float x\nproperty float y\nproperty float z\nelement face 1\n"
+       "property list uchar int vertex_indices\nend_header\n0 0 0\n3 0 0 1.5\n",
+       "PLY face 1: vertex_indices is not an integer ('1.5')"},
+      {"property float x\nproperty float y\nproperty float z\nelement face 1\n"
+       "property list uchar int vertex_indices\nend_header\n0 0 0\n300 0 0 0\n",
+       "PLY face 1: the count of vertex_indices is out of the range of a uchar ('300')"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char text[1024], problem[BL_ERRLEN] = "";
+    snprintf(text, sizeof text, "ply\nformat ascii 1.0\nelement vertex 1\n%s", cases[i][0]);
+    CHECK(ply(text, problem) == -1);
+    CHECK(strcmp(problem, cases[i][1]) == 0);
+    if (strcmp(problem, cases[i][1]) != 0) fprintf(stderr, "  got      %s\n  expected %s\n", problem, cases[i][1]);
+  }
+  /* a double property that OpenMesh keeps as a double may hold one; a subnormal float is a float */
+  char problem[BL_ERRLEN] = "";
+  CHECK(ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+            "property double quality\nend_header\n1e-40 0 0 1e300\n", problem) == 0);
 }
 
 /* Binary elements that run past the end of the file: fixed-size ones by their size, lists by their counts. */
@@ -197,6 +236,18 @@ static void offAsciiPassesAndDamageIsRefused(void) {
   CHECK_CONTAINS(problem, "OFF file ends after 1 of 2 faces");
 }
 
+/* issue 16: a coordinate beyond a float was "not 3 numbers", a hex float passed and misled OpenMesh */
+static void offNumbersAreFloats(void) {
+  char problem[BL_ERRLEN] = "";
+  CHECK(off("OFF\n3 1 0\n1e308 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", problem) == -1);
+  CHECK(strcmp(problem, "OFF vertex 1 (line 3): a coordinate is too large for a float ('1e308')") == 0);
+  CHECK(off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 0x1p3 0\n3 0 1 2\n", problem) == -1);
+  CHECK(strcmp(problem, "OFF vertex 3 (line 5): a coordinate is not a number ('0x1p3')") == 0);
+  CHECK(off("NOFF\n3 1 0\n0 0 0 0 0 nan\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n", problem) == -1);
+  CHECK(strcmp(problem, "OFF vertex 1 (line 3): a normal is not a finite number ('nan')") == 0);
+  CHECK(off("OFF\n3 1 0\n1e-40 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", problem) == 0);
+}
+
 /* ---- OBJ ---- */
 
 static void objPassesAndDamageIsRefused(void) {
@@ -204,6 +255,11 @@ static void objPassesAndDamageIsRefused(void) {
   CHECK(obj("# a triangle\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n", problem) == 0);
   CHECK(obj("v 0 0 0\nv 1 0\n", problem) == -1);
   CHECK_CONTAINS(problem, "OBJ line 2: a vertex needs 3 numbers");
+  CHECK(obj("v 1e300 0 0\n", problem) == -1);
+  CHECK_CONTAINS(problem, "OBJ line 1: vertex coordinate is too large for a float ('1e300')");
+  CHECK(obj("v 0 0x1p3 0\n", problem) == -1);
+  CHECK_CONTAINS(problem, "OBJ line 1: vertex coordinate is not a number ('0x1p3')");
+  CHECK(obj("v 0 0 1e-40\n", problem) == 0);
   CHECK(obj("v 0 0 0\nf 1 x 3\n", problem) == -1);
   CHECK_CONTAINS(problem, "OBJ line 2: a face corner needs a vertex number ('x')");
   static const char nul[] = "v 0 0 0\nv 1\0 0 0\n";
@@ -274,8 +330,10 @@ int main(void) {
   RUN(plyAsciiTrianglePasses);
   RUN(plyHeaderDamageIsRefused);
   RUN(plyAsciiBodyDamageIsRefused);
+  RUN(plyNumbersAreCheckedAsOpenMeshReadsThem);
   RUN(plyBinaryListPastTheEndIsRefused);
   RUN(offAsciiPassesAndDamageIsRefused);
+  RUN(offNumbersAreFloats);
   RUN(objPassesAndDamageIsRefused);
   RUN(objMaterialLibraryMustBeARegularFile);
   RUN(plyKeepsIntegerVertexPropertiesBesideLists);
