@@ -7,6 +7,7 @@
 #include <malloc.h>
 #endif
 #include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -128,8 +129,20 @@ static void check_stdout(void) {
   _exit(EXIT_FAILURE);
 }
 
+/* A write past the file size limit (ulimit -f) raises SIGXFSZ, whose default ends the process at once: no
+ * message, no cleanup, a temporary file left beside the result. Ignored, the write fails with EFBIG ("file
+ * too large") and takes the path of every other write error: the atomic writers remove their temporary
+ * file and report it. An ignored signal stays ignored across fork and exec, so the experiment's workers
+ * (this same program) and any other process started from a script have it ignored too. */
+static void ignore_file_size_signal(void) {
+#ifdef SIGXFSZ
+  signal(SIGXFSZ, SIG_IGN);
+#endif
+}
+
 int main(int argc, char **argv) {
   keep_freed_memory();
+  ignore_file_size_signal();
   atexit(check_stdout);
   lua_State *L = luaL_newstate();
   if (L == NULL) {

@@ -7,7 +7,8 @@
  * the extension (OpenMesh) ask for dir/.name.XXXXXX.ext instead. It is synced to disk and renamed over the
  * destination, and the folder is synced. After a write error (a full disk), a kill or a power loss the
  * destination is the old file or the new one, never a partial one, and no temporary file is left behind
- * by an error.
+ * by an error. A file size limit (ulimit -f) is such an error ("file too large") only if SIGXFSZ is
+ * ignored, as the bonelab program does (main.c); by default the signal ends the process mid-write.
  *
  * A destination that exists and is not a regular file (a device such as /dev/null or /dev/full, a FIFO, a
  * folder) is refused: a rename would replace it, even a device, for a program run as root. */

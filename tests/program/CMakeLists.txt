@@ -34,3 +34,5 @@ add_test(NAME program/paper1_scripts
          COMMAND sh ${PROGRAM_TESTS}/paper1_scripts_test.sh $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR})
 add_test(NAME program/interrupt COMMAND sh ${PROGRAM_TESTS}/interrupt_test.sh $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(program/interrupt PROPERTIES TIMEOUT 300)
+add_test(NAME program/file_size_limit
+         COMMAND sh ${PROGRAM_TESTS}/file_size_limit_test.sh $<TARGET_FILE:bonelab>)
