@@ -527,6 +527,11 @@ end
 local function load_model(path, f)
   local r = reader(path, f)
   local head = r.next()
+  -- a model moved through a text conversion (a Windows editor, FTP in ASCII mode) is otherwise intact
+  if head and head:sub(-1) == "\r" then
+    r.fail("ends in CR LF, a Windows line end: the file was converted as text on its way "
+           .. "(a bonelab model's lines end in LF; dos2unix converts it back)")
+  end
   local version = head and head:sub(1, #model.FORMAT + 1) == model.FORMAT .. " " and head:sub(#model.FORMAT + 2):match("^(%d+)$")
   if not version then r.fail("not a bonelab model (the first line is not '" .. model.FORMAT .. " <version>')") end
   if tonumber(version) ~= model.VERSION then

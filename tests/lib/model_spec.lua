@@ -100,6 +100,13 @@ do -- save and load: the same predictions without the training data
   g:write("solid x\n")
   g:close()
   helper.checkfail("not a bonelab model", model.load(dir .. "/bad.model"))
+  -- issue 16: a model converted to CR LF line ends was "not a bonelab model"
+  g = assert(io.open(dir .. "/crlf.model", "wb"))
+  g:write((assert(io.open(path, "rb")):read("a"):gsub("\n", "\r\n")))
+  g:close()
+  helper.checkfail("cannot load model '" .. dir .. "/crlf.model': line 1: ends in CR LF, a Windows line end: "
+                   .. "the file was converted as text on its way (a bonelab model's lines end in LF; "
+                   .. "dos2unix converts it back)", model.load(dir .. "/crlf.model"))
   -- a truncated file
   local whole = assert(io.open(path)):read("a")
   g = assert(io.open(dir .. "/cut.model", "w"))
