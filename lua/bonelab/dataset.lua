@@ -169,9 +169,11 @@ local function read_params(path)
         for c = 2, #header do
           if row[c] and row[c] ~= "" then
             local v = tonumber(row[c])
-            if not v then
+            -- tonumber reads 1e999 as inf, which no measurement is
+            local why = not v and "not a number" or (v ~= v or v == math.huge or v == -math.huge) and "not a finite number"
+            if why then
               f:close()
-              return nil, string.format("%s:%d: column '%s' is not a number ('%s')", path, lineno, header[c], row[c])
+              return nil, string.format("%s:%d: column '%s' is %s ('%s')", path, lineno, header[c], why, row[c])
             end
             p[header[c]] = v
           end

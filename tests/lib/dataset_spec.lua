@@ -60,6 +60,11 @@ local bad = io.open(empty .. "/params.csv", "w")
 bad:write("name,length\n", "x,long\n")
 bad:close()
 helper.checkfail("column 'length' is not a number ('long')", dataset.load(empty))
+-- issue 16: 1e999 was read as inf
+bad = io.open(empty .. "/params.csv", "w")
+bad:write("name,length,width\n", "x,1e999,2\n")
+bad:close()
+helper.checkfail(empty .. "/params.csv:2: column 'length' is not a finite number ('1e999')", dataset.load(empty))
 helper.checkerr("directory name expected", dataset.load, 42)
 -- options are checked before any file is read: a folder without scans returned "no scans" for them
 helper.checkerr("bad argument #2 to 'load' (unknown option 'bogus' (known: units))", dataset.load, empty, {bogus = 1})
