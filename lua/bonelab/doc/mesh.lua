@@ -17,7 +17,9 @@ or a <close> variable; a closed mesh raises "attempt to use a closed mesh".]],
 Reads STL (ASCII or binary; a binary file whose header starts with "solid" is still read as binary, the
 size decides), PLY (ASCII or binary), OBJ (polygons are triangulated), OFF, and .blm, bonelab's own
 binary mesh with exact double coordinates (the meshes/ of every results folder). The format is chosen by
-the extension. Duplicate STL corners are welded into shared vertices. units converts to millimetres
+the extension. Duplicate STL corners are welded into shared vertices. An ASCII STL is read strictly (solid,
+facet normal, outer loop, three vertex lines of three finite numbers, endloop, endfacet, endsolid), and a
+problem names its line. units converts to millimetres
 (default "mm": no change). Fails, returning nil and "cannot load mesh 'path': problem", on a missing or
 empty file, an unknown extension, a truncated binary STL, garbage, indices out of range, NaN or infinite
 coordinates, or a file without faces. A PLY file's integer vertex properties (but colours) become label
