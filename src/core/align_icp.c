@@ -34,6 +34,7 @@ typedef struct work {
   const mesh_t *fixed;
   const double *fnormals;  /* fixed's vertex normals */
   double size;             /* sqrt of the trace of the fixed surface's covariance: mm */
+  double moving_size;      /* the same of the moving surface, in its own units */
   size_t n;
   const double *src;       /* n by 3 sample points of moving */
   double *x, *q, *nq, *d, *sorted; /* n by 3, n by 3, n by 3, n, n */
@@ -88,7 +89,50 @@ static size_t correspond(work_t *w, const double T[16], double trim, double *rms
   return k;
 }
 
-/* ICP from T (updated in place) for at most maxit iterations; returns the iterations done, or -1. */
+/* The uniform scale of a similarity transform: the cube root of its determinant's magnitude. */
+static double transform_scale(const double T[16]) { return cbrt(fabs(vec3_triple(T, T + 4, T + 8))); }
+
+/* How far the kept correspondences may be, in RMS, before ICP is said to diverge, in sizes of the two
+ * meshes; and by what factor the scale may change (align_icp.h says why). */
+enum { DIVERGED_SIZES = 10, DIVERGED_SCALE = 10 };
+
+/* The correspondences at T (correspond's results), unless ICP has diverged there: T is not finite, its
+ * scale is DIVERGED_SCALE times larger or smaller than s0, or the kept correspondences' RMS distance is
+ * beyond DIVERGED_SIZES times the sizes of the meshes. Returns the kept count, or 0 with why in err. *least
+ * is the least RMS distance so far, updated. */
+static size_t assess(work_t *w, const double T[16], double trim, double s0, double *least, double *rms,
+                     double *rms_all, double *median, char err[BL_ERRLEN]) {
+  for (int i = 0; i < 12; i++) {
+    if (!isfinite(T[i])) {
+      snprintf(err, BL_ERRLEN, "its transform is not finite");
+      return 0;
+    }
+  }
+  double s = transform_scale(T);
+  if (!(s >= s0 / DIVERGED_SCALE && s <= DIVERGED_SCALE * s0)) {
+    snprintf(err, BL_ERRLEN, "its scale went from %.3g to %.3g", s0, s);
+    return 0;
+  }
+  size_t k = correspond(w, T, trim, rms, rms_all, median);
+  if (!(*rms <= DIVERGED_SIZES * (w->size + s * w->moving_size))) {
+    if (*least == INFINITY)
+      snprintf(err, BL_ERRLEN, "the RMS distance of its kept correspondences is %.3g mm at the start, more than "
+               "%d times the size of the meshes", *rms, DIVERGED_SIZES);
+    else
+      snprintf(err, BL_ERRLEN, "the RMS distance of its kept correspondences grew from %.3g to %.3g mm, more "
+               "than %d times the size of the meshes (a moving mesh that is flat, thin or a few triangles does "
+               "not pin its position)", *least, *rms, DIVERGED_SIZES);
+    return 0;
+  }
+  *least = fmin(*least, *rms);
+  return k;
+}
+
+/* run's result when ICP diverges */
+enum { ICP_DIVERGED = -2 };
+
+/* ICP from T (updated in place) for at most maxit iterations; returns the iterations done, -1 on a failure,
+ * or ICP_DIVERGED (why in err). */
 static int run(work_t *w, double T[16], const align_icp_options_t *o, int maxit, double *rms, double *rms_all,
                char err[BL_ERRLEN]) {
   icp_solver_options_t so;
@@ -96,10 +140,11 @@ static int run(work_t *w, double T[16], const align_icp_options_t *o, int maxit,
   so.scale = o->scale;
   so.max_iterations = 10;
   so.threads = o->threads;
+  double s0 = transform_scale(T), least = INFINITY, med;
   int it = 0;
   for (; it < maxit; it++) {
-    double med;
-    size_t k = correspond(w, T, o->trim, rms, rms_all, &med);
+    size_t k = assess(w, T, o->trim, s0, &least, rms, rms_all, &med, err);
+    if (!k) return ICP_DIVERGED;
     icp_problem_t p = {.n = k, .points = w->x, .targets = w->q, .normals = w->nq, .weights = NULL};
     for (size_t i = 0; i < k; i++)
       for (int a = 0; a < 3; a++) p.centre[a] += w->x[3 * i + a] / (double)k;
@@ -121,9 +166,15 @@ static int run(work_t *w, double T[16], const align_icp_options_t *o, int maxit,
       break;
     }
   }
-  double med;
-  correspond(w, T, o->trim, rms, rms_all, &med);
-  return it;
+  return assess(w, T, o->trim, s0, &least, rms, rms_all, &med, err) ? it : ICP_DIVERGED;
+}
+
+/* The message of a divergence: where ("from every start", or "" for the refinement) and why. */
+static int diverges(char err[BL_ERRLEN], const char *where, const char *why) {
+  char reason[BL_ERRLEN];
+  snprintf(reason, sizeof reason, "%s", why);
+  snprintf(err, BL_ERRLEN, "icp diverges%s%s: %.400s", *where ? " " : "", where, reason);
+  return -1;
 }
 
 /* n area-uniform points of m (seed 1), from the arena. */
@@ -168,8 +219,7 @@ static double backward_rms(const double T[16], const double *fixed_pts, size_t n
   if (keep < 1) keep = 1;
   double ss = 0;
   for (size_t i = 0; i < keep; i++) ss += dist[i] * dist[i];
-  double scale = cbrt(fabs(vec3_triple(T, T + 4, T + 8)));
-  return scale * sqrt(ss / (double)keep);
+  return transform_scale(T) * sqrt(ss / (double)keep);
 }
 
 static int check_options(const align_icp_options_t *o, char err[BL_ERRLEN]) {
@@ -211,6 +261,7 @@ typedef struct choice {
   int starts_it[4];
   double rms, rms_all;  /* after the refinement */
   int it;               /* refinement iterations */
+  char why[BL_ERRLEN];  /* why the last run that diverged did (a start that diverges is not chosen) */
 } choice_t;
 
 /* Coarse ICP from every PCA start the options allow (on w's coarse points); the proper start with the least
@@ -239,7 +290,13 @@ static int coarse_starts(work_t *w, const align_icp_options_t *o, const align_fr
     align_mat_mul(F, Pm, T);
     align_mat_mul(Pfi, T, T);
     int it = run(w, T, o, o->coarse_iterations, &rms, &rms_all, err);
-    if (it < 0) return -1;
+    if (it == ICP_DIVERGED) { /* this start is out (its RMS infinite); the others may do */
+      snprintf(c->why, sizeof c->why, "%s", err);
+      rms = INFINITY;
+      it = 0;
+    } else if (it < 0) {
+      return -1;
+    }
     r->start_rms[st] = rms;
     r->tried[st] = 1;
     r->nstarts++;
@@ -293,6 +350,10 @@ static int refine_candidates(work_t *w, arena_t *a, const mesh_t *moving, const 
     double T[16], rms, all;
     memcpy(T, c->starts[st], sizeof T);
     int k = run(w, T, o, o->max_iterations, &rms, &all, err);
+    if (k == ICP_DIVERGED) {
+      snprintf(c->why, sizeof c->why, "%s", err);
+      continue;
+    }
     if (k < 0) goto done;
     double back = backward_rms(T, fixed_pts, o->samples, mix, o->trim, buf, dist);
     double score = rms * rms + back * back;
@@ -306,7 +367,7 @@ static int refine_candidates(work_t *w, arena_t *a, const mesh_t *moving, const 
       c->it = k;
     }
   }
-  status = 0;
+  status = best_score < INFINITY ? 0 : diverges(err, "from every start", c->why);
 done:
   mesh_free(moving_copy);
   return status;
@@ -320,6 +381,7 @@ static int refine(work_t *w, arena_t *a, const mesh_t *moving, const mesh_t *fix
     for (int st = 0; st < 4; st++) ncand += candidate(r, o, c, st);
   if (ncand > 1) return refine_candidates(w, a, moving, fixed, o, r, c, err);
   c->it = run(w, c->T, o, o->max_iterations, &c->rms, &c->rms_all, err);
+  if (c->it == ICP_DIVERGED) return diverges(err, "", err);
   return c->it < 0 ? -1 : 0;
 }
 
@@ -331,6 +393,7 @@ int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o,
   work_t w = {0};
   w.fixed = fixed;
   w.size = sqrt(ff.variance[0] + ff.variance[1] + ff.variance[2]);
+  w.moving_size = sqrt(fm.variance[0] + fm.variance[1] + fm.variance[2]);
   char sub[BL_ERRLEN];
   w.ix = closest_index_get(fixed, CLOSEST_FACES, sub);
   if (!w.ix) {
@@ -354,6 +417,9 @@ int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o,
   } else if (work_points(&w, &a, coarse, o->coarse_samples, err) != 0 ||
              coarse_starts(&w, o, &fm, &ff, r, &c, err) != 0) {
     goto done;
+  } else if (c.start < 0) {
+    diverges(err, "from every start", c.why);
+    goto done;
   }
   if (work_points(&w, &a, fine, o->samples, err) != 0 || refine(&w, &a, moving, fixed, o, r, &c, err) != 0)
     goto done;
@@ -362,9 +428,8 @@ int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o,
   r->rms_all = c.rms_all;
   r->iterations = c.start_it + c.it;
   r->start = c.start;
-  double det = vec3_triple(c.T, c.T + 4, c.T + 8);
-  r->mirrored = det < 0;
-  r->scale = cbrt(fabs(det));
+  r->mirrored = vec3_triple(c.T, c.T + 4, c.T + 8) < 0;
+  r->scale = transform_scale(c.T);
   status = 0;
 done:
   arena_free(&a);

@@ -15,7 +15,19 @@
  * mm) or `max_iterations`; when several proper starts are within `ambiguity` of the best coarse RMS (a
  * nearly symmetric bone), each is refined and the one with the least sum of squared forward and backward
  * trimmed RMS wins (backward: the fixed surface's samples to the placed moving surface). A reflected start wins only when its coarse RMS is below (1 - mirror_margin) times
- * the best proper one: a nearly symmetric bone is not mirrored by chance. */
+ * the best proper one: a nearly symmetric bone is not mirrored by chance.
+ *
+ * Divergence: a moving surface that does not pin the point-to-plane step (flat, thin, a few triangles: three
+ * fins on one edge) lets its free directions take steps that grow without bound, and each iteration gets
+ * slower as the points leave the fixed surface (issue 16: 81 s and an RMS of 3e18 mm). A run diverges when
+ * the RMS distance of its kept correspondences exceeds 10 times the sum of the sizes of the two meshes (the
+ * sqrt of the trace of each surface's covariance, the moving one at the current scale: no alignment, good or
+ * bad, puts the points there, since every start puts the centres together), when its transform is not
+ * finite, or when its scale changes tenfold. A start whose coarse run diverges is out (its start_rms is
+ * infinite) and the others compete; when every start or the refinement diverges, align_icp fails with
+ * "icp diverges[ from every start]: <why>". An error rather than the best transform seen: the points moved
+ * off because the step is not determined, and a transform of a small RMS found on the way is one of many
+ * equally good ones, not an alignment. */
 #ifndef BONELAB_ALIGN_ICP_H
 #define BONELAB_ALIGN_ICP_H
 
@@ -57,14 +69,14 @@ typedef struct align_icp_result {
   int start;              /* 0-3: proper starts, 4-7: reflections; -1 for init */
   int mirrored;           /* det(transform) < 0 */
   int nstarts;
-  double start_rms[8];    /* the coarse trimmed RMS of every start tried */
+  double start_rms[8];    /* the coarse trimmed RMS of every start tried (INFINITY: it diverged) */
   unsigned char tried[8]; /* which starts were tried (by the options: flips, mirror, proximal, init) */
 } align_icp_result_t;
 
 void align_icp_defaults(align_icp_options_t *o);
 
 /* Aligns moving onto fixed. fixed gets (or reuses) its closest-point index. Returns 0, or -1 with a message:
- * a mesh without area, an option out of range, a solver failure. */
+ * a mesh without area, an option out of range, a solver failure, a divergence (above). */
 int align_icp(const mesh_t *moving, mesh_t *fixed, const align_icp_options_t *o, align_icp_result_t *r,
               char err[BL_ERRLEN]);
 

@@ -6,6 +6,7 @@
 #include "align_icp.h"
 #include "align_pca.h"
 #include "fixtures.h"
+#include "mesh_primitives.h"
 #include "mesh_transform.h"
 #include "rng.h"
 #include "synth_scan.h"
@@ -156,6 +157,34 @@ static void icpFromAGivenStartTriesNoOther(void) {
   mesh_free(b);
 }
 
+/* issue 16: three fins on one edge do not pin the point-to-plane step, whose free directions took steps that
+ * grew without bound (on a femur: 81 s, an RMS of 3e18 mm, a translation of 1e15 mm, and no error). The
+ * iteration now ends as soon as the points are ten sizes of the meshes away, with the reason. */
+static void icpThatDivergesEndsWithAnError(void) {
+  const double v[] = {0, 0, 0, 0, 0, 1, 1, 0, 0, -1, 0, 0, 0, 1, 0};
+  const uint32_t f[] = {0, 1, 2, 0, 1, 3, 0, 1, 4};
+  mesh_t *fins = mesh_from_arrays(v, 5, f, 3, NULL), *box = mesh_box(200, 50, 40);
+  align_icp_options_t o;
+  align_icp_defaults(&o);
+  align_icp_result_t r;
+  char err[BL_ERRLEN] = "";
+  CHECK(align_icp(fins, box, &o, &r, err) == -1);
+  CHECK_CONTAINS(err, "icp diverges from every start: the RMS distance of its kept correspondences grew from ");
+  CHECK_CONTAINS(err, " mm, more than 10 times the size of the meshes (a moving mesh that is flat, thin or a few "
+                      "triangles does not pin its position)");
+  /* a start that puts the points far away, or is not a transform */
+  double far[16] = {1, 0, 0, 1e5, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  o.init = far;
+  CHECK(align_icp(fins, box, &o, &r, err) == -1);
+  CHECK_CONTAINS(err, "icp diverges: the RMS distance of its kept correspondences is 9.99e+04 mm at the start, more than 10 "
+                      "times the size of the meshes");
+  far[3] = NAN;
+  CHECK(align_icp(fins, box, &o, &r, err) == -1);
+  CHECK_CONTAINS(err, "icp diverges: its transform is not finite");
+  mesh_free(fins);
+  mesh_free(box);
+}
+
 static void icpRejectsBadOptions(void) {
   mesh_t *a = bone(SYNTH_STYLE_METATARSUS, 3000, 1);
   align_icp_options_t o;
@@ -182,6 +211,7 @@ int main(void) {
   RUN(icpWithScale);
   RUN(icpRejectsBadInput);
   RUN(icpFromAGivenStartTriesNoOther);
+  RUN(icpThatDivergesEndsWithAnError);
   RUN(icpRejectsBadOptions);
   return TEST_SUMMARY();
 }

@@ -116,6 +116,10 @@ do
              function() return align.icp(m, m, {init = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 1, 1}}}) end)
   h.checkerr("align.pca: the mesh's principal axes are not defined", align.pca, mesh.icosphere(5, 2))
   h.checkerr("moving mesh: the mesh has no area", align.icp, mesh.from({{0, 0, 0}}, {}), m)
+  -- issue 16: three fins on one edge diverged for 81 s against a femur, to an RMS of 3e18 mm, without an error
+  local fins = mesh.from({{0, 0, 0}, {0, 0, 1}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}}, {{1, 2, 3}, {1, 2, 4}, {1, 2, 5}})
+  h.checkerr("align.icp: icp diverges from every start: the RMS distance of its kept correspondences grew from",
+             align.icp, fins, mesh.box(200, 50, 40))
   local ds = synth.population("chicken-metatarsus", {n = 2, vertices = 3000})
   h.checkerr("reference 5 is not a sample", align.dataset, ds, {reference = 5})
   h.checkerr("option 'mirror' must be \"auto\" or false", align.dataset, ds, {mirror = "yes"})

@@ -53,8 +53,13 @@ identity and the half turn about z, and their reflections in x and y). init repl
 transform.
 rms is the RMS distance of the kept correspondences at the end (mm); iterations counts the coarse and
 refining steps of the kept start; info has rms_all (every sample point), scale, mirrored (det M < 0),
-start (1-4 proper, 5-8 reflected) and start_rms (the coarse RMS of each start tried). Raises on a mesh
-without area, an unknown or out-of-range option.]]},
+start (1-4 proper, 5-8 reflected) and start_rms (the coarse RMS of each start tried; inf for one that
+diverged). Raises on a mesh without area, an unknown or out-of-range option, and when the iteration
+diverges: when the kept correspondences end up more than 10 times the sizes of the two meshes away, the
+transform is not finite or the scale changes tenfold, which a moving mesh that does not pin its position
+(flat, thin, a few triangles) brings about; a start that diverges is dropped, and the error comes when
+every start or the refinement does ("align.icp: icp diverges: the RMS distance of its kept correspondences
+grew from 0.106 to 2.14e+03 mm, ...").]]},
     {name = "align.dataset",
      usage = "align.dataset(ds [, {reference = 1 | mesh, proximal = \"moment\" | \"plateau\", mirror = \"auto\" | false, cache =, quiet =, ...icp options}]) -> aligned, report",
      text = [[
