@@ -27,19 +27,30 @@ local to_text, read_value = store.to_text, store.read_value
 -- cells.path(dir, key) -> the file of the cell's result
 function cells.path(dir, key) return dir .. "/cells/" .. key:sub(1, 2) .. "/" .. key .. ".lua" end
 
--- cells.read(dir, key) -> the cell's value, or nil when it has none (not computed, or a broken file)
-function cells.read(dir, key)
-  local rec = read_value(cells.path(dir, key))
-  if type(rec) == "table" and rec.key == key then return rec.value end
-  return nil
-end
+-- cells.read(dir, key) -> the cell's value | nil, problem: nil alone when it has none, and the problem of a
+-- file that is there but damaged, edited or another cell's (store.read_record)
+function cells.read(dir, key) return store.read_record(cells.path(dir, key), key) end
 
 local function store_cell(dir, cell, value)
   local path = cells.path(dir, cell.key)
   local ok, err = core.mkdir(path:match("^(.*)/"))
   if not ok then return nil, err end
-  local text = "-- bonelab cell (" .. cell.kind .. ")\nreturn " .. to_text({key = cell.key, value = value}) .. "\n"
-  return core.write_atomic(path, text)
+  return store.write_record(path, "cell (" .. cell.kind .. ")", cell.key, value)
+end
+
+-- Whether the record of key at path is missing; a damaged one is removed (so that it is made again, and a
+-- file that exists is one written whole) and named on stderr, the first few of a run by name (a folder of
+-- an older version has all its files without a checksum), the others counted in said.more.
+local function missing(path, key, said, redo)
+  local v, why = store.read_record(path, key)
+  if v ~= nil then return false end
+  if why then
+    said.n = said.n + 1
+    if said.n <= 10 then io.stderr:write(string.format("bonelab: '%s' %s: %s\n", path, why, redo))
+    else said.more = said.more + 1 end
+    os.remove(path)
+  end
+  return true
 end
 
 ------------------------------------------------------------------------------------------------------------
@@ -85,7 +96,7 @@ end
 -- for the tests of interruption.
 function cells.worker(phase_file)
   local phase = assert(read_value(phase_file), "cannot read the phase file '" .. phase_file .. "'")
-  local task = assert(read_value(phase.task_file), "cannot read the task file '" .. phase.task_file .. "'")
+  local task = assert(store.read_record(phase.task_file, phase.task_key), "cannot read the task file '" .. phase.task_file .. "'")
   local f = assert(cells.computer(phase.compute, task))
   local stop = tonumber(os.getenv("BONELAB_EXPERIMENT_STOP") or "")
   local done = 0
@@ -229,7 +240,8 @@ local function on_workers(job, p, label, pending, stats)
   local runid = string.format("%d-%d-%d", core.getpid(), os.time(), p)
   local ok, err = core.mkdir(dir .. "/logs")
   if not ok then return nil, err end
-  local phase = {dir = dir, task_file = job.task_file, compute = job.compute, claims = dir .. "/claims/" .. runid,
+  local phase = {dir = dir, task_file = job.task_file, task_key = job.task_key, compute = job.compute,
+                 claims = dir .. "/claims/" .. runid,
                  cells = pending}
   local pfile = dir .. "/phase-" .. runid .. ".lua"
   ok, err = core.write_atomic(pfile, "return " .. to_text(phase) .. "\n")
@@ -328,17 +340,23 @@ function cells.run(job)
   local ok, err = core.mkdir(r.dir .. "/cells")
   if not ok then return nil, err end
   -- the task the workers read, by content
-  local text = to_text(r.task)
-  r.task_file = r.dir .. "/task-" .. core.sha256(text):sub(1, 16) .. ".lua"
-  if not core.exists(r.task_file) then
-    ok, err = core.write_atomic(r.task_file, "return " .. text .. "\n")
+  r.task_key = core.sha256(to_text(r.task))
+  r.task_file = r.dir .. "/task-" .. r.task_key:sub(1, 16) .. ".lua"
+  local said = {n = 0, more = 0}
+  if missing(r.task_file, r.task_key, said, "writing it again") then
+    ok, err = store.write_record(r.task_file, "task", r.task_key, r.task)
     if not ok then return nil, err end
   end
   local stats = {cells = 0, cached = 0, computed = 0}
   for p, phase in ipairs(phases) do
     local pending = {}
     for _, c in ipairs(phase.cells) do
-      if not core.exists(cells.path(r.dir, c.key)) then pending[#pending + 1] = c end
+      if missing(cells.path(r.dir, c.key), c.key, said, "computing it again") then pending[#pending + 1] = c end
+    end
+    if said.more > 0 then
+      io.stderr:write(string.format("bonelab: and %d more damaged cell files of %s: computing them again\n", said.more,
+                                    phase.label))
+      said.more = 0
     end
     stats.cells = stats.cells + #phase.cells
     stats.cached = stats.cached + (#phase.cells - #pending)

@@ -53,20 +53,16 @@ function Cache.get(c, key)
   local v = c.memory[key]
   if v ~= nil then c.stats.hits = c.stats.hits + 1; return v end
   if c.dir then
-    local f = io.open(entry_path(c, key), "rb")
-    if f then
-      local text = f:read("a")
-      f:close()
-      local chunk = load(text, "=cache", "t", {})
-      local ok, rec = pcall(chunk or error)
-      -- a file of another key (a hash collision) or a broken one (an interrupted writer, impossible with the
-      -- atomic rename, but a disk can fill) counts as a miss
-      if ok and type(rec) == "table" and rec.key == key and rec.value ~= nil then
-        c.memory[key] = rec.value
-        c.stats.hits = c.stats.hits + 1
-        c.stats.loaded = c.stats.loaded + 1
-        return rec.value
-      end
+    -- a damaged entry (a disk that filled, an edit, a copy of another entry) is named and counts as a miss
+    local path = entry_path(c, key)
+    local rec, why = store.read_record(path, key)
+    if rec ~= nil then
+      c.memory[key] = rec
+      c.stats.hits = c.stats.hits + 1
+      c.stats.loaded = c.stats.loaded + 1
+      return rec
+    elseif why then
+      io.stderr:write(string.format("bonelab: '%s' %s: computing it again\n", path, why))
     end
   end
   c.stats.misses = c.stats.misses + 1
@@ -79,8 +75,7 @@ function Cache.put(c, key, value)
   if type(key) ~= "string" then error("bad argument #1 to 'put' (string key expected)", 2) end
   if value == nil then error("bad argument #2 to 'put' (a value expected)", 2) end
   if c.dir then
-    local text = "-- bonelab-cache 1\nreturn " .. to_text({key = key, value = value}) .. "\n"
-    local ok, err = write_atomic(entry_path(c, key), text)
+    local ok, err = store.write_record(entry_path(c, key), "cache entry", key, value)
     if not ok then error(string.format("cannot write the cache entry in '%s': %s", c.dir, tostring(err)), 2) end
     c.stats.stored = c.stats.stored + 1
   end

@@ -101,6 +101,52 @@ local function resume_after_stopped_workers()
   assert(results(dir, fixture.job("", 0, N)) == results(root .. "/once-0", fixture.job("", 0, N)))
 end
 
+-- issue 16: a cell counted as done if its file existed, so a truncated, empty, garbage or edited file, or
+-- one cell's file copied over another's, failed every rerun the same way or gave wrong values quietly
+local function damaged_files_heal()
+  local dir = root .. "/damaged"
+  local clean = fixture.job(dir, 0, N)
+  assert(cells.run(clean))
+  local function path(key) return cells.path(dir, key) end
+  local function put(key, text) assert(core.write_atomic(path(key), text)) end
+  local whole = helper.read(path("sq01"))
+  put("sq01", whole:sub(1, #whole // 2))                          -- truncated
+  put("sq02", "")                                                 -- empty
+  put("sq03", "\0\1garbage\255")                                  -- garbage
+  put("sq04", helper.read(path("sq05")))                          -- another cell's file
+  local text = helper.read(path("sum01"))
+  put("sum01", (text:gsub("= ?42", "=43")))                       -- a one-byte edit of the value
+  assert(helper.read(path("sum01")) ~= text)
+  local task = assert(io.popen("ls " .. dir .. "/task-*.lua")):read("l")
+  assert(core.write_atomic(task, "return {scale = 1}\n"))         -- an old task file, without a checksum
+  local damaged = {"sq01", "sq02", "sq03", "sq04", "sum01"}
+  for _, key in ipairs(damaged) do
+    local v, why = cells.read(dir, key)
+    assert(v == nil and type(why) == "string", key)
+  end
+  local ok, out = run_child(dir, {})
+  assert(ok, out)
+  for _, key in ipairs(damaged) do
+    assert(out:find("bonelab: '" .. path(key) .. "' ", 1, true), key .. " not named in: " .. out)
+  end
+  assert(out:find("bonelab: '" .. path("sq04") .. "' holds the value of another key (a copy of another file?): "
+                  .. "computing it again", 1, true), out)
+  assert(out:find("bonelab: '" .. task .. "' has no checksum line at its end", 1, true), out)
+  -- the damaged cells were computed again, the others not, and the results are a clean run's
+  local counts = fixture.computed(dir)
+  for _, phase in ipairs(clean.phases) do
+    for _, c in ipairs(phase.cells) do
+      local again = 0
+      for _, key in ipairs(damaged) do if key == c.key then again = 1 end end
+      assert(counts[c.key] == 1 + again, c.key .. " computed " .. tostring(counts[c.key]) .. " times")
+    end
+  end
+  assert(results(dir, fixture.job("", 0, N)) == results(root .. "/once-0", fixture.job("", 0, N)))
+  -- and a rerun says nothing
+  ok, out = run_child(dir, {})
+  assert(ok and out == "", out)
+end
+
 local function failing_cell_function()
   local fail = {{key = "bad1", kind = "fail"}}
   -- in this process the error is raised as it is; the cells before it are kept
@@ -215,6 +261,7 @@ end
 
 once_in_phases_and_read_back()
 resume_after_stopped_workers()
+damaged_files_heal()
 failing_cell_function()
 unwritable_folders()
 the_backend_contract()

@@ -8,8 +8,12 @@ its computation needs. The key names the inputs (the SHA-256 of their contents, 
 that two cells with the same key are the same cell. cells.run computes, phase by phase, the cells that
 have no result in the results folder, and stores each result as DIR/cells/KK/KEY.lua (KK the key's first
 two characters), written to a temporary name, fsync'ed and renamed: after a kill or a power loss a result
-is complete or absent. So an interrupted run resumes where it stopped, a finished one costs the reading of
-its files, and a changed input gets a new key. The experiment's grid runs through it, and so will the
+is complete or absent. A result holds its key and ends in a line "-- sha256 <hex>" of the bytes before
+it; one that cannot be read, or whose checksum or key does not match (a full disk, an edit, another
+cell's file copied over it), is named on stderr ("bonelab: 'FILE' does not match its checksum (changed
+or damaged): computing it again"), removed and computed again, and so is the task file. So an interrupted
+or damaged run resumes where it stopped, a finished one costs the reading of its files, and a changed
+input gets a new key. The experiment's grid runs through it, and so will the
 second paper's pipeline.
 
     local stats = assert(cells.run{dir = "results/mine", compute = "mycells.lua", task = {scale = 2},
@@ -57,8 +61,10 @@ to DIR/task-HASH.lua for the workers. stats: {cells, cached, computed, time} (ce
 the run, cells computed by it, seconds). Raises on misuse (a missing option, a cell without a key), on a
 stopped worker and on Ctrl-C, as above; returns nil and a message when dir cannot be made or written, or
 when a cell function returns one (with jobs = 0).]]},
-    {name = "cells.read", usage = "cells.read(dir, key) -> value | nil",
-     text = [[The result of a cell, or nil when it has none (not computed yet, or a broken file).]]},
+    {name = "cells.read", usage = "cells.read(dir, key) -> value | nil [, problem]",
+     text = [[
+The result of a cell; nil when it has none, and with it what is wrong when its file is there but cannot
+be read or does not match its checksum or key.]]},
     {name = "cells.path", usage = "cells.path(dir, key) -> path",
      text = [[The file of a cell's result: DIR/cells/KK/KEY.lua.]]},
     {name = "cells.computer", usage = "cells.computer(compute, task) -> f | nil, message",
