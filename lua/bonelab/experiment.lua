@@ -238,8 +238,13 @@ local function prepare(ex, extra)
   local samples, hashes = {}, {}
   for i = 1, #work do
     local h = core.hash_mesh(work[i].mesh)
-    local file = ex.dir .. "/meshes/" .. h .. ".blm"
-    if not core.exists(file) then
+    local file = grid.mesh_file(ex.dir, h)
+    local kept, why = nil, nil
+    if core.exists(file) then
+      kept, why = grid.read_mesh(file, h)
+      if kept then kept:close() else io.stderr:write("bonelab: ", why, ": writing it again\n") end
+    end
+    if not kept then
       ok, err = core.save_mesh(file, work[i].mesh)
       if not ok then return nil, err end
     end

@@ -100,13 +100,28 @@ function grid.setup(task)
   return setmetatable({task = task, model = model, cache = cache, meshes = {}, models = {}}, Worker)
 end
 
+-- grid.mesh_file(dir, hash) -> the file of the mesh of content key hash in the results folder dir
+function grid.mesh_file(dir, hash) return dir .. "/meshes/" .. hash .. ".blm" end
+
+-- grid.read_mesh(path, hash) -> the mesh of a results folder's file, checked against its content key (the
+-- name of the file) | nil, message
+function grid.read_mesh(path, hash)
+  local m, err = core.load_mesh(path)
+  if not m then return nil, err end
+  if core.hash_mesh(m) ~= hash then
+    m:close()
+    return nil, string.format("'%s' does not hold the mesh its name says (changed or damaged)", path)
+  end
+  return m
+end
+
 -- w:mesh(i) -> sample i's mesh | nil, message
 function Worker.mesh(w, i)
   local m = w.meshes[i]
   if not m then
     local s = w.task.samples[i]
     local err
-    m, err = core.load_mesh(w.task.dir .. "/meshes/" .. s.hash .. ".blm")
+    m, err = grid.read_mesh(grid.mesh_file(w.task.dir, s.hash), s.hash)
     if not m then return nil, err end
     w.meshes[i] = m
   end

@@ -12,8 +12,9 @@ local root = helper.tmpdir()
 
 local function q(s) return "'" .. s:gsub("'", "'\\''") .. "'" end
 
-local function run(dir, env)
-  local p = io.popen(string.format("%s %s %s %s 2 2>%s", env or "", q(exe), q(script), q(dir), q(root .. "/err")))
+local function run(dir, env, jobs)
+  local p = io.popen(string.format("%s %s %s %s %d 2>%s", env or "", q(exe), q(script), q(dir), jobs or 2,
+                                   q(root .. "/err")))
   local out = p:read("a")
   local ok = p:close()
   local f = io.open(root .. "/err")
@@ -72,6 +73,42 @@ assert(ok, err)
 assert(out == reference)
 -- the cells done before the kill were not redone: their files are older than the resumed run's others
 assert(count_cells(c) == total)
+
+-- issue 16: damaged files in a finished folder made every rerun fail the same way, or gave other tables: a
+-- truncated mesh, a mesh copied over another, a result copied over another's, every cache entry cut short
+local d = root .. "/d"
+assert(os.execute("cp -r " .. q(root .. "/a") .. " " .. q(d)))
+local function lines(cmd)
+  local p = io.popen(cmd)
+  local list = {}
+  for l in p:lines() do list[#list + 1] = l end
+  p:close()
+  table.sort(list)
+  return list
+end
+local blm = lines("ls " .. q(d) .. "/meshes/*.blm")
+local results = lines("find " .. q(d) .. "/cells -name '*.lua'")
+local entries = lines("ls " .. q(d) .. "/cache/*.lua")
+assert(#blm == 5 and #results > 10 and #entries > 5)
+local function read(path) local f = assert(io.open(path, "rb")); local t = f:read("a"); f:close(); return t end
+local function put(path, text) assert(core.write_atomic(path, text)) end
+put(blm[1], read(blm[1]):sub(1, 100))
+put(blm[2], read(blm[3]))
+put(results[1], read(results[2]))
+for _, e in ipairs(entries) do put(e, read(e):sub(1, -10)) end
+-- in this process (jobs = 0), so that the cache's lines are on its stderr
+ok, out, err = run(d, nil, 0)
+assert(ok, err)
+assert(out == reference)
+assert(err:find("bonelab: cannot load mesh '" .. blm[1] .. "': truncated", 1, true), err)
+assert(err:find("bonelab: '" .. blm[2] .. "' does not hold the mesh its name says (changed or damaged): writing it again",
+                1, true), err)
+assert(err:find("bonelab: '" .. results[1] .. "' holds the value of another key (a copy of another file?): computing it again",
+                1, true), err)
+assert(err:find("bonelab: '" .. d .. "/cache/[%x]+%.lua' has no checksum line at its end"), err)
+-- healed: a rerun says nothing
+ok, out, err = run(d, nil, 0)
+assert(ok and out == reference and err == "", err)
 
 os.execute("rm -rf " .. q(root))
 print(string.format("experiment_resume_spec: ok (%d cells; killed after %d)", total, killed_at))

@@ -31,8 +31,10 @@ name, fsync'ed and renamed, so after a kill or a power loss a result is complete
 only the cells without a result: an interrupted run resumes where it stopped, a finished one costs the
 reading of its files, and a changed input (another sample, other fit options) gets new keys. The fits also go
 into model.lua's cache in DIR/cache/, which ex:model and model.train{cache = DIR .. "/cache"} reuse. DIR also
-holds the aligned meshes (meshes/, exact doubles) and the task file the workers read; delete DIR to start
-afresh.
+holds the aligned meshes (meshes/KEY.blm, exact doubles, KEY the SHA-256 of the mesh's content) and the task
+file the workers read; delete DIR to start afresh. Every file is checked when it is read: a result, cache
+entry or task file against its key and checksum, a mesh against the key of its name; one that does not
+match is named on stderr and made again, so a rerun also heals a damaged folder.
 
 Workers. The cells run through the cells module (help(cells)): ex:run{jobs = J} starts J processes of the
 bonelab program itself (bonelab -e), which claim cells one at a time (an exclusive create of a claim file),
