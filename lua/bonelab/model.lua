@@ -20,7 +20,7 @@ local measure = require "bonelab.measure"
 local model = {}
 model.hash = core.hash
 model.FORMAT = "bonelab-model"
-model.VERSION = 1
+model.VERSION = 2 -- 2: a last line "sha256 <hex>" of the bytes before it; version 1 files load too
 
 ------------------------------------------------------------------------------------------------------------
 -- Values as text: Lua table constructors of numbers, strings, booleans and tables (the cache's files).
@@ -465,14 +465,17 @@ function Model.save(mdl, path)
   write_mesh(out, "template", mdl.template)
   write_mesh(out, "control", mdl.lattice:control())
   out[#out + 1] = "end"
-  return write_atomic(path, table.concat(out, "\n") .. "\n")
+  return write_atomic(path, store.seal(table.concat(out, "\n") .. "\n", "sha256 "))
 end
 
 -- A reader of the file's lines that fails with the line number.
-local function reader(path, f)
-  local r = {line = 0}
+local function reader(path, text)
+  local r = {line = 0, pos = 1}
   function r.next()
-    local l = f:read("l")
+    if r.pos > #text then return nil end
+    local e = text:find("\n", r.pos, true) or #text + 1
+    local l = text:sub(r.pos, e - 1)
+    r.pos = e + 1
     r.line = r.line + 1
     return l
   end
@@ -519,8 +522,8 @@ local function read_mesh(r, tag)
   return m
 end
 
-local function load_model(path, f)
-  local r = reader(path, f)
+local function load_model(path, text)
+  local r = reader(path, text)
   local head = r.next()
   -- a model moved through a text conversion (a Windows editor, FTP in ASCII mode) is otherwise intact
   if head and head:sub(-1) == "\r" then
@@ -529,8 +532,10 @@ local function load_model(path, f)
   end
   local version = head and head:sub(1, #model.FORMAT + 1) == model.FORMAT .. " " and head:sub(#model.FORMAT + 2):match("^(%d+)$")
   if not version then r.fail("not a bonelab model (the first line is not '" .. model.FORMAT .. " <version>')") end
-  if tonumber(version) ~= model.VERSION then
-    r.fail(string.format("format version %s, this program reads version %d", version, model.VERSION))
+  local digits = version
+  version = tonumber(version)
+  if version < 1 or version > model.VERSION then
+    r.fail(string.format("format version %s, this program reads versions 1 to %d", digits, model.VERSION))
   end
   local mdl = {path = path}
   mdl.name = unescape(r.words("name", 1)[2])
@@ -576,6 +581,13 @@ local function load_model(path, f)
   if lat:nvertices() ~= mdl.vertices then
     r.fail(string.format("the control mesh has %d vertices, the file announces %d", lat:nvertices(), mdl.vertices))
   end
+  -- the checksum (the line after "end") last: a file that does not parse says where, an edited one says so
+  if version >= 2 then
+    local body, why = store.unseal(text, "sha256 ")
+    r.line = r.line + 1
+    if not body then r.fail("the file " .. why) end
+    if #body + 1 ~= r.pos then r.fail("expected the checksum line after 'end'") end
+  end
   mdl.lattice = lat
   mdl.fits, mdl.warnings = {}, {}
   return setmetatable(mdl, Model)
@@ -586,8 +598,10 @@ function model.load(path)
   if type(path) ~= "string" then error("bad argument #1 to 'load' (file name expected)", 2) end
   local f, err = io.open(path, "rb")
   if not f then return nil, string.format("cannot load model '%s': %s", path, err) end
-  local ok, mdl = pcall(load_model, path, f)
+  local text = f:read("a")
   f:close()
+  if not text then return nil, string.format("cannot load model '%s': cannot read it", path) end
+  local ok, mdl = pcall(load_model, path, text)
   if ok then return mdl end
   if type(mdl) == "table" and mdl.model_load then return nil, mdl.model_load end
   error(mdl, 0)

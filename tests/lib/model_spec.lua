@@ -78,7 +78,7 @@ do -- save and load: the same predictions without the training data
   local path = dir .. "/metatarsus.model"
   assert(mdl:save(path))
   local f = assert(io.open(path))
-  assert(f:read("l") == "bonelab-model 1")
+  assert(f:read("l") == "bonelab-model 2")
   f:close()
   local m2 = assert(model.load(path))
   assert(tostring(m2):find("loaded from '" .. path .. "'", 1, true))
@@ -95,7 +95,7 @@ do -- save and load: the same predictions without the training data
   local g = assert(io.open(dir .. "/bad.model", "w"))
   g:write("bonelab-model 7\n")
   g:close()
-  helper.checkfail("line 1: format version 7, this program reads version 1", model.load(dir .. "/bad.model"))
+  helper.checkfail("line 1: format version 7, this program reads versions 1 to 2", model.load(dir .. "/bad.model"))
   g = assert(io.open(dir .. "/bad.model", "w"))
   g:write("solid x\n")
   g:close()
@@ -137,6 +137,31 @@ do -- save and load: the same predictions without the training data
   helper.checkfail(bad .. "line 13: the polynomial's row count must be an integer >= 1, found '0'",
                    corrupt("\npolynomial 4 51\n", "\npolynomial 0 51\n"))
   helper.checkfail(bad .. "line 6: 14 samples announced, 13 named", corrupt("\nsamples 13 ", "\nsamples 14 "))
+  -- issue 16: 30 of 60 one-byte edits loaded and predicted (one an area of 2.7e21 mm^2); the last line is
+  -- the SHA-256 of the bytes before it (sha256sum's), so none loads now
+  local lines = select(2, whole:gsub("\n", "")) -- the checksum's line
+  helper.checkfail(bad .. "line " .. lines .. ": the file does not match its checksum (changed or damaged)",
+                   corrupt("\nbeta 2\n", "\nbeta 3\n"))
+  local seed = 16
+  local function random(n) seed = (seed * 1103515245 + 12345) % 2147483648; return seed % n + 1 end
+  for _ = 1, 60 do
+    local at = random(#whole)
+    local byte = whole:byte(at)
+    local new = string.char((byte + random(255)) % 256)
+    g = assert(io.open(dir .. "/edited.model", "wb"))
+    g:write(whole:sub(1, at - 1), new, whole:sub(at + 1))
+    g:close()
+    v, msg = model.load(dir .. "/edited.model")
+    assert(v == nil and msg:find("cannot load model '" .. dir .. "/edited.model': line %d+: "), msg)
+  end
+  helper.checkfail(bad .. "line " .. lines .. ": the file has no checksum line at its end (truncated, or not written by "
+                   .. "this version of bonelab)", corrupt("\nsha256 %x+\n$", "\n"))
+  -- a file of version 1 (no checksum) still loads
+  local v1 = whole:gsub("^bonelab%-model 2\n", "bonelab-model 1\n"):gsub("sha256 %x+\n$", "")
+  g = assert(io.open(dir .. "/v1.model", "wb"))
+  g:write(v1)
+  g:close()
+  assert(model.load(dir .. "/v1.model"))
   os.execute("rm -rf '" .. dir .. "'")
 end
 

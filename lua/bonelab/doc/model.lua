@@ -27,8 +27,8 @@ mesh of each training sample (the regression refitted without it, the fits and t
 measures it against the sample with hausdorff: per sample max, p95 and mean (symmetric, mm), next to the
 fit error of the same sample, the floor that a prediction can reach.
 
-File format, version 1: a text file, written to a temporary name and renamed (atomic). Lines:
-  bonelab-model 1
+File format, version 2: a text file, written to a temporary name and renamed (atomic). Lines:
+  bonelab-model 2
   name <name>                       what it was trained on
   params <k> <name> ...             the parameters, in the order of the regression
   units <k> <unit> ...              mm, deg, or as given by train's units option
@@ -45,9 +45,11 @@ File format, version 1: a text file, written to a temporary name and renamed (at
   template <nv> <nf>                then nv lines "x y z" and nf lines "i j k" (1-based)
   control <nv> <nf>                 the control mesh, the same way
   end
+  sha256 <64 hex digits>            the SHA-256 of every byte before this line (head -n -1 | sha256sum)
 Names are escaped: every character but letters, digits, '_', '-' and '.' as %XX. Numbers have 17
 significant digits, so a loaded model predicts what the saved one did to rounding. A reader refuses a file
-whose first line is not "bonelab-model <version>" or whose version it does not know.]],
+whose first line is not "bonelab-model <version>" or whose version it does not know, and one whose checksum
+does not match (an edit, a damaged disk); a file of version 1, which has no checksum line, loads as before.]],
   entries = {
     {name = "model.train", usage = "model.train{data = ds, vertices = N, params = {...} [, ...]} -> mdl",
      text = [[
@@ -101,12 +103,15 @@ Reads a model file: it predicts without the training scans. Fails, returning nil
 'path': line L: problem", on a missing file, another format or version, a truncated or malformed file, or
 impossible values: a count or degree that is not an integer in range (vertices below 4, degree below 1), a
 sample count that is not the number of names, interactions other than 0 or 1, vertices that are not the
-control mesh's.]]},
+control mesh's; a file that parses but whose checksum does not match: "line L: the file does not match its
+checksum (changed or damaged)".]]},
     {name = "model.cache", usage = "model.cache([dir]) -> cache | nil, message",
      text = [[
 A cache of lattices and fits by content, in memory and, with dir, in that folder (made if needed): one
 file per entry, named by the hash of its key, holding "return {key = ..., value = ...}" (data only: it
-is loaded in an empty environment), written atomically. cache.stats counts hits, misses, entries loaded
+is loaded in an empty environment) and a last line "-- sha256 <hex>" of the bytes before it, written
+atomically. An entry whose checksum or key does not match (damaged, edited, another entry's) is named on
+stderr and computed again. cache.stats counts hits, misses, entries loaded
 from the folder and stored. Its methods serve other modules too (the experiment's cells).]]},
     {name = "cache:get", usage = "cache:get(key) -> value | nil",
      text = [[The value stored under the string key, from memory or the folder.]]},
