@@ -94,7 +94,10 @@ end
 -- Claims the phase's cells one at a time, computes those without a result and stores them; raises (the
 -- message goes to the worker's log) on any failure. BONELAB_EXPERIMENT_STOP = k makes it exit after k cells,
 -- for the tests of interruption.
-function cells.worker(phase_file)
+local function work(phase_file)
+  -- a run that has ended (a kill -9) stops its workers: SIGTERM, handled as Ctrl-C, when it goes
+  local parent = math.tointeger(tonumber(os.getenv("BONELAB_WORKER_PARENT") or ""))
+  if parent then assert(core.end_with_parent(parent)) end
   local phase = assert(read_value(phase_file), "cannot read the phase file '" .. phase_file .. "'")
   local task = assert(store.read_record(phase.task_file, phase.task_key), "cannot read the task file '" .. phase.task_file .. "'")
   local f = assert(cells.computer(phase.compute, task))
@@ -114,6 +117,19 @@ function cells.worker(phase_file)
   end
 end
 
+function cells.worker(phase_file)
+  local ok, err = pcall(work, phase_file)
+  if ok then return end
+  -- the reason also goes to the report pipe of a worker started with one: its log may be on a full disk
+  local fd = os.getenv("BONELAB_WORKER_REPORT")
+  local pipe = fd and io.open("/dev/fd/" .. fd, "w")
+  if pipe then
+    pipe:write(tostring(err))
+    pipe:close()
+  end
+  error(err, 0)
+end
+
 -- cells.cores() -> the number of online processors
 cells.cores = core.cores
 
@@ -122,7 +138,9 @@ cells.cores = core.cores
 --     cells.worker(run.phase_file) with run.threads OpenMP threads, worker k's output and errors going to
 --     run.logs[k] (run.dir is the results folder, which every worker must see);
 --   backend.running(handle) -> the number of workers that have not ended;
---   backend.stop(handle): ends the workers that run, and returns once none does.
+--   backend.stop(handle): ends the workers that run, and returns once none does;
+--   backend.reasons(handle) -> {"worker k: why", ...}, optional: what the workers that failed said (their
+--     logs may be on a full disk).
 cells.backends = {}
 
 local processes = {}
@@ -133,17 +151,26 @@ cells.backends["local"] = processes
 function processes.start(run)
   local exe = core.executable() or (arg and arg[-1]) or "bonelab"
   local chunk = string.format("require('bonelab.cells').worker(%q)", run.phase_file)
-  local env = {OMP_NUM_THREADS = tostring(run.threads), OMP_WAIT_POLICY = "passive"}
-  local h = {pids = {}, ended = {}}
+  local env = {OMP_NUM_THREADS = tostring(run.threads), OMP_WAIT_POLICY = "passive",
+               BONELAB_WORKER_PARENT = tostring(core.getpid()), BONELAB_WORKER_REPORT = "3"}
+  local h = {pids = {}, ended = {}, reports = {}, said = {}}
   for k = 1, run.workers do
-    local pid, err = core.spawn(exe, {exe, "-e", chunk}, {env = env, log = run.logs[k]})
+    local pid, report = core.spawn(exe, {exe, "-e", chunk}, {env = env, log = run.logs[k], report = true})
     if not pid then
       processes.stop(h)
-      return nil, err
+      return nil, report
     end
-    h.pids[k] = pid
+    h.pids[k], h.reports[k] = pid, report
   end
   return h
+end
+
+local function ended(h, k, how, code)
+  h.ended[k] = true
+  local said = core.read_report(h.reports[k])
+  if how == "signal" then said = string.format("ended by signal %d", code) .. (said ~= "" and ": " .. said or "")
+  elseif how == "exit" and code ~= 0 and said == "" then said = string.format("exited with status %d", code) end
+  h.said[k] = said
 end
 
 -- A worker that has ended is waited for (reaped) here, so none is left a zombie.
@@ -151,23 +178,36 @@ function processes.running(h)
   local n = 0
   for k, pid in ipairs(h.pids) do
     if not h.ended[k] then
-      local how = core.wait(pid, "poll")
-      if how == "running" then n = n + 1 else h.ended[k] = true end
+      local how, code = core.wait(pid, "poll")
+      if how == "running" then n = n + 1 else ended(h, k, how, code) end
     end
   end
   return n
 end
 
+-- The workers have SIGTERM, then 5 s to end (a worker ends at its next Lua step, after the C call it is
+-- in), then SIGKILL.
 function processes.stop(h)
   for k, pid in ipairs(h.pids) do
     if not h.ended[k] then core.kill(pid, "term") end
   end
+  local deadline = core.now() + 5
+  while processes.running(h) > 0 and core.now() < deadline do core.sleep(0.02) end
   for k, pid in ipairs(h.pids) do
     if not h.ended[k] then
-      core.wait(pid)
-      h.ended[k] = true
+      core.kill(pid, "kill")
+      ended(h, k, core.wait(pid))
     end
   end
+end
+
+-- What the workers that failed said, one line each: "worker k: reason".
+function processes.reasons(h)
+  local out = {}
+  for k in ipairs(h.pids) do
+    if h.said[k] and h.said[k] ~= "" then out[#out + 1] = string.format("worker %d: %s", k, h.said[k]) end
+  end
+  return out
 end
 
 -- The workers of runs of this process that have not ended (for cells.stop).
@@ -275,6 +315,8 @@ local function on_workers(job, p, label, pending, stats)
   stats.computed = stats.computed + d
   if d < #pending then
     local why = ""
+    local said = backend.reasons and backend.reasons(h) or {}
+    for k = 1, #said do why = why .. "\n" .. said[k] end
     for k = 1, #logs do
       local t = tail(logs[k])
       if t:find("%S") then why = why .. "\n-- " .. logs[k] .. ":\n" .. t end

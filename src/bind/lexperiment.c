@@ -282,24 +282,100 @@ static const char **check_env(lua_State *L, int arg) {
   return list;
 }
 
-/* experiment_core.spawn(file, argv [, {env = {NAME = value}, log = path}]) -> pid | nil, message: starts
- * file (looked for in PATH when it has no '/') with the arguments argv (argv[1] is the program's name),
- * standard input /dev/null, standard output and errors to log, the variables of env set (process.h). The
- * child must be waited for (experiment_core.wait). */
+/* A child's report pipe (process.h): the read end, -1 once closed. */
+#define BL_REPORT "bonelab.experiment_core.report"
+
+static int report_close(lua_State *L) {
+  int *fd = luaL_checkudata(L, 1, BL_REPORT);
+  if (*fd >= 0) close(*fd);
+  *fd = -1;
+  return 0;
+}
+
+/* The most of a report that is kept: a reason, not a log. */
+#define REPORT_MAX 8192
+
+/* experiment_core.read_report(report) -> text: what the child has written to its report pipe so far (all of
+ * it once the child has ended), at most REPORT_MAX bytes; the pipe is closed at its end */
+static int l_experiment_read_report(lua_State *L) {
+  int *fd = luaL_checkudata(L, 1, BL_REPORT);
+  luaL_Buffer b;
+  luaL_buffinit(L, &b);
+  size_t total = 0;
+  while (*fd >= 0 && total < REPORT_MAX) {
+    char buf[1024];
+    ssize_t n = read(*fd, buf, sizeof buf);
+    if (n > 0) {
+      size_t keep = (size_t)n < REPORT_MAX - total ? (size_t)n : REPORT_MAX - total;
+      luaL_addlstring(&b, buf, keep);
+      total += keep;
+    } else if (n < 0 && errno == EINTR) {
+      continue;
+    } else {
+      if (n == 0 || errno != EAGAIN) report_close(L); /* the end, or an error: nothing more will come */
+      break;
+    }
+  }
+  luaL_pushresult(&b);
+  return 1;
+}
+
+/* experiment_core.spawn(file, argv [, {env = {NAME = value}, log = path, report = true}]) -> pid [, report]
+ * | nil, message: starts file (looked for in PATH when it has no '/') with the arguments argv (argv[1] is the
+ * program's name), standard input /dev/null, standard output and errors to log, the variables of env set,
+ * and with report a pipe on its descriptor 3 that read_report reads (process.h). The child must be waited
+ * for (experiment_core.wait). */
 static int l_experiment_spawn(lua_State *L) {
   const char *file = luaL_checkstring(L, 1);
   lua_settop(L, 3); /* the options stay argument 3 when the arrays are pushed */
-  static const char *const known[] = {"env", "log", NULL};
+  static const char *const known[] = {"env", "log", "report", NULL};
   bl_checkoptions(L, 3, known);
   const char *log = bl_optstring(L, 3, "log", NULL);
+  int want_report = 0;
+  if (lua_istable(L, 3)) {
+    lua_getfield(L, 3, "report");
+    want_report = lua_toboolean(L, -1);
+    lua_pop(L, 1);
+  }
   char **argv = check_argv(L, 2);
   const char **env = check_env(L, 3);
+  /* the box first, closed, so that a failed start leaks nothing */
+  int *report = NULL;
+  if (want_report) {
+    report = lua_newuserdatauv(L, sizeof *report, 0);
+    *report = -1;
+    if (luaL_newmetatable(L, BL_REPORT)) {
+      lua_pushcfunction(L, report_close);
+      lua_setfield(L, -2, "__gc");
+      lua_pushcfunction(L, report_close);
+      lua_setfield(L, -2, "__close");
+    }
+    lua_setmetatable(L, -2);
+  }
   pid_t pid;
   char problem[256];
-  if (process_spawn(file, argv, env, log, &pid, problem, sizeof problem) != 0)
+  if (process_spawn(file, argv, env, log, report, &pid, problem, sizeof problem) != 0)
     return bl_fail(L, lua_pushfstring(L, "cannot start '%s': %s", file, problem));
   lua_pushinteger(L, (lua_Integer)pid);
-  return 1;
+  if (!report) return 1;
+  lua_rotate(L, -2, 1); /* pid, report */
+  return 2;
+}
+
+/* experiment_core.end_with_parent(pid) -> true | nil, message: this process gets SIGTERM (handled as Ctrl-C)
+ * when its parent, pid, ends (process.h) */
+static int l_experiment_end_with_parent(lua_State *L) {
+  lua_Integer pid = luaL_checkinteger(L, 1);
+  luaL_argcheck(L, pid > 1, 1, "a process id above 1 expected");
+  /* where the system cannot (ENOSYS), a worker lives on after its run as it did before */
+  if (process_end_with_parent((pid_t)pid, SIGTERM) == 0 || errno == ENOSYS) {
+    lua_pushboolean(L, 1);
+    return 1;
+  }
+  if (errno == ESRCH) return bl_fail(L, lua_pushfstring(L, "the process %d that started this one has ended", (int)pid));
+  char why[128];
+  atomic_file_strerror(errno, why, sizeof why);
+  return bl_fail(L, lua_pushfstring(L, "cannot ask to end with process %d: %s", (int)pid, why));
 }
 
 /* experiment_core.wait(pid [, "block" | "poll"]) -> "exit", status | "signal", number | "running" | nil,
@@ -362,6 +438,8 @@ static const luaL_Reg functions[] = {
   {"executable", l_experiment_executable},
   {"remove_tree", l_experiment_remove_tree},
   {"spawn", l_experiment_spawn},
+  {"read_report", l_experiment_read_report},
+  {"end_with_parent", l_experiment_end_with_parent},
   {"wait", l_experiment_wait},
   {"cores", l_experiment_cores},
   {NULL, NULL},

@@ -10,6 +10,9 @@
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 
 #include "atomic_file.h"
 
@@ -48,24 +51,55 @@ static int failed(int e, char *problem, size_t len) {
   return -1;
 }
 
-int process_spawn(const char *file, char *const argv[], const char *const env[], const char *log, pid_t *pid,
-                  char *problem, size_t len) {
+/* A pipe whose ends are closed on exec (the child's copy is made by a dup2, so no other child inherits one),
+ * the read end non-blocking, and the write end not PROCESS_REPORT_FD itself: a dup2 onto itself would leave
+ * it closed on exec. */
+static int open_report_pipe(int fds[2]) {
+  if (pipe(fds) != 0) return -1;
+  if (fds[1] == PROCESS_REPORT_FD) {
+    int moved = fcntl(fds[1], F_DUPFD, PROCESS_REPORT_FD + 1);
+    close(fds[1]);
+    fds[1] = moved;
+  }
+  if (fds[1] < 0 || fcntl(fds[0], F_SETFD, FD_CLOEXEC) != 0 || fcntl(fds[1], F_SETFD, FD_CLOEXEC) != 0 ||
+      fcntl(fds[0], F_SETFL, fcntl(fds[0], F_GETFL) | O_NONBLOCK) != 0) {
+    int e = errno;
+    close(fds[0]);
+    if (fds[1] >= 0) close(fds[1]);
+    errno = e;
+    return -1;
+  }
+  return 0;
+}
+
+int process_spawn(const char *file, char *const argv[], const char *const env[], const char *log, int *report,
+                  pid_t *pid, char *problem, size_t len) {
   char **envp = child_environment(env);
   if (!envp) return failed(ENOMEM, problem, len);
-  posix_spawn_file_actions_t actions;
-  int e = posix_spawn_file_actions_init(&actions);
-  if (e != 0) {
+  int pipe_fds[2] = {-1, -1};
+  if (report && open_report_pipe(pipe_fds) != 0) {
+    int e = errno;
     free(envp);
     return failed(e, problem, len);
   }
-  e = posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  if (e == 0 && log) e = posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-  if (e == 0 && log) e = posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  /* glibc reports a failed open or exec in the child as the result of posix_spawnp (its child shares the
-   * caller's memory until exec), so a missing program or log folder is an error here, not an exit 127 */
-  if (e == 0) e = posix_spawnp(pid, file, &actions, NULL, argv, envp);
-  posix_spawn_file_actions_destroy(&actions);
+  posix_spawn_file_actions_t actions;
+  int e = posix_spawn_file_actions_init(&actions);
+  if (e == 0) {
+    e = posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    if (e == 0 && log) e = posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (e == 0 && log) e = posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    if (e == 0 && report) e = posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], PROCESS_REPORT_FD);
+    /* glibc reports a failed open or exec in the child as the result of posix_spawnp (its child shares the
+     * caller's memory until exec), so a missing program or log folder is an error here, not an exit 127 */
+    if (e == 0) e = posix_spawnp(pid, file, &actions, NULL, argv, envp);
+    posix_spawn_file_actions_destroy(&actions);
+  }
   free(envp);
+  if (report) {
+    close(pipe_fds[1]);
+    if (e != 0) close(pipe_fds[0]);
+    else *report = pipe_fds[0];
+  }
   if (e != 0) return failed(e, problem, len);
   return 0;
 }
@@ -89,6 +123,23 @@ int process_signal(pid_t pid, int sig) {
     return -1;
   }
   return kill(pid, sig);
+}
+
+int process_end_with_parent(pid_t parent, int sig) {
+#ifdef PR_SET_PDEATHSIG
+  if (prctl(PR_SET_PDEATHSIG, sig) != 0) return -1;
+  /* a parent that ended before the request left the caller to another (init, a subreaper) */
+  if (getppid() != parent) {
+    errno = ESRCH;
+    return -1;
+  }
+  return 0;
+#else
+  (void)parent;
+  (void)sig;
+  errno = ENOSYS;
+  return -1;
+#endif
 }
 
 int process_cores(void) {

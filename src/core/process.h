@@ -6,7 +6,9 @@
  * the ignored signals (so `nohup bonelab ...` keeps its workers through a hangup) and the process group (so a
  * Ctrl-C at the terminal reaches the workers too, as it did through the shell). Its standard input reads
  * /dev/null, as an asynchronous shell command's does: a worker never takes the terminal's input. Its standard
- * output and standard error go to one log file (created or truncated), or stay the caller's.
+ * output and standard error go to one log file (created or truncated), or stay the caller's. It can also get
+ * a report pipe, its file descriptor 3, which the caller reads once it has ended: the reason a worker gives
+ * for its failure arrives even when its log cannot be written (a full disk, a file size limit).
  *
  * A child must be waited for (process_wait) once it has ended, or it stays a zombie until the caller exits:
  * the caller keeps its pid and polls it, which also means that the pid cannot be reused by another process
@@ -21,13 +23,24 @@
 extern "C" {
 #endif
 
+/* The child's file descriptor that writes to its report pipe. */
+#define PROCESS_REPORT_FD 3
+
 /* Starts file with the arguments argv (argv[0] first, NULL-terminated; not owned, only read). env: NULL, or
  * a NULL-terminated list of "NAME=value" strings that replace or add to the caller's variables of those
  * names (the caller's own environment is not changed). log: NULL, or the file that gets the child's standard
- * output and standard error. Returns 0 and sets *pid, or -1 with the reason, lower case ("no such file or
- * directory" for a missing program or log folder), in problem (len bytes). */
-int process_spawn(const char *file, char *const argv[], const char *const env[], const char *log, pid_t *pid,
-                  char *problem, size_t len);
+ * output and standard error. report: NULL, or where the read end of the child's report pipe goes (a
+ * non-blocking descriptor, closed on exec; the caller closes it). Returns 0 and sets *pid, or -1 with the
+ * reason, lower case ("no such file or directory" for a missing program or log folder), in problem (len
+ * bytes). */
+int process_spawn(const char *file, char *const argv[], const char *const env[], const char *log, int *report,
+                  pid_t *pid, char *problem, size_t len);
+
+/* Asks that the caller get sig when its parent ends (Linux's PR_SET_PDEATHSIG), so that a worker does not
+ * outlive the run that started it (a kill -9 of the run). parent: the pid the caller was started by, checked
+ * after the request: a parent that ended before it was made is not signalled for. Returns 0, or -1 with
+ * errno: ESRCH when the parent has ended already, ENOSYS where the system has no such request. */
+int process_end_with_parent(pid_t parent, int sig);
 
 /* What process_wait found. */
 enum {

@@ -26,12 +26,15 @@ static void on_sigint(int sig) {
   lua_sethook(running, stop_hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKCOUNT, 1);
 }
 
-static void set_sigint(void (*handler)(int), struct sigaction *old) {
+/* SIGTERM (a kill, the end of a session, the parent of a worker gone) stops the chunk as Ctrl-C does, so a
+ * run ends its workers and says what it kept instead of vanishing. */
+static void set_sigint(void (*handler)(int), struct sigaction old[2]) {
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = handler;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, old);
+  sigaction(SIGINT, &sa, &old[0]);
+  sigaction(SIGTERM, &sa, &old[1]);
 }
 
 /* Message handler: the message (or what __tostring makes of a non-string error) plus a traceback. */
@@ -49,11 +52,12 @@ int run_call(lua_State *L, int narg, int nres) {
   int base = lua_gettop(L) - narg;
   lua_pushcfunction(L, traceback);
   lua_insert(L, base);
-  struct sigaction before; /* the REPL's, between chunks; else the default */
+  struct sigaction before[2]; /* the REPL's, between chunks; else the default */
   running = L;
-  set_sigint(on_sigint, &before);
+  set_sigint(on_sigint, before);
   int status = lua_pcall(L, narg, nres, base);
-  sigaction(SIGINT, &before, NULL);
+  sigaction(SIGINT, &before[0], NULL);
+  sigaction(SIGTERM, &before[1], NULL);
   if (lua_gethook(L) == stop_hook) lua_sethook(L, NULL, 0, 0); /* a Ctrl-C just as the chunk ended */
   lua_remove(L, base);
   return status;

@@ -1,7 +1,7 @@
 /* run: how the program runs Lua chunks, for scripts and for the REPL alike.
  *
- * Every chunk runs under lua_pcall with a traceback handler, and with SIGINT turned into a Lua error
- * ("interrupted!") raised inside the chunk, so Ctrl-C stops the chunk and not the program. Messages go to
+ * Every chunk runs under lua_pcall with a traceback handler, and with SIGINT and SIGTERM turned into a Lua
+ * error ("interrupted!") raised inside the chunk, so Ctrl-C stops the chunk and not the program. Messages go to
  * stderr as "bonelab: message". Each function returns a lua_pcall status (LUA_OK on success). */
 #ifndef BONELAB_REPL_RUN_H
 #define BONELAB_REPL_RUN_H

@@ -26,6 +26,28 @@ local function spawn_and_wait()
   assert(how == "signal" and code == 15)
 end
 
+-- issue 16: a worker whose log is on a full disk gives its reason through a pipe (its descriptor 3)
+local function the_report_pipe()
+  local pid, report = core.spawn("/bin/sh", script("printf 'disk full' >&3; echo lost; exit 1"),
+                                 {log = "/dev/full", report = true})
+  assert(pid and report, report)
+  assert(core.wait(pid) == "exit")
+  assert(core.read_report(report) == "disk full")
+  assert(core.read_report(report) == "") -- read to its end: closed
+  -- while a child runs, what it has written so far, without waiting
+  pid, report = core.spawn("sleep", {"sleep", "30"}, {report = true})
+  assert(core.read_report(report) == "")
+  assert(core.kill(pid, "kill") and core.wait(pid) == "signal")
+  assert(core.read_report(report) == "")
+  -- without the option, no pipe
+  pid, report = core.spawn("/bin/sh", script("true"))
+  assert(pid and report == nil and core.wait(pid) == "exit")
+  -- end_with_parent: true for this process's parent, a message for another
+  local ppid = math.tointeger(tonumber(helper.read("/proc/self/stat"):match("^%d+ %b() %S+ (%d+)")))
+  helper.checkfail("the process 999999999 that started this one has ended", core.end_with_parent(999999999))
+  assert(core.end_with_parent(ppid))
+end
+
 local function spawn_failures()
   helper.checkfail("cannot start '/nonexistent/program': no such file or directory",
                    core.spawn("/nonexistent/program", {"program"}))
@@ -34,7 +56,7 @@ local function spawn_failures()
   helper.checkerr("bad argument #2 to 'bonelab.experiment_core.spawn' (a list of arguments expected, the program's name first)",
                   core.spawn, "sh", {})
   helper.checkerr("(item 2: string expected, got number)", core.spawn, "sh", {"sh", 2})
-  helper.checkerr("(unknown option 'logs' (known: env, log))", core.spawn, "sh", {"sh"}, {logs = "x"})
+  helper.checkerr("(unknown option 'logs' (known: env, log, report))", core.spawn, "sh", {"sh"}, {logs = "x"})
   helper.checkerr("(option 'env': variable names must be strings without '=')", core.spawn, "sh", {"sh"},
                   {env = {["A=B"] = "x"}})
   helper.checkerr("(option 'env': the value of 'A' must be a string, got table)", core.spawn, "sh", {"sh"},
@@ -70,6 +92,7 @@ local function cores()
 end
 
 spawn_and_wait()
+the_report_pipe()
 spawn_failures()
 folders()
 cores()

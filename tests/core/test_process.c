@@ -1,9 +1,12 @@
 /* test_process: children started without a shell (environment, log, standard input), waited for, polled and
  * signalled. The children are /bin/sh and sleep. */
 #include <errno.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include "fs_tree.h"
@@ -34,7 +37,7 @@ static int run_sh(const char *script, const char *const env[], const char *log, 
   char *argv[] = {"sh", "-c", (char *)script, NULL};
   pid_t pid = 0;
   char problem[128];
-  if (process_spawn("/bin/sh", argv, env, log, &pid, problem, sizeof problem) != 0) {
+  if (process_spawn("/bin/sh", argv, env, log, NULL, &pid, problem, sizeof problem) != 0) {
     fprintf(stderr, "cannot start sh: %s\n", problem);
     return -1;
   }
@@ -96,7 +99,7 @@ static void pollSaysRunningUntilASignalEndsIt(void) {
   pid_t pid = 0;
   char problem[128];
   /* "sleep" without a slash: found in PATH */
-  CHECK(process_spawn("sleep", argv, NULL, NULL, &pid, problem, sizeof problem) == 0);
+  CHECK(process_spawn("sleep", argv, NULL, NULL, NULL, &pid, problem, sizeof problem) == 0);
   int code = -1;
   CHECK(process_wait(pid, 0, &code) == PROCESS_RUNNING);
   CHECK(process_signal(pid, 0) == 0);
@@ -111,10 +114,10 @@ static void spawnOfAMissingProgramFails(void) {
   char *argv[] = {"x", NULL};
   pid_t pid = 0;
   char problem[128] = "";
-  CHECK(process_spawn("/nonexistent/program", argv, NULL, NULL, &pid, problem, sizeof problem) == -1);
+  CHECK(process_spawn("/nonexistent/program", argv, NULL, NULL, NULL, &pid, problem, sizeof problem) == -1);
   CHECK(strcmp(problem, "no such file or directory") == 0);
   problem[0] = '\0';
-  CHECK(process_spawn("bonelab-test-no-such-program", argv, NULL, NULL, &pid, problem, sizeof problem) == -1);
+  CHECK(process_spawn("bonelab-test-no-such-program", argv, NULL, NULL, NULL, &pid, problem, sizeof problem) == -1);
   CHECK(strcmp(problem, "no such file or directory") == 0);
 }
 
@@ -122,8 +125,73 @@ static void spawnWithALogInAMissingFolderFails(void) {
   char *argv[] = {"sh", "-c", "true", NULL};
   pid_t pid = 0;
   char problem[128] = "";
-  CHECK(process_spawn("/bin/sh", argv, NULL, at("none/x.log"), &pid, problem, sizeof problem) == -1);
+  CHECK(process_spawn("/bin/sh", argv, NULL, at("none/x.log"), NULL, &pid, problem, sizeof problem) == -1);
   CHECK(strcmp(problem, "no such file or directory") == 0);
+}
+
+/* issue 16: a worker on a full disk could not write its log, and its run said only "a worker stopped" */
+static void theReportPipeCarriesWhatTheChildWritesToItsDescriptor3(void) {
+  char *argv[] = {"sh", "-c", "echo 'no space left' >&3; echo out; exit 2", NULL};
+  pid_t pid = 0;
+  int report = -1;
+  char problem[128];
+  /* the log is /dev/full, as a log on a full disk: its writes fail */
+  CHECK(process_spawn("/bin/sh", argv, NULL, "/dev/full", &report, &pid, problem, sizeof problem) == 0);
+  int code = -1;
+  CHECK(process_wait(pid, 1, &code) == PROCESS_EXITED && code == 2);
+  char buf[64] = "";
+  ssize_t n = read(report, buf, sizeof buf - 1);
+  CHECK(n == 14 && memcmp(buf, "no space left\n", 14) == 0);
+  CHECK(read(report, buf, sizeof buf) == 0); /* the child's end is closed: end of file */
+  CHECK((fcntl(report, F_GETFD) & FD_CLOEXEC) && (fcntl(report, F_GETFL) & O_NONBLOCK));
+  close(report);
+  /* a child that writes nothing: the read end says "nothing yet" while it runs, and does not block */
+  char *quiet[] = {"sleep", "30", NULL};
+  CHECK(process_spawn("sleep", quiet, NULL, NULL, &report, &pid, problem, sizeof problem) == 0);
+  CHECK(read(report, buf, sizeof buf) == -1 && errno == EAGAIN);
+  CHECK(process_signal(pid, SIGKILL) == 0 && process_wait(pid, 1, &code) == PROCESS_KILLED);
+  close(report);
+  /* a failed start leaves no descriptor open */
+  int before = dup(0);
+  close(before);
+  CHECK(process_spawn("/nonexistent/program", quiet, NULL, NULL, &report, &pid, problem, sizeof problem) == -1);
+  int after = dup(0);
+  CHECK(after == before);
+  close(after);
+}
+
+/* issue 16: after a kill -9 of the run, its workers ran to the end of their phase */
+static void aChildThatAsksIsSignalledWhenItsParentEnds(void) {
+  /* a parent that is not the caller's: refused (signal 0: the request is cleared again) */
+  CHECK(process_end_with_parent(getppid() + 100000, 0) == -1 && errno == ESRCH);
+  /* a middle process starts a child that asks to end with it, then exits: the child gets SIGTERM, and comes
+   * to this process (a subreaper) to be waited for */
+  CHECK(prctl(PR_SET_CHILD_SUBREAPER, 1) == 0);
+  int p[2];
+  CHECK(pipe(p) == 0);
+  pid_t middle = fork();
+  if (middle == 0) {
+    pid_t parent = getpid();
+    pid_t child = fork();
+    if (child == 0) {
+      if (process_end_with_parent(parent, SIGTERM) != 0) _exit(3);
+      if (write(p[1], "r", 1) != 1) _exit(4);
+      sleep(30);
+      _exit(5);
+    }
+    char c;
+    if (read(p[0], &c, 1) != 1) _exit(6);
+    if (write(p[1], &child, sizeof child) != (ssize_t)sizeof child) _exit(7);
+    _exit(0);
+  }
+  int code = -1;
+  CHECK(process_wait(middle, 1, &code) == PROCESS_EXITED && code == 0);
+  pid_t child = 0;
+  CHECK(read(p[0], &child, sizeof child) == (ssize_t)sizeof child);
+  close(p[0]);
+  close(p[1]);
+  CHECK(child > 1 && process_wait(child, 1, &code) == PROCESS_KILLED && code == SIGTERM);
+  CHECK(prctl(PR_SET_CHILD_SUBREAPER, 0) == 0);
 }
 
 static void waitOfANonChildFails(void) {
@@ -158,6 +226,8 @@ int main(void) {
   RUN(pollSaysRunningUntilASignalEndsIt);
   RUN(spawnOfAMissingProgramFails);
   RUN(spawnWithALogInAMissingFolderFails);
+  RUN(theReportPipeCarriesWhatTheChildWritesToItsDescriptor3);
+  RUN(aChildThatAsksIsSignalledWhenItsParentEnds);
   RUN(waitOfANonChildFails);
   RUN(signalRefusesGroupsAndInit);
   RUN(coresIsAtLeastOne);

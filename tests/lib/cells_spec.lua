@@ -171,6 +171,84 @@ local function failing_cell_function()
   helper.checkerr("the cell function returned no value for cell 'sq01' (square)", cells.run, job)
 end
 
+-- issue 16: workers whose logs were on a full disk left them empty, and the run said only "a worker stopped"
+local function the_reason_of_a_worker_without_a_log()
+  local local_backend = cells.backends["local"]
+  cells.backends.full = {
+    start = function(run)
+      local r = {}
+      for k, v in pairs(run) do r[k] = v end
+      r.logs = {}
+      for k = 1, run.workers do r.logs[k] = "/dev/full" end -- every write fails, as on a full disk
+      return local_backend.start(r)
+    end,
+    running = local_backend.running, stop = local_backend.stop, reasons = local_backend.reasons,
+  }
+  local job = fixture.job(root .. "/full", 2, N, {{key = "bad1", kind = "fail"}})
+  job.backend = "full"
+  local ok, err = pcall(cells.run, job)
+  cells.backends.full = nil
+  assert(not ok and err:find("1 of 11 cells were not computed (a worker stopped); run again to resume", 1, true), err)
+  assert(err:find("\nworker %d: [^\n]*cell bad1 failed on purpose"), err)
+end
+
+-- A child bonelab running fixture.job(dir, 2, n) with a pause per cell, started in the background; its pid.
+local function start_child(dir, n, pause)
+  local exe = assert(core.executable())
+  local chunk = string.format("local fx = dofile(%q); local job = fx.job(%q, 2, %d); job.task.pause = %g; "
+                              .. "assert(require('bonelab.cells').run(job))", here .. "cells_fixture.lua", dir, n, pause)
+  return assert(core.spawn(exe, {exe, "-e", chunk}, {log = dir .. ".log"}))
+end
+
+-- The pids of the workers of the runs in dir (in their claim files), once there are two.
+local function worker_pids(dir)
+  local deadline = core.now() + 30
+  while core.now() < deadline do
+    local p = io.popen("cat '" .. dir .. "'/claims/*/* 2>/dev/null")
+    local pids = {}
+    for line in p:lines() do
+      local pid = math.tointeger(tonumber(line))
+      if pid then pids[pid] = true end
+    end
+    p:close()
+    local list = {}
+    for pid in pairs(pids) do list[#list + 1] = pid end
+    if #list >= 2 then return list end
+    core.sleep(0.05)
+  end
+  error("no workers in " .. dir)
+end
+
+local function gone(pids, seconds)
+  local deadline = core.now() + seconds
+  repeat
+    local alive = 0
+    for _, pid in ipairs(pids) do if core.kill(pid, "alive") then alive = alive + 1 end end
+    if alive == 0 then return true end
+    core.sleep(0.05)
+  until core.now() > deadline
+  return false
+end
+
+-- issue 16: after a kill -9 or a SIGTERM of the run, its workers ran to the end of their phase
+local function workers_end_with_their_run()
+  local dir = root .. "/orphans"
+  local pid = start_child(dir, 40, 0.5)
+  local workers = worker_pids(dir)
+  assert(core.kill(pid, "kill") and core.wait(pid) == "signal")
+  assert(gone(workers, 3), "the workers outlived their run")
+  -- SIGTERM is Ctrl-C: the run ends its workers, and says what it kept
+  dir = root .. "/terminated"
+  pid = start_child(dir, 40, 0.5)
+  workers = worker_pids(dir)
+  assert(core.kill(pid, "term"))
+  local how, code = core.wait(pid)
+  assert(how == "exit" and code == 1, how .. " " .. code)
+  local log = helper.read(dir .. ".log")
+  assert(log:find("interrupted: squares: %d+ of 40 cells done and kept; run again to resume"), log)
+  assert(gone(workers, 1), "the workers outlived their run")
+end
+
 local function unwritable_folders()
   local file = root .. "/a-file"
   assert(core.write_atomic(file, "x"))
@@ -263,6 +341,8 @@ once_in_phases_and_read_back()
 resume_after_stopped_workers()
 damaged_files_heal()
 failing_cell_function()
+the_reason_of_a_worker_without_a_log()
+workers_end_with_their_run()
 unwritable_folders()
 the_backend_contract()
 the_cell_function_is_made_once()

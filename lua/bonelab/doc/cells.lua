@@ -41,16 +41,20 @@ complete.
 
 Backends. The workers are started by a backend, cells.backends[name]; the one backend now is "local":
 processes of this program on this machine, started without a shell (posix_spawn), their standard input
-/dev/null. A backend only starts, counts and stops workers (backend.start, backend.running, backend.stop);
+/dev/null, each with a report pipe (its descriptor 3) on which a failing worker writes its reason, and
+each asking to get SIGTERM when the run that started it ends (PR_SET_PDEATHSIG), so a kill -9 of the run
+leaves no worker behind. A backend only starts, counts and stops workers (backend.start, backend.running,
+backend.stop, and optionally backend.reasons);
 the workers and the runner talk through the results folder alone (the phase and task files, the claims,
 the atomic results), so a backend whose workers run elsewhere over a shared folder, such as a Slurm job
 array whose tasks run cells.worker, needs nothing more.
 
 Failures. A folder or file that cannot be made or written returns nil and a message. A worker that stops
 (killed, out of memory, or its cell function raised) leaves its cells undone: the run raises "LABEL: N of M
-cells were not computed (a worker stopped); run again to resume" with the end of the workers' logs; what
-the workers finished is kept. Ctrl-C stops the workers and raises "interrupted: LABEL: N of M cells done
-and kept; run again to resume". With jobs = 0 an error of the cell function is raised as it is.]],
+cells were not computed (a worker stopped); run again to resume" with a line "worker K: reason" from each
+worker that failed (through its report pipe, so it arrives when the logs are on a full disk) and the end
+of the workers' logs; what the workers finished is kept. Ctrl-C or SIGTERM stops the workers and raises
+"interrupted: LABEL: N of M cells done and kept; run again to resume". With jobs = 0 an error of the cell function is raised as it is.]],
   entries = {
     {name = "cells.run", usage = "cells.run{dir =, compute =, phases = {{label =, cells = {...}}, ...} [, task = {}, jobs = 2, backend = \"local\", quiet =]} -> stats | nil, message",
      text = [[
@@ -88,6 +92,12 @@ The local backend's workers are processes of this program (its own executable, b
     {name = "cells.backends.local.running", usage = "backend.running(handle) -> n",
      text = [[The number of the handle's workers that have not ended (the local backend reaps those that have).]]},
     {name = "cells.backends.local.stop", usage = "backend.stop(handle)",
-     text = [[Ends the handle's workers that still run (SIGTERM), and returns once none does.]]},
+     text = [[
+Ends the handle's workers that still run (SIGTERM; SIGKILL for one that has not ended 5 s later), and
+returns once none does.]]},
+    {name = "cells.backends.local.reasons", usage = "backend.reasons(handle) -> {\"worker K: reason\", ...}",
+     text = [[
+What the handle's workers that failed said on their report pipes, or how they ended ("ended by signal 9",
+"exited with status 3"). Optional in a backend.]]},
   },
 }
