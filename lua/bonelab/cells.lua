@@ -6,7 +6,8 @@
 -- run through it.
 --
 -- The cells are computed in this process (jobs = 0) or by worker processes that claim them one at a time
--- (an exclusive create of DIR/claims/RUN/KEY), so a cell is computed once however the workers race. The
+-- (an exclusive create of DIR/claims/KEY.0, shared by every run on the folder), so a cell is computed once
+-- however the workers and runs race. The
 -- workers are started by a backend; the one backend now is "local" (processes of this program on this
 -- machine). A backend only starts, counts and stops workers: the workers and the runner talk through the
 -- results folder alone (claims, atomic results), so that a backend whose workers run elsewhere on a shared
@@ -90,10 +91,47 @@ end
 ------------------------------------------------------------------------------------------------------------
 -- Workers.
 
+-- Claims. A cell's claim is DIR/claims/KEY.G, made whole or not at all by core.claim and holding its
+-- owner's "PID HOST": one per cell for every run and worker on the folder, so a cell is computed once
+-- however many race. When the owner of the last generation G has died (a killed run), the next one to come
+-- claims KEY.G+1; one create decides each generation, so two takers never both win. An owner on another
+-- machine is taken to be alive (its host cannot be asked).
+local host = core.hostname()
+local run_host = host:gsub("[^%w%.]", "_") -- in the names of a run's files, which a '-' ends
+
+local function claim_file(claims, key, g) return string.format("%s/%s.%d", claims, key, g) end
+
+local function owner_alive(path)
+  local f = io.open(path, "rb")
+  if not f then return false end
+  local pid, who = (f:read("a") or ""):match("^(%d+) (%S+)\n$")
+  f:close()
+  pid = math.tointeger(tonumber(pid))
+  if not pid or pid <= 1 then return false end -- not a claim that core.claim wrote
+  return who ~= host or core.kill(pid, "alive")
+end
+
+-- "mine" (this process computes it), "taken" (a live owner does) | nil, message
+local function claim(claims, key)
+  local g = 0
+  while core.exists(claim_file(claims, key, g)) do g = g + 1 end
+  if g > 0 and owner_alive(claim_file(claims, key, g - 1)) then return "taken" end
+  local mine, err = core.claim(claim_file(claims, key, g))
+  if mine == nil then return nil, err end
+  return mine and "mine" or "taken"
+end
+
+-- Removes the claims of a cell that has its result: nobody needs them any more.
+local function release(claims, key)
+  local g = 0
+  while os.remove(claim_file(claims, key, g)) do g = g + 1 end
+end
+
 -- cells.worker(phase_file): the body of a worker process (bonelab -e "require('bonelab.cells').worker(FILE)").
--- Claims the phase's cells one at a time, computes those without a result and stores them; raises (the
--- message goes to the worker's log) on any failure. BONELAB_EXPERIMENT_STOP = k makes it exit after k cells,
--- for the tests of interruption.
+-- Claims the phase's cells one at a time, computes those without a result and stores them, then waits for
+-- the cells that others compute (another worker, another run on the folder), taking over those whose owner
+-- dies; raises (the message goes to the worker's log and report pipe) on any failure.
+-- BONELAB_EXPERIMENT_STOP = k makes it exit after k cells, for the tests of interruption.
 local function work(phase_file)
   -- a run that has ended (a kill -9) stops its workers: SIGTERM, handled as Ctrl-C, when it goes
   local parent = math.tointeger(tonumber(os.getenv("BONELAB_WORKER_PARENT") or ""))
@@ -104,16 +142,26 @@ local function work(phase_file)
   local stop = tonumber(os.getenv("BONELAB_EXPERIMENT_STOP") or "")
   local done = 0
   assert(core.mkdir(phase.claims))
-  for _, cell in ipairs(phase.cells) do
-    if not core.exists(cells.path(phase.dir, cell.key)) then
-      local mine, err = core.claim(phase.claims .. "/" .. cell.key)
-      if mine == nil then error(err, 0) end
-      if mine then
-        assert(store_cell(phase.dir, cell, assert(compute_cell(f, cell))))
-        done = done + 1
-        if stop and done >= stop then os.exit(3) end
+  local function has_result(cell) return core.exists(cells.path(phase.dir, cell.key)) end
+  local waiting = phase.cells
+  while #waiting > 0 do
+    local others = {}
+    for _, cell in ipairs(waiting) do
+      if not has_result(cell) then
+        local state, err = claim(phase.claims, cell.key)
+        if state == nil then error(err, 0) end
+        -- a result stored between the look and the claim (its claims then removed) is not computed again
+        if state == "mine" and not has_result(cell) then
+          assert(store_cell(phase.dir, cell, assert(compute_cell(f, cell))))
+          done = done + 1
+          if stop and done >= stop then os.exit(3) end
+        elseif state == "taken" then
+          others[#others + 1] = cell
+        end
       end
     end
+    waiting = others
+    if #waiting > 0 then core.sleep(0.2) end
   end
 end
 
@@ -277,11 +325,11 @@ end
 
 local function on_workers(job, p, label, pending, stats)
   local dir = job.dir
-  local runid = string.format("%d-%d-%d", core.getpid(), os.time(), p)
+  local runid = string.format("%s-%d-%d-%d", run_host, core.getpid(), os.time(), p)
   local ok, err = core.mkdir(dir .. "/logs")
   if not ok then return nil, err end
   local phase = {dir = dir, task_file = job.task_file, task_key = job.task_key, compute = job.compute,
-                 claims = dir .. "/claims/" .. runid,
+                 claims = dir .. "/claims",
                  cells = pending}
   local pfile = dir .. "/phase-" .. runid .. ".lua"
   ok, err = core.write_atomic(pfile, "return " .. to_text(phase) .. "\n")
@@ -311,7 +359,9 @@ local function on_workers(job, p, label, pending, stats)
     error(p:stopped(d, count()), 0)
   end
   os.remove(pfile)
-  core.remove_tree(phase.claims)
+  for _, c in ipairs(pending) do
+    if core.exists(cells.path(dir, c.key)) then release(phase.claims, c.key) end
+  end
   stats.computed = stats.computed + d
   if d < #pending then
     local why = ""
@@ -326,6 +376,34 @@ local function on_workers(job, p, label, pending, stats)
   end
   for k = 1, #logs do os.remove(logs[k]) end
   return true
+end
+
+-- Removes what the runs on this machine that have ended left in dir (interrupted, killed): their phase
+-- files, workers' logs, half-made claims, and the claim folders of earlier versions. Those of a run that
+-- still runs stay; this process runs none when cells.run ends.
+local function remove_leftovers(dir)
+  local function ended(h, pid)
+    pid = math.tointeger(tonumber(pid))
+    return h == run_host and pid ~= nil and (pid == core.getpid() or not core.kill(pid, "alive"))
+  end
+  local function run_ended(runid)
+    local h, pid = runid:match("^(.-)%-(%d+)%-%d+%-%d+$")
+    if not h then h, pid = run_host, runid:match("^(%d+)%-%d+%-%d+$") end -- a run of an earlier version
+    return ended(h, pid)
+  end
+  for _, name in ipairs(core.list(dir) or {}) do
+    local runid = name:match("^phase%-(.+)%.lua$")
+    if runid and run_ended(runid) then os.remove(dir .. "/" .. name) end
+  end
+  for _, name in ipairs(core.list(dir .. "/logs") or {}) do
+    local runid = name:match("^worker%-(.+)%-%d+%.log$")
+    if runid and run_ended(runid) then os.remove(dir .. "/logs/" .. name) end
+  end
+  for _, name in ipairs(core.list(dir .. "/claims") or {}) do
+    local pid = name:match("%.%d+%.(%d+)%.tmp$")
+    if pid and ended(run_host, pid) then os.remove(dir .. "/claims/" .. name)
+    elseif run_ended(name) then core.remove_tree(dir .. "/claims/" .. name) end
+  end
 end
 
 local function is_string(v) return type(v) == "string" and v ~= "" end
@@ -408,6 +486,7 @@ function cells.run(job)
       if not ok then return nil, err end
     end
   end
+  remove_leftovers(r.dir)
   stats.time = core.now() - t0
   return stats
 end

@@ -4,6 +4,7 @@
  * fsync'ed, renamed over the destination, and the folder is fsync'ed, so that after a kill or a power loss the
  * destination is either absent or complete, never partial. */
 #include <errno.h>
+#include <dirent.h>
 #include <fcntl.h>
 #include <lauxlib.h>
 #include <lua.h>
@@ -162,23 +163,72 @@ static int l_experiment_remove_tree(lua_State *L) {
   return 1;
 }
 
-/* experiment_core.claim(path) -> true when this call made the file (O_EXCL), false when it existed */
+/* This machine's name, as claims record it ("localhost" when it has none). */
+static void host_name(char *out, size_t len) {
+  if (gethostname(out, len) != 0 || !out[0]) snprintf(out, len, "localhost");
+  out[len - 1] = '\0';
+}
+
+/* experiment_core.hostname() -> the name of this machine, as claims record it */
+static int l_experiment_hostname(lua_State *L) {
+  char host[256];
+  host_name(host, sizeof host);
+  lua_pushstring(L, host);
+  return 1;
+}
+
+/* experiment_core.claim(path) -> true when this call made the file, false when it existed | nil, message.
+ * The file holds "PID HOST\n", the owner: it is written under a name of this process's and linked to
+ * path, so that it appears whole or not at all (an exclusive create and a write would show an empty claim
+ * to a reader in between, or after a kill), and the link fails when path exists. A file system without
+ * hard links gets the exclusive create. */
 static int l_experiment_claim(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
-  int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
-  if (fd < 0) {
-    if (errno == EEXIST) {
-      lua_pushboolean(L, 0);
-      return 1;
+  char host[256], owner[300];
+  host_name(host, sizeof host);
+  int n = snprintf(owner, sizeof owner, "%ld %s\n", (long)getpid(), host);
+  const char *tmp = lua_pushfstring(L, "%s.%d.tmp", path, (int)getpid());
+  int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) return fail_errno(L, "create", tmp);
+  ssize_t w = write(fd, owner, (size_t)n);
+  int e = w == n ? 0 : w < 0 ? errno : ENOSPC;
+  if (close(fd) != 0 && e == 0) e = errno;
+  if (e == 0 && link(tmp, path) != 0) e = errno;
+  unlink(tmp);
+  if (e == EPERM || e == ENOTSUP || e == EOPNOTSUPP || e == ENOSYS) { /* no hard links here */
+    fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
+    e = fd < 0 ? errno : 0;
+    if (fd >= 0) {
+      w = write(fd, owner, (size_t)n);
+      (void)w;
+      close(fd);
     }
+  }
+  if (e == EEXIST) {
+    lua_pushboolean(L, 0);
+    return 1;
+  }
+  if (e != 0) {
+    errno = e;
     return fail_errno(L, "create", path);
   }
-  char pid[32];
-  int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
-  ssize_t w = write(fd, pid, (size_t)n);
-  (void)w;
-  close(fd);
   lua_pushboolean(L, 1);
+  return 1;
+}
+
+/* experiment_core.list(folder) -> {names} | nil, message: the names in folder but "." and "..", in no order */
+static int l_experiment_list(lua_State *L) {
+  const char *path = luaL_checkstring(L, 1);
+  DIR *d = opendir(path);
+  if (!d) return fail_errno(L, "read folder", path);
+  lua_newtable(L);
+  lua_Integer n = 0;
+  for (struct dirent *e = readdir(d); e; e = readdir(d)) {
+    if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
+    lua_pushstring(L, e->d_name);
+    lua_rawseti(L, -2, ++n);
+  }
+  closedir(d);
   return 1;
 }
 
@@ -430,6 +480,8 @@ static const luaL_Reg functions[] = {
   {"exists", l_experiment_exists},
   {"mkdir", l_experiment_mkdir},
   {"claim", l_experiment_claim},
+  {"hostname", l_experiment_hostname},
+  {"list", l_experiment_list},
   {"now", l_experiment_now},
   {"sleep", l_experiment_sleep},
   {"isatty", l_experiment_isatty},

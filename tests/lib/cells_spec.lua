@@ -99,6 +99,9 @@ local function resume_after_stopped_workers()
   assert(stats.cached == before and stats.computed == N + 4 - before, to_text(stats))
   check_complete(dir, fixture.job(dir, 2, N))
   assert(results(dir, fixture.job("", 0, N)) == results(root .. "/once-0", fixture.job("", 0, N)))
+  -- issue 16: the phase files, claims and logs of the stopped runs stayed after the one that finished
+  assert(not listing(dir):find("phase-", 1, true), listing(dir))
+  assert(listing(dir .. "/claims") == "" and listing(dir .. "/logs") == "", listing(dir .. "/claims") .. listing(dir .. "/logs"))
 end
 
 -- issue 16: a cell counted as done if its file existed, so a truncated, empty, garbage or edited file, or
@@ -204,10 +207,10 @@ end
 local function worker_pids(dir)
   local deadline = core.now() + 30
   while core.now() < deadline do
-    local p = io.popen("cat '" .. dir .. "'/claims/*/* 2>/dev/null")
+    local p = io.popen("cat '" .. dir .. "'/claims/* 2>/dev/null")
     local pids = {}
     for line in p:lines() do
-      local pid = math.tointeger(tonumber(line))
+      local pid = math.tointeger(tonumber(line:match("^%d+")))
       if pid then pids[pid] = true end
     end
     p:close()
@@ -247,6 +250,34 @@ local function workers_end_with_their_run()
   local log = helper.read(dir .. ".log")
   assert(log:find("interrupted: squares: %d+ of 40 cells done and kept; run again to resume"), log)
   assert(gone(workers, 1), "the workers outlived their run")
+end
+
+-- issue 16: two runs on one folder claimed cells each in its own folder, and computed almost all twice
+local function two_runs_on_one_folder_compute_each_cell_once()
+  local dir = root .. "/two"
+  local a = start_child(dir, 16, 0.1)
+  local b = start_child(dir, 16, 0.1)
+  local how, code = core.wait(a)
+  assert(how == "exit" and code == 0, helper.read(dir .. ".log"))
+  how, code = core.wait(b)
+  assert(how == "exit" and code == 0, helper.read(dir .. ".log"))
+  local counts = fixture.computed(dir)
+  local job = fixture.job(dir, 2, 16)
+  for _, phase in ipairs(job.phases) do
+    for _, c in ipairs(phase.cells) do
+      assert(counts[c.key] == 1, string.format("%s computed %s times", c.key, tostring(counts[c.key])))
+    end
+  end
+  assert(listing(dir .. "/claims") == "" and not listing(dir):find("phase-", 1, true), listing(dir .. "/claims"))
+  -- a claim whose owner has died is taken over: a run after a kill -9 computes the cell
+  local dead = assert(core.spawn("/bin/sh", {"sh", "-c", "exit 0"}))
+  core.wait(dead)
+  dir = root .. "/taken-over"
+  assert(core.mkdir(dir .. "/claims"))
+  assert(core.write_atomic(dir .. "/claims/sq01.0", string.format("%d %s\n", dead, core.hostname())))
+  local stats = assert(cells.run(fixture.job(dir, 2, 3)))
+  assert(stats.computed == 4 and fixture.computed(dir).sq01 == 1)
+  assert(listing(dir .. "/claims") == "", listing(dir .. "/claims"))
 end
 
 local function unwritable_folders()
@@ -343,6 +374,7 @@ damaged_files_heal()
 failing_cell_function()
 the_reason_of_a_worker_without_a_log()
 workers_end_with_their_run()
+two_runs_on_one_folder_compute_each_cell_once()
 unwritable_folders()
 the_backend_contract()
 the_cell_function_is_made_once()

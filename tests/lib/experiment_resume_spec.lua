@@ -59,9 +59,9 @@ local deadline = core.now() + 120
 while count_cells(c) < 3 and core.now() < deadline do core.sleep(0.05) end
 core.kill(pid, "kill")
 -- the workers' pids are in their claim files
-local list = io.popen("cat " .. q(c) .. "/claims/*/* 2>/dev/null")
+local list = io.popen("cat " .. q(c) .. "/claims/* 2>/dev/null")
 for line in list:lines() do
-  local wpid = math.tointeger(tonumber(line))
+  local wpid = math.tointeger(tonumber(line:match("^%d+")))
   if wpid and wpid > 1 then core.kill(wpid, "kill") end
 end
 list:close()

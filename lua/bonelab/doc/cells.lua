@@ -32,7 +32,11 @@ file it needs is missing) and raises on anything else.
 
 Workers. With jobs = J > 0, the pending cells of a phase are written to a phase file and J workers are
 started, each running cells.worker on it; a worker claims a cell by an exclusive create of
-DIR/claims/RUN/KEY, so a cell is computed once however the workers race, and each worker gets cores/J
+DIR/claims/KEY.0 holding its pid and host (written whole or not at all), shared by every run on the
+folder, so a cell is computed once however many workers and runs race; a worker then waits for the cells
+that others compute, and claims KEY.1 (and so on) of a cell whose owner on this machine has died. When the
+run ends the claims of the cells done are removed, and so are the phase files, logs and half-made claims
+that runs of this machine that have ended (killed, interrupted) left. Each worker gets cores/J
 OpenMP threads (OMP_NUM_THREADS, OMP_WAIT_POLICY=passive). The runner polls the results folder: progress
 goes to stderr, on a terminal one line updated in place (cells done of the phase's total, elapsed,
 remaining), otherwise a plain line every 5 seconds (quiet = true: none). jobs = 0 computes the cells in

@@ -38,9 +38,10 @@ match is named on stderr and made again, so a rerun also heals a damaged folder.
 
 Workers. The cells run through the cells module (help(cells)): ex:run{jobs = J} starts J processes of the
 bonelab program itself (bonelab -e), which claim cells one at a time (an exclusive create of a claim file),
-so a cell is computed once however the workers race; each gets cores/J OpenMP threads. The results folder
-may be shared: on a cluster, the same cells map onto a Slurm job array whose tasks run experiment.worker on
-a shared folder. Ctrl-C stops the workers and the run; running the script again resumes it.
+shared by every run on the folder, so a cell is computed once however the workers and runs race; each gets
+cores/J OpenMP threads. The results folder may be shared: on a cluster, the same cells map onto a Slurm job
+array whose tasks run experiment.worker on a shared folder. Ctrl-C or SIGTERM stops the workers and the run
+(a kill -9 of the run ends its workers too); running the script again resumes it.
 
 Parameters. A model's params is the name of one of experiment.sets (the paper's "1", "3", "4a", "4b", "5a",
 "5b"), of a set given with experiment.new{sets = {...}}, or a list of parameter names. The values are the
