@@ -142,6 +142,16 @@ function Worker.dataset(w)
   return w.ds
 end
 
+-- A model that cannot be trained is the cell's value ({error = ...}: the table shows "-"), but only when its
+-- inputs are the cause. An interruption (Ctrl-C, SIGTERM: the hook raises inside model.train) or a file
+-- that cannot be written (a full disk) is this run's failure: stored, it would stay in the table of every
+-- rerun. The fault campaign (scripts/fault-campaign) found the first.
+local transient_marks = {"interrupted!", "cannot write", "no space left on device", "file too large", "not enough memory"}
+local function transient(msg)
+  for _, mark in ipairs(transient_marks) do if msg:find(mark, 1, true) then return true end end
+  return false
+end
+
 -- w:compute(cell) -> value | nil, message
 function Worker.compute(w, cell)
   local task = w.task
@@ -169,7 +179,10 @@ function Worker.compute(w, cell)
                                         beta = task.beta, params = cell.names, regression = cell.regression,
                                         samples = cell.samples, align = false, measure = "given", fit = task.fit,
                                         cache = w.cache, quiet = true})
-    if not ok then return {error = tostring(m)} end
+    if not ok then
+      if transient(tostring(m)) then error(m, 0) end
+      return {error = tostring(m)}
+    end
     mdl = m
     w.models = {[mkey] = mdl} -- one at a time: cells come grouped by model
   end

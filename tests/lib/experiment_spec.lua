@@ -168,9 +168,41 @@ local function tiny_grid_in_process()
   os.execute("rm -rf '" .. dir .. "'")
 end
 
+-- issue 16 (found by scripts/fault-campaign): a SIGTERM or Ctrl-C that stopped a worker inside model.train
+-- was stored as the cell's value ({error = "interrupted!"}), a "-" in the tables of every rerun
+local function an_interruption_is_not_a_value()
+  local dir = helper.tmpdir()
+  local ex = experiment.new{data = ds, template = 2, dir = dir, quiet = true, fit = {rounds = 1, samples = 500},
+                            models = {{vertices = 6, params = "1", samples = 3}}}
+  assert(ex:run{jobs = 0})
+  local grid = require "bonelab.experiment_cells"
+  local task = {}
+  for k, v in pairs(ex.prepared.task) do task[k] = v end
+  local w = assert(grid.setup(task))
+  local cell = grid.phases(ex.models, ex.evaluate, task)[3].cells[1]
+  -- the hook raises as the program's SIGINT and SIGTERM handler does, inside model.train
+  local calls = 0
+  debug.sethook(function()
+    calls = calls + 1
+    if calls == 200 then debug.sethook(); error("interrupted!") end
+  end, "c")
+  local ok, v = pcall(w.compute, w, cell)
+  debug.sethook()
+  assert(calls >= 200, calls)
+  assert(not ok and tostring(v):find("interrupted!", 1, true), experiment.to_text(v))
+  -- and a model that cannot be trained from its inputs is still a value
+  local bad = {}
+  for k, x in pairs(cell) do bad[k] = x end
+  bad.samples = {1}
+  v = w:compute(bad)
+  assert(type(v) == "table" and type(v.error) == "string" and not v.error:find("interrupted!", 1, true), experiment.to_text(v))
+  os.execute("rm -rf '" .. dir .. "'")
+end
+
 sets()
 misuse()
 text_round_trip()
 core_helpers()
 tiny_grid_in_process()
+an_interruption_is_not_a_value()
 print("experiment_spec: ok")
