@@ -97,7 +97,8 @@ end
 -- claims KEY.G+1; one create decides each generation, so two takers never both win. An owner on another
 -- machine is taken to be alive (its host cannot be asked).
 local host = core.hostname()
-local run_host = host:gsub("[^%w%.]", "_") -- in the names of a run's files, which a '-' ends
+-- in the names of a run's files, which a '-' ends; as atomic_file.c writes it in its temporary files
+local run_host = host:gsub("[^%w]", "_")
 
 local function claim_file(claims, key, g) return string.format("%s/%s.%d", claims, key, g) end
 
@@ -137,7 +138,8 @@ local function work(phase_file)
   local parent = math.tointeger(tonumber(os.getenv("BONELAB_WORKER_PARENT") or ""))
   if parent then assert(core.end_with_parent(parent)) end
   local phase = assert(read_value(phase_file), "cannot read the phase file '" .. phase_file .. "'")
-  local task = assert(store.read_record(phase.task_file, phase.task_key), "cannot read the task file '" .. phase.task_file .. "'")
+  local task = assert(store.read_record(phase.task_file, phase.task_key),
+                      "cannot read the task file '" .. phase.task_file .. "'")
   local f = assert(cells.computer(phase.compute, task))
   local stop = tonumber(os.getenv("BONELAB_EXPERIMENT_STOP") or "")
   local done = 0
@@ -148,11 +150,14 @@ local function work(phase_file)
     local others = {}
     for _, cell in ipairs(waiting) do
       if not has_result(cell) then
-        local state, err = claim(phase.claims, cell.key)
-        if state == nil then error(err, 0) end
+        local state, why = claim(phase.claims, cell.key)
+        if state == nil then error(why, 0) end
         -- a result stored between the look and the claim (its claims then removed) is not computed again
         if state == "mine" and not has_result(cell) then
-          assert(store_cell(phase.dir, cell, assert(compute_cell(f, cell))))
+          -- a failure of the outside world (a full disk) is its message alone, without this line's position
+          local v, err = compute_cell(f, cell)
+          if v ~= nil then v, err = store_cell(phase.dir, cell, v) end
+          if not v then error(err, 0) end
           done = done + 1
           if stop and done >= stop then os.exit(3) end
         elseif state == "taken" then
@@ -379,8 +384,9 @@ local function on_workers(job, p, label, pending, stats)
 end
 
 -- Removes what the runs on this machine that have ended left in dir (interrupted, killed): their phase
--- files, workers' logs, half-made claims, and the claim folders of earlier versions. Those of a run that
--- still runs stay; this process runs none when cells.run ends.
+-- files, workers' logs, half-made claims, the temporary files of its writers, and the claim folders of
+-- earlier versions; and the claims of cells that have their result (an interrupted phase keeps those of
+-- the cells it finished). Those of a run that still runs stay; this process runs none when cells.run ends.
 local function remove_leftovers(dir)
   local function ended(h, pid)
     pid = math.tointeger(tonumber(pid))
@@ -399,9 +405,23 @@ local function remove_leftovers(dir)
     local runid = name:match("^worker%-(.+)%-%d+%.log$")
     if runid and run_ended(runid) then os.remove(dir .. "/logs/" .. name) end
   end
+  -- the temporary files of writers killed mid-write (atomic_file.h names them .NAME.tmp-HOST-PID-XXXXXX)
+  local function temporaries(folder, depth)
+    for _, name in ipairs(core.list(folder) or {}) do
+      local h, pid = name:match("^%..*%.tmp%-([%w_]+)%-(%d+)%-%w%w%w%w%w%w")
+      if h then
+        if ended(h, pid) then os.remove(folder .. "/" .. name) end
+      elseif depth > 0 and not name:match("^%.") then
+        temporaries(folder .. "/" .. name, depth - 1)
+      end
+    end
+  end
+  temporaries(dir, 2)
   for _, name in ipairs(core.list(dir .. "/claims") or {}) do
     local pid = name:match("%.%d+%.(%d+)%.tmp$")
+    local key = name:match("^(.+)%.%d+$")
     if pid and ended(run_host, pid) then os.remove(dir .. "/claims/" .. name)
+    elseif key and core.exists(cells.path(dir, key)) then os.remove(dir .. "/claims/" .. name) -- done: not needed
     elseif run_ended(name) then core.remove_tree(dir .. "/claims/" .. name) end
   end
 end

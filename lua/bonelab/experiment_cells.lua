@@ -146,7 +146,8 @@ end
 -- inputs are the cause. An interruption (Ctrl-C, SIGTERM: the hook raises inside model.train) or a file
 -- that cannot be written (a full disk) is this run's failure: stored, it would stay in the table of every
 -- rerun. The fault campaign (scripts/fault-campaign) found the first.
-local transient_marks = {"interrupted!", "cannot write", "no space left on device", "file too large", "not enough memory"}
+local transient_marks = {"interrupted!", "cannot write", "no space left on device", "file too large",
+                         "not enough memory"}
 local function transient(msg)
   for _, mark in ipairs(transient_marks) do if msg:find(mark, 1, true) then return true end end
   return false

@@ -71,7 +71,8 @@ function store.unseal(text, prefix)
   prefix = prefix or "-- sha256 "
   local at = #text - #prefix - 64
   local body, line = text:sub(1, at - 1), text:sub(at)
-  if at < 1 or text:sub(at - 1, at - 1) ~= "\n" or line:sub(1, #prefix) ~= prefix or not line:match("^%x+\n$", #prefix + 1) then
+  if at < 1 or text:sub(at - 1, at - 1) ~= "\n" or line:sub(1, #prefix) ~= prefix
+     or not line:match("^%x+\n$", #prefix + 1) then
     return nil, "has no checksum line at its end (truncated, or not written by this version of bonelab)"
   end
   if sha256(body) ~= line:sub(#prefix + 1, -2) then return nil, "does not match its checksum (changed or damaged)" end
@@ -81,7 +82,8 @@ end
 -- store.write_record(path, title, key, value) -> true | nil, message: value as the record of key, sealed,
 -- written atomically; title goes into its first line (a comment)
 function store.write_record(path, title, key, value)
-  return core.write_atomic(path, store.seal("-- bonelab " .. title .. "\nreturn " .. store.to_text({key = key, value = value}) .. "\n"))
+  local text = "-- bonelab " .. title .. "\nreturn " .. store.to_text({key = key, value = value}) .. "\n"
+  return core.write_atomic(path, store.seal(text))
 end
 
 -- store.read_record(path, key) -> value | nil, problem: the value of a record of key; problem is nil when

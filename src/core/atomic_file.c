@@ -31,15 +31,23 @@ int atomic_file_create(const char *path, int keep_extension, char **tmp, char *p
     snprintf(problem, len, "%s", S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file");
     return -1;
   }
-  size_t n = strlen(path);
-  char *name = malloc(n + 16);
+  /* the writer's host (letters and digits) and pid, so that a results folder's runner can remove the
+   * temporary files of writers that were killed */
+  char host[64] = "";
+  if (gethostname(host, sizeof host) != 0) host[0] = '\0';
+  host[sizeof host - 1] = '\0';
+  for (char *c = host; *c; c++)
+    if (!isalnum((unsigned char)*c)) *c = '_';
+  size_t n = strlen(path) + strlen(host) + 48;
+  char *name = malloc(n);
   if (!name) return failed(ENOMEM, problem, len);
   const char *slash = strrchr(path, '/');
   size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
   const char *base = path + dirlen;
   const char *ext = keep_extension ? strrchr(base, '.') : NULL;
   if (!ext || ext == base) ext = base + strlen(base); /* none kept (or none, or a hidden name) */
-  snprintf(name, n + 16, "%.*s.%.*s.XXXXXX%s", (int)dirlen, path, (int)(ext - base), base, ext);
+  snprintf(name, n, "%.*s.%.*s.tmp-%s-%ld-XXXXXX%s", (int)dirlen, path, (int)(ext - base), base, host,
+           (long)getpid(), ext);
   int fd = mkstemps(name, (int)strlen(ext));
   if (fd < 0) {
     int e = errno;

@@ -1,10 +1,12 @@
 /* atomic_file: files that are complete or absent, for every writer of results (meshes, PNG images, the
  * experiment's tables, cells and caches).
  *
- * The data goes to a temporary file beside the destination, dir/.name.ext.XXXXXX: the same folder, since a
- * rename is atomic only within one file system; hidden, and without the destination's extension, so that
- * neither a listing of results (*.lua, *.png) nor a reader counts it. Writers that choose the format by
- * the extension (OpenMesh) ask for dir/.name.XXXXXX.ext instead. It is synced to disk and renamed over the
+ * The data goes to a temporary file beside the destination, dir/.name.ext.tmp-HOST-PID-XXXXXX: the same
+ * folder, since a rename is atomic only within one file system; hidden, and without the destination's
+ * extension, so that neither a listing of results (*.lua, *.png) nor a reader counts it; HOST (its letters
+ * and digits, others as '_') and PID name the writer, so that one killed mid-write can be told from one
+ * that writes (the cell runner removes the first kind). Writers that choose the format by the extension
+ * (OpenMesh) ask for dir/.name.tmp-HOST-PID-XXXXXX.ext instead. It is synced to disk and renamed over the
  * destination, and the folder is synced. After a write error (a full disk), a kill or a power loss the
  * destination is the old file or the new one, never a partial one, and no temporary file is left behind
  * by an error. A file size limit (ulimit -f) is such an error ("file too large") only if SIGXFSZ is

@@ -2,9 +2,11 @@
  * (with or without its extension), gets the usual permissions, replaces the old file only when committed,
  * and leaves nothing behind when discarded or when the commit fails; what is not a regular file is
  * refused; reasons are lower case. */
+#include <ctype.h>
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -74,7 +76,25 @@ static void commitReplacesTheOldFileWithTheNew(void) {
   free(tmp);
 }
 
-/* For writers that choose the format by the extension: dir/.name.XXXXXX.ext. */
+/* issue 16: a writer killed mid-write (kill -9) left its temporary file, which no one could tell from that
+ * of a writer at work: the name says whose it is, .name.tmp-HOST-PID-XXXXXX. */
+static void theTemporaryNameNamesItsWriter(void) {
+  fresh_folder();
+  char *tmp = NULL, problem[256], pid[32];
+  int fd = atomic_file_create(DIR_ "/cell.lua", 0, &tmp, problem, sizeof problem);
+  CHECK(fd >= 0);
+  if (fd < 0) return;
+  snprintf(pid, sizeof pid, "-%ld-", (long)getpid());
+  CHECK(strncmp(tmp, DIR_ "/.cell.lua.tmp-", strlen(DIR_ "/.cell.lua.tmp-")) == 0);
+  const char *host = tmp + strlen(DIR_ "/.cell.lua.tmp-");
+  const char *at = strstr(host, pid);
+  CHECK(at != NULL && at > host && strlen(at) == strlen(pid) + 6);
+  for (const char *c = host; at && c < at; c++) CHECK(isalnum((unsigned char)*c) || *c == '_');
+  close(fd);
+  atomic_file_discard(tmp);
+}
+
+/* For writers that choose the format by the extension: dir/.name.tmp-HOST-PID-XXXXXX.ext. */
 static void extensionIsKeptOnRequest(void) {
   fresh_folder();
   char *tmp = NULL, problem[256];
@@ -143,6 +163,7 @@ static void reasonsAreLowerCase(void) {
 
 int main(void) {
   RUN(commitReplacesTheOldFileWithTheNew);
+  RUN(theTemporaryNameNamesItsWriter);
   RUN(extensionIsKeptOnRequest);
   RUN(temporaryFileGetsTheUsualPermissions);
   RUN(whatIsNotARegularFileIsRefused);
