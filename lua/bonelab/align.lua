@@ -45,8 +45,9 @@ local icp_options = {trim = true, samples = true, iterations = true, tolerance =
 --                      cache =, quiet =, ...icp options}]) -> aligned, report
 -- cache: an object with get(key) and put(key, value) (a model.cache): each sample's transform is kept in it
 -- by content (the sample's mesh, the reference, the options), so a second alignment of the same data is a
--- look-up. quiet: no progress on stderr.
-function align.dataset(ds, opts)
+-- look-up. quiet: no progress on stderr. level (for the library's callers, as error's): where a sample
+-- that cannot be aligned is reported, so that model.train names its caller's line.
+function align.dataset(ds, opts, level)
   local why = dataset.invalid(ds)
   if why then error("bad argument #1 to 'dataset' (" .. why .. ")", 2) end
   opts = opts or {}
@@ -106,7 +107,7 @@ function align.dataset(ds, opts)
         -- Ctrl-C: the samples aligned so far are kept in the cache
         if cache and progress.interrupted(a) then error(p:stopped(a, i - 1), 0) end
         p:abandon()
-        error(string.format("cannot align sample '%s': %s", tostring(s.name), a), 2)
+        error(string.format("cannot align sample '%s': %s", tostring(s.name), a), level or 2)
       end
       M, rms, iterations, info = a, b, c, d
       if key then cache:put(key, {transform = M, rms = rms, iterations = iterations, mirrored = info.mirrored}) end

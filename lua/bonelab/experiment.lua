@@ -218,7 +218,7 @@ local function prepare(ex, extra)
     local cache, err = require("bonelab.model").cache(ex.dir .. "/cache")
     if not cache then return nil, err end
     a.cache, a.quiet = cache, ex.quiet
-    work = align.dataset(ds, a)
+    work = align.dataset(ds, a, 4) -- level 4: the line that called ex:run (or ex:model, ex:sample)
   end
   -- level 4 + extra: the line that called ex:run (or ex:model, ex:sample), past pcall and prepare
   local measured, rows, source = pcall(measure.rows, work, needed_names(ex), ex.measure, 4 + (extra or 0))

@@ -76,7 +76,8 @@ function Cache.put(c, key, value)
   if value == nil then error("bad argument #2 to 'put' (a value expected)", 2) end
   if c.dir then
     local ok, err = store.write_record(entry_path(c, key), "cache entry", key, value)
-    if not ok then error(string.format("cannot write the cache entry in '%s': %s", c.dir, tostring(err)), 2) end
+    -- the message names the file, not a line of the library (put is called by lattice and fit)
+    if not ok then error(string.format("cannot write the cache entry in '%s': %s", c.dir, tostring(err)), 0) end
     c.stats.stored = c.stats.stored + 1
   end
   c.memory[key] = value
@@ -266,7 +267,7 @@ function model.train(opts)
     for k, v in pairs(aopts) do a[k] = v end
     a.reference = tindex or template
     a.cache, a.quiet = cache, opts.quiet -- a second training on the same data aligns nothing
-    work = align.dataset(work, a)
+    work = align.dataset(work, a, 3) -- level 3: the line that called model.train
   end
   local tmesh = tindex and work[tindex].mesh or template
 
@@ -510,6 +511,13 @@ local function reader(path, text)
   return r
 end
 
+-- What a function of the library said of the file's values, without the wrapper of an argument error
+-- ("bad argument #2 to 'bonelab.mesh.from' (...)"): the reader of a file never called it.
+local function reason(err)
+  err = tostring(err)
+  return err:match("^bad argument #%d+ to '[^']*' %((.*)%)$") or err
+end
+
 local function read_mesh(r, tag)
   local h = r.words(tag, 2)
   local nv, nf = math.tointeger(r.number(h[2])), math.tointeger(r.number(h[3]))
@@ -518,7 +526,7 @@ local function read_mesh(r, tag)
   for i = 1, nv do v[i] = r.numbers(nil, 3) end
   for i = 1, nf do f[i] = r.numbers(nil, 3) end
   local ok, m = pcall(mesh.from, v, f)
-  if not ok then r.fail(tostring(m)) end
+  if not ok then r.fail(string.format("the %s mesh: %s", tag, reason(m))) end
   return m
 end
 
@@ -570,13 +578,13 @@ local function load_model(path, text)
   st.polynomial = {}
   for i = 1, rows do st.polynomial[i] = r.numbers(nil, width) end
   local ok, reg = pcall(regression.restore, st)
-  if not ok then r.fail(tostring(reg)) end
+  if not ok then r.fail("the regression: " .. reason(reg):gsub("^cannot restore the regression: ", "")) end
   mdl.regression = reg
   mdl.template = read_mesh(r, "template")
   local control = read_mesh(r, "control")
   if r.next() ~= "end" then r.fail("expected 'end'") end
   local lok, lat = pcall(lattice.new, mdl.template, {control = control, beta = mdl.beta})
-  if not lok then r.fail(tostring(lat)) end
+  if not lok then r.fail("the control mesh does not fit the template: " .. reason(lat)) end
   if 3 * lat:nvertices() ~= reg:info().outputs then r.fail("the regression does not match the control mesh") end
   if lat:nvertices() ~= mdl.vertices then
     r.fail(string.format("the control mesh has %d vertices, the file announces %d", lat:nvertices(), mdl.vertices))

@@ -73,6 +73,17 @@ do -- a second model with other parameters and another regression reuses every f
   assert(fresh.fit_hits == 0)
 end
 
+do -- issue 16: a sample that cannot be aligned was reported from inside model.lua
+  local list = {}
+  for i = 1, 3 do list[i] = {name = "s" .. i, mesh = base[i].mesh, params = base[i].params} end
+  list[2].mesh = bl.mesh.from({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{1, 2, 3}})
+  local ok, err = pcall(function()
+    local m = model.train{data = bl.dataset.new(list), vertices = 6, params = {"length"}, quiet = true}
+    return m
+  end)
+  assert(not ok and err:find("^[^:]*model_spec%.lua:%d+: cannot align sample 's2': "), err)
+end
+
 do -- save and load: the same predictions without the training data
   local dir = helper.tmpdir()
   local path = dir .. "/metatarsus.model"
@@ -137,6 +148,20 @@ do -- save and load: the same predictions without the training data
   helper.checkfail(bad .. "line 13: the polynomial's row count must be an integer >= 1, found '0'",
                    corrupt("\npolynomial 4 51\n", "\npolynomial 0 51\n"))
   helper.checkfail(bad .. "line 6: 14 samples announced, 13 named", corrupt("\nsamples 13 ", "\nsamples 14 "))
+  -- issue 16: the messages quoted the library's functions ("bad argument #2 to 'bonelab.mesh.from' (...)")
+  do
+    local nv = tonumber(whole:match("\ncontrol (%d+) "))
+    local face = whole:find("\ncontrol ", 1, true) + 1
+    for _ = 0, nv do face = whole:find("\n", face, true) + 1 end
+    local stop = whole:find("\n", face, true)
+    g = assert(io.open(dir .. "/corrupt.model", "w"))
+    g:write(whole:sub(1, face - 1), "1 2 999", whole:sub(stop))
+    g:close()
+    v, msg = model.load(dir .. "/corrupt.model")
+    assert(v == nil and msg:find(bad .. "line %d+: the control mesh: face 1: vertex index 999 out of range 1%.%." .. nv .. "$"), msg)
+    v, msg = corrupt("\nregression linear ", "\nregression cubic ")
+    assert(v == nil and msg:find(bad .. "line %d+: the regression: option 'kind': invalid value 'cubic'"), msg)
+  end
   -- issue 16: 30 of 60 one-byte edits loaded and predicted (one an area of 2.7e21 mm^2); the last line is
   -- the SHA-256 of the bytes before it (sha256sum's), so none loads now
   local lines = select(2, whole:gsub("\n", "")) -- the checksum's line
