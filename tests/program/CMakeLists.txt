@@ -36,3 +36,6 @@ add_test(NAME program/interrupt COMMAND sh ${PROGRAM_TESTS}/interrupt_test.sh $<
 set_tests_properties(program/interrupt PROPERTIES TIMEOUT 300)
 add_test(NAME program/file_size_limit
          COMMAND sh ${PROGRAM_TESTS}/file_size_limit_test.sh $<TARGET_FILE:bonelab>)
+add_test(NAME program/fault_campaign
+         COMMAND sh ${PROGRAM_TESTS}/fault_campaign_test.sh $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(program/fault_campaign PROPERTIES TIMEOUT 240)
