@@ -219,7 +219,7 @@ local function prepare(ex, extra)
     local cache, err = require("bonelab.model").cache(ex.dir .. "/cache")
     if not cache then return nil, err end
     a.cache, a.quiet = cache, ex.quiet
-    work = align.dataset(ds, a)
+    work = align.dataset(ds, a, 4) -- level 4: the line that called ex:run (or ex:model, ex:sample)
   end
   -- level 4 + extra: the line that called ex:run (or ex:model, ex:sample), past pcall and prepare
   local measured, rows, source = pcall(measure.rows, work, needed_names(ex), ex.measure, 4 + (extra or 0))
@@ -239,8 +239,13 @@ local function prepare(ex, extra)
   local samples, hashes = {}, {}
   for i = 1, #work do
     local h = core.hash_mesh(work[i].mesh)
-    local file = ex.dir .. "/meshes/" .. h .. ".blm"
-    if not core.exists(file) then
+    local file = grid.mesh_file(ex.dir, h)
+    local kept, why = nil, nil
+    if core.exists(file) then
+      kept, why = grid.read_mesh(file, h)
+      if kept then kept:close() else io.stderr:write("bonelab: ", why, ": writing it again\n") end
+    end
+    if not kept then
       ok, err = core.save_mesh(file, work[i].mesh)
       if not ok then return nil, err end
     end

@@ -101,13 +101,28 @@ function grid.setup(task)
   return setmetatable({task = task, model = model, cache = cache, meshes = {}, models = {}}, Worker)
 end
 
+-- grid.mesh_file(dir, hash) -> the file of the mesh of content key hash in the results folder dir
+function grid.mesh_file(dir, hash) return dir .. "/meshes/" .. hash .. ".blm" end
+
+-- grid.read_mesh(path, hash) -> the mesh of a results folder's file, checked against its content key (the
+-- name of the file) | nil, message
+function grid.read_mesh(path, hash)
+  local m, err = core.load_mesh(path)
+  if not m then return nil, err end
+  if core.hash_mesh(m) ~= hash then
+    m:close()
+    return nil, string.format("'%s' does not hold the mesh its name says (changed or damaged)", path)
+  end
+  return m
+end
+
 -- w:mesh(i) -> sample i's mesh | nil, message
 function Worker.mesh(w, i)
   local m = w.meshes[i]
   if not m then
     local s = w.task.samples[i]
     local err
-    m, err = core.load_mesh(w.task.dir .. "/meshes/" .. s.hash .. ".blm")
+    m, err = grid.read_mesh(grid.mesh_file(w.task.dir, s.hash), s.hash)
     if not m then return nil, err end
     w.meshes[i] = m
   end
@@ -126,6 +141,17 @@ function Worker.dataset(w)
     w.ds = dataset.new(list)
   end
   return w.ds
+end
+
+-- A model that cannot be trained is the cell's value ({error = ...}: the table shows "-"), but only when its
+-- inputs are the cause. An interruption (Ctrl-C, SIGTERM: the hook raises inside model.train) or a file
+-- that cannot be written (a full disk) is this run's failure: stored, it would stay in the table of every
+-- rerun. The fault campaign (scripts/fault-campaign) found the first.
+local transient_marks = {"interrupted!", "cannot write", "no space left on device", "file too large",
+                         "not enough memory"}
+local function transient(msg)
+  for _, mark in ipairs(transient_marks) do if msg:find(mark, 1, true) then return true end end
+  return false
 end
 
 -- w:compute(cell) -> value | nil, message
@@ -156,7 +182,10 @@ function Worker.compute(w, cell)
                                         beta = task.beta, params = cell.names, regression = cell.regression,
                                         samples = cell.samples, align = false, measure = "given", fit = task.fit,
                                         fit_check = task.fit_check, cache = w.cache, quiet = true})
-    if not ok then return {error = tostring(m)} end
+    if not ok then
+      if transient(tostring(m)) then error(m, 0) end
+      return {error = tostring(m)}
+    end
     mdl = m
     w.models = {[mkey] = mdl} -- one at a time: cells come grouped by model
   end

@@ -21,7 +21,7 @@ local guard = require "bonelab.fit_guard"
 local model = {}
 model.hash = core.hash
 model.FORMAT = "bonelab-model"
-model.VERSION = 1
+model.VERSION = 2 -- 2: a last line "sha256 <hex>" of the bytes before it; version 1 files load too
 
 ------------------------------------------------------------------------------------------------------------
 -- Values as text: Lua table constructors of numbers, strings, booleans and tables (the cache's files).
@@ -54,20 +54,16 @@ function Cache.get(c, key)
   local v = c.memory[key]
   if v ~= nil then c.stats.hits = c.stats.hits + 1; return v end
   if c.dir then
-    local f = io.open(entry_path(c, key), "rb")
-    if f then
-      local text = f:read("a")
-      f:close()
-      local chunk = load(text, "=cache", "t", {})
-      local ok, rec = pcall(chunk or error)
-      -- a file of another key (a hash collision) or a broken one (an interrupted writer, impossible with the
-      -- atomic rename, but a disk can fill) counts as a miss
-      if ok and type(rec) == "table" and rec.key == key and rec.value ~= nil then
-        c.memory[key] = rec.value
-        c.stats.hits = c.stats.hits + 1
-        c.stats.loaded = c.stats.loaded + 1
-        return rec.value
-      end
+    -- a damaged entry (a disk that filled, an edit, a copy of another entry) is named and counts as a miss
+    local path = entry_path(c, key)
+    local rec, why = store.read_record(path, key)
+    if rec ~= nil then
+      c.memory[key] = rec
+      c.stats.hits = c.stats.hits + 1
+      c.stats.loaded = c.stats.loaded + 1
+      return rec
+    elseif why then
+      io.stderr:write(string.format("bonelab: '%s' %s: computing it again\n", path, why))
     end
   end
   c.stats.misses = c.stats.misses + 1
@@ -80,9 +76,9 @@ function Cache.put(c, key, value)
   if type(key) ~= "string" then error("bad argument #1 to 'put' (string key expected)", 2) end
   if value == nil then error("bad argument #2 to 'put' (a value expected)", 2) end
   if c.dir then
-    local text = "-- bonelab-cache 1\nreturn " .. to_text({key = key, value = value}) .. "\n"
-    local ok, err = write_atomic(entry_path(c, key), text)
-    if not ok then error(string.format("cannot write the cache entry in '%s': %s", c.dir, tostring(err)), 2) end
+    local ok, err = store.write_record(entry_path(c, key), "cache entry", key, value)
+    -- the message names the file, not a line of the library (put is called by lattice and fit)
+    if not ok then error(string.format("cannot write the cache entry in '%s': %s", c.dir, tostring(err)), 0) end
     c.stats.stored = c.stats.stored + 1
   end
   c.memory[key] = value
@@ -297,7 +293,7 @@ function model.train(opts)
     for k, v in pairs(aopts) do a[k] = v end
     a.reference = tindex or template
     a.cache, a.quiet = cache, opts.quiet -- a second training on the same data aligns nothing
-    work = align.dataset(work, a)
+    work = align.dataset(work, a, 3) -- level 3: the line that called model.train
   end
   local tmesh = tindex and work[tindex].mesh or template
 
@@ -499,14 +495,17 @@ function Model.save(mdl, path)
   write_mesh(out, "template", mdl.template)
   write_mesh(out, "control", mdl.lattice:control())
   out[#out + 1] = "end"
-  return write_atomic(path, table.concat(out, "\n") .. "\n")
+  return write_atomic(path, store.seal(table.concat(out, "\n") .. "\n", "sha256 "))
 end
 
 -- A reader of the file's lines that fails with the line number.
-local function reader(path, f)
-  local r = {line = 0}
+local function reader(path, text)
+  local r = {line = 0, pos = 1}
   function r.next()
-    local l = f:read("l")
+    if r.pos > #text then return nil end
+    local e = text:find("\n", r.pos, true) or #text + 1
+    local l = text:sub(r.pos, e - 1)
+    r.pos = e + 1
     r.line = r.line + 1
     return l
   end
@@ -541,6 +540,13 @@ local function reader(path, f)
   return r
 end
 
+-- What a function of the library said of the file's values, without the wrapper of an argument error
+-- ("bad argument #2 to 'bonelab.mesh.from' (...)"): the reader of a file never called it.
+local function reason(err)
+  err = tostring(err)
+  return err:match("^bad argument #%d+ to '[^']*' %((.*)%)$") or err
+end
+
 local function read_mesh(r, tag)
   local h = r.words(tag, 2)
   local nv, nf = math.tointeger(r.number(h[2])), math.tointeger(r.number(h[3]))
@@ -549,17 +555,24 @@ local function read_mesh(r, tag)
   for i = 1, nv do v[i] = r.numbers(nil, 3) end
   for i = 1, nf do f[i] = r.numbers(nil, 3) end
   local ok, m = pcall(mesh.from, v, f)
-  if not ok then r.fail(tostring(m)) end
+  if not ok then r.fail(string.format("the %s mesh: %s", tag, reason(m))) end
   return m
 end
 
-local function load_model(path, f)
-  local r = reader(path, f)
+local function load_model(path, text)
+  local r = reader(path, text)
   local head = r.next()
+  -- a model moved through a text conversion (a Windows editor, FTP in ASCII mode) is otherwise intact
+  if head and head:sub(-1) == "\r" then
+    r.fail("ends in CR LF, a Windows line end: the file was converted as text on its way "
+           .. "(a bonelab model's lines end in LF; dos2unix converts it back)")
+  end
   local version = head and head:sub(1, #model.FORMAT + 1) == model.FORMAT .. " " and head:sub(#model.FORMAT + 2):match("^(%d+)$")
   if not version then r.fail("not a bonelab model (the first line is not '" .. model.FORMAT .. " <version>')") end
-  if tonumber(version) ~= model.VERSION then
-    r.fail(string.format("format version %s, this program reads version %d", version, model.VERSION))
+  local digits = version
+  version = tonumber(version)
+  if version < 1 or version > model.VERSION then
+    r.fail(string.format("format version %s, this program reads versions 1 to %d", digits, model.VERSION))
   end
   local mdl = {path = path}
   mdl.name = unescape(r.words("name", 1)[2])
@@ -594,16 +607,23 @@ local function load_model(path, f)
   st.polynomial = {}
   for i = 1, rows do st.polynomial[i] = r.numbers(nil, width) end
   local ok, reg = pcall(regression.restore, st)
-  if not ok then r.fail(tostring(reg)) end
+  if not ok then r.fail("the regression: " .. reason(reg):gsub("^cannot restore the regression: ", "")) end
   mdl.regression = reg
   mdl.template = read_mesh(r, "template")
   local control = read_mesh(r, "control")
   if r.next() ~= "end" then r.fail("expected 'end'") end
   local lok, lat = pcall(lattice.new, mdl.template, {control = control, beta = mdl.beta})
-  if not lok then r.fail(tostring(lat)) end
+  if not lok then r.fail("the control mesh does not fit the template: " .. reason(lat)) end
   if 3 * lat:nvertices() ~= reg:info().outputs then r.fail("the regression does not match the control mesh") end
   if lat:nvertices() ~= mdl.vertices then
     r.fail(string.format("the control mesh has %d vertices, the file announces %d", lat:nvertices(), mdl.vertices))
+  end
+  -- the checksum (the line after "end") last: a file that does not parse says where, an edited one says so
+  if version >= 2 then
+    local body, why = store.unseal(text, "sha256 ")
+    r.line = r.line + 1
+    if not body then r.fail("the file " .. why) end
+    if #body + 1 ~= r.pos then r.fail("expected the checksum line after 'end'") end
   end
   mdl.lattice = lat
   mdl.fits, mdl.warnings = {}, {}
@@ -615,8 +635,10 @@ function model.load(path)
   if type(path) ~= "string" then error("bad argument #1 to 'load' (file name expected)", 2) end
   local f, err = io.open(path, "rb")
   if not f then return nil, string.format("cannot load model '%s': %s", path, err) end
-  local ok, mdl = pcall(load_model, path, f)
+  local text = f:read("a")
   f:close()
+  if not text then return nil, string.format("cannot load model '%s': cannot read it", path) end
+  local ok, mdl = pcall(load_model, path, text)
   if ok then return mdl end
   if type(mdl) == "table" and mdl.model_load then return nil, mdl.model_load end
   error(mdl, 0)

@@ -4,6 +4,7 @@
  * fsync'ed, renamed over the destination, and the folder is fsync'ed, so that after a kill or a power loss the
  * destination is either absent or complete, never partial. */
 #include <errno.h>
+#include <dirent.h>
 #include <fcntl.h>
 #include <lauxlib.h>
 #include <lua.h>
@@ -162,23 +163,72 @@ static int l_experiment_remove_tree(lua_State *L) {
   return 1;
 }
 
-/* experiment_core.claim(path) -> true when this call made the file (O_EXCL), false when it existed */
+/* This machine's name, as claims record it ("localhost" when it has none). */
+static void host_name(char *out, size_t len) {
+  if (gethostname(out, len) != 0 || !out[0]) snprintf(out, len, "localhost");
+  out[len - 1] = '\0';
+}
+
+/* experiment_core.hostname() -> the name of this machine, as claims record it */
+static int l_experiment_hostname(lua_State *L) {
+  char host[256];
+  host_name(host, sizeof host);
+  lua_pushstring(L, host);
+  return 1;
+}
+
+/* experiment_core.claim(path) -> true when this call made the file, false when it existed | nil, message.
+ * The file holds "PID HOST\n", the owner: it is written under a name of this process's and linked to
+ * path, so that it appears whole or not at all (an exclusive create and a write would show an empty claim
+ * to a reader in between, or after a kill), and the link fails when path exists. A file system without
+ * hard links gets the exclusive create. */
 static int l_experiment_claim(lua_State *L) {
   const char *path = luaL_checkstring(L, 1);
-  int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
-  if (fd < 0) {
-    if (errno == EEXIST) {
-      lua_pushboolean(L, 0);
-      return 1;
+  char host[256], owner[300];
+  host_name(host, sizeof host);
+  int n = snprintf(owner, sizeof owner, "%ld %s\n", (long)getpid(), host);
+  const char *tmp = lua_pushfstring(L, "%s.%d.tmp", path, (int)getpid());
+  int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) return fail_errno(L, "create", tmp);
+  ssize_t w = write(fd, owner, (size_t)n);
+  int e = w == n ? 0 : w < 0 ? errno : ENOSPC;
+  if (close(fd) != 0 && e == 0) e = errno;
+  if (e == 0 && link(tmp, path) != 0) e = errno;
+  unlink(tmp);
+  if (e == EPERM || e == ENOTSUP || e == EOPNOTSUPP || e == ENOSYS) { /* no hard links here */
+    fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
+    e = fd < 0 ? errno : 0;
+    if (fd >= 0) {
+      w = write(fd, owner, (size_t)n);
+      (void)w;
+      close(fd);
     }
+  }
+  if (e == EEXIST) {
+    lua_pushboolean(L, 0);
+    return 1;
+  }
+  if (e != 0) {
+    errno = e;
     return fail_errno(L, "create", path);
   }
-  char pid[32];
-  int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
-  ssize_t w = write(fd, pid, (size_t)n);
-  (void)w;
-  close(fd);
   lua_pushboolean(L, 1);
+  return 1;
+}
+
+/* experiment_core.list(folder) -> {names} | nil, message: the names in folder but "." and "..", in no order */
+static int l_experiment_list(lua_State *L) {
+  const char *path = luaL_checkstring(L, 1);
+  DIR *d = opendir(path);
+  if (!d) return fail_errno(L, "read folder", path);
+  lua_newtable(L);
+  lua_Integer n = 0;
+  for (struct dirent *e = readdir(d); e; e = readdir(d)) {
+    if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
+    lua_pushstring(L, e->d_name);
+    lua_rawseti(L, -2, ++n);
+  }
+  closedir(d);
   return 1;
 }
 
@@ -282,24 +332,100 @@ static const char **check_env(lua_State *L, int arg) {
   return list;
 }
 
-/* experiment_core.spawn(file, argv [, {env = {NAME = value}, log = path}]) -> pid | nil, message: starts
- * file (looked for in PATH when it has no '/') with the arguments argv (argv[1] is the program's name),
- * standard input /dev/null, standard output and errors to log, the variables of env set (process.h). The
- * child must be waited for (experiment_core.wait). */
+/* A child's report pipe (process.h): the read end, -1 once closed. */
+#define BL_REPORT "bonelab.experiment_core.report"
+
+static int report_close(lua_State *L) {
+  int *fd = luaL_checkudata(L, 1, BL_REPORT);
+  if (*fd >= 0) close(*fd);
+  *fd = -1;
+  return 0;
+}
+
+/* The most of a report that is kept: a reason, not a log. */
+#define REPORT_MAX 8192
+
+/* experiment_core.read_report(report) -> text: what the child has written to its report pipe so far (all of
+ * it once the child has ended), at most REPORT_MAX bytes; the pipe is closed at its end */
+static int l_experiment_read_report(lua_State *L) {
+  int *fd = luaL_checkudata(L, 1, BL_REPORT);
+  luaL_Buffer b;
+  luaL_buffinit(L, &b);
+  size_t total = 0;
+  while (*fd >= 0 && total < REPORT_MAX) {
+    char buf[1024];
+    ssize_t n = read(*fd, buf, sizeof buf);
+    if (n > 0) {
+      size_t keep = (size_t)n < REPORT_MAX - total ? (size_t)n : REPORT_MAX - total;
+      luaL_addlstring(&b, buf, keep);
+      total += keep;
+    } else if (n < 0 && errno == EINTR) {
+      continue;
+    } else {
+      if (n == 0 || errno != EAGAIN) report_close(L); /* the end, or an error: nothing more will come */
+      break;
+    }
+  }
+  luaL_pushresult(&b);
+  return 1;
+}
+
+/* experiment_core.spawn(file, argv [, {env = {NAME = value}, log = path, report = true}]) -> pid [, report]
+ * | nil, message: starts file (looked for in PATH when it has no '/') with the arguments argv (argv[1] is the
+ * program's name), standard input /dev/null, standard output and errors to log, the variables of env set,
+ * and with report a pipe on its descriptor 3 that read_report reads (process.h). The child must be waited
+ * for (experiment_core.wait). */
 static int l_experiment_spawn(lua_State *L) {
   const char *file = luaL_checkstring(L, 1);
   lua_settop(L, 3); /* the options stay argument 3 when the arrays are pushed */
-  static const char *const known[] = {"env", "log", NULL};
+  static const char *const known[] = {"env", "log", "report", NULL};
   bl_checkoptions(L, 3, known);
   const char *log = bl_optstring(L, 3, "log", NULL);
+  int want_report = 0;
+  if (lua_istable(L, 3)) {
+    lua_getfield(L, 3, "report");
+    want_report = lua_toboolean(L, -1);
+    lua_pop(L, 1);
+  }
   char **argv = check_argv(L, 2);
   const char **env = check_env(L, 3);
+  /* the box first, closed, so that a failed start leaks nothing */
+  int *report = NULL;
+  if (want_report) {
+    report = lua_newuserdatauv(L, sizeof *report, 0);
+    *report = -1;
+    if (luaL_newmetatable(L, BL_REPORT)) {
+      lua_pushcfunction(L, report_close);
+      lua_setfield(L, -2, "__gc");
+      lua_pushcfunction(L, report_close);
+      lua_setfield(L, -2, "__close");
+    }
+    lua_setmetatable(L, -2);
+  }
   pid_t pid;
   char problem[256];
-  if (process_spawn(file, argv, env, log, &pid, problem, sizeof problem) != 0)
+  if (process_spawn(file, argv, env, log, report, &pid, problem, sizeof problem) != 0)
     return bl_fail(L, lua_pushfstring(L, "cannot start '%s': %s", file, problem));
   lua_pushinteger(L, (lua_Integer)pid);
-  return 1;
+  if (!report) return 1;
+  lua_rotate(L, -2, 1); /* pid, report */
+  return 2;
+}
+
+/* experiment_core.end_with_parent(pid) -> true | nil, message: this process gets SIGTERM (handled as Ctrl-C)
+ * when its parent, pid, ends (process.h) */
+static int l_experiment_end_with_parent(lua_State *L) {
+  lua_Integer pid = luaL_checkinteger(L, 1);
+  luaL_argcheck(L, pid > 1, 1, "a process id above 1 expected");
+  /* where the system cannot (ENOSYS), a worker lives on after its run as it did before */
+  if (process_end_with_parent((pid_t)pid, SIGTERM) == 0 || errno == ENOSYS) {
+    lua_pushboolean(L, 1);
+    return 1;
+  }
+  if (errno == ESRCH) return bl_fail(L, lua_pushfstring(L, "the process %d that started this one has ended", (int)pid));
+  char why[128];
+  atomic_file_strerror(errno, why, sizeof why);
+  return bl_fail(L, lua_pushfstring(L, "cannot ask to end with process %d: %s", (int)pid, why));
 }
 
 /* experiment_core.wait(pid [, "block" | "poll"]) -> "exit", status | "signal", number | "running" | nil,
@@ -354,6 +480,8 @@ static const luaL_Reg functions[] = {
   {"exists", l_experiment_exists},
   {"mkdir", l_experiment_mkdir},
   {"claim", l_experiment_claim},
+  {"hostname", l_experiment_hostname},
+  {"list", l_experiment_list},
   {"now", l_experiment_now},
   {"sleep", l_experiment_sleep},
   {"isatty", l_experiment_isatty},
@@ -362,6 +490,8 @@ static const luaL_Reg functions[] = {
   {"executable", l_experiment_executable},
   {"remove_tree", l_experiment_remove_tree},
   {"spawn", l_experiment_spawn},
+  {"read_report", l_experiment_read_report},
+  {"end_with_parent", l_experiment_end_with_parent},
   {"wait", l_experiment_wait},
   {"cores", l_experiment_cores},
   {NULL, NULL},

@@ -99,6 +99,55 @@ local function resume_after_stopped_workers()
   assert(stats.cached == before and stats.computed == N + 4 - before, to_text(stats))
   check_complete(dir, fixture.job(dir, 2, N))
   assert(results(dir, fixture.job("", 0, N)) == results(root .. "/once-0", fixture.job("", 0, N)))
+  -- issue 16: the phase files, claims and logs of the stopped runs stayed after the one that finished
+  assert(not listing(dir):find("phase-", 1, true), listing(dir))
+  assert(listing(dir .. "/claims") == "" and listing(dir .. "/logs") == "", listing(dir .. "/claims") .. listing(dir .. "/logs"))
+end
+
+-- issue 16: a cell counted as done if its file existed, so a truncated, empty, garbage or edited file, or
+-- one cell's file copied over another's, failed every rerun the same way or gave wrong values quietly
+local function damaged_files_heal()
+  local dir = root .. "/damaged"
+  local clean = fixture.job(dir, 0, N)
+  assert(cells.run(clean))
+  local function path(key) return cells.path(dir, key) end
+  local function put(key, text) assert(core.write_atomic(path(key), text)) end
+  local whole = helper.read(path("sq01"))
+  put("sq01", whole:sub(1, #whole // 2))                          -- truncated
+  put("sq02", "")                                                 -- empty
+  put("sq03", "\0\1garbage\255")                                  -- garbage
+  put("sq04", helper.read(path("sq05")))                          -- another cell's file
+  local text = helper.read(path("sum01"))
+  put("sum01", (text:gsub("= ?42", "=43")))                       -- a one-byte edit of the value
+  assert(helper.read(path("sum01")) ~= text)
+  local task = assert(io.popen("ls " .. dir .. "/task-*.lua")):read("l")
+  assert(core.write_atomic(task, "return {scale = 1}\n"))         -- an old task file, without a checksum
+  local damaged = {"sq01", "sq02", "sq03", "sq04", "sum01"}
+  for _, key in ipairs(damaged) do
+    local v, why = cells.read(dir, key)
+    assert(v == nil and type(why) == "string", key)
+  end
+  local ok, out = run_child(dir, {})
+  assert(ok, out)
+  for _, key in ipairs(damaged) do
+    assert(out:find("bonelab: '" .. path(key) .. "' ", 1, true), key .. " not named in: " .. out)
+  end
+  assert(out:find("bonelab: '" .. path("sq04") .. "' holds the value of another key (a copy of another file?): "
+                  .. "computing it again", 1, true), out)
+  assert(out:find("bonelab: '" .. task .. "' has no checksum line at its end", 1, true), out)
+  -- the damaged cells were computed again, the others not, and the results are a clean run's
+  local counts = fixture.computed(dir)
+  for _, phase in ipairs(clean.phases) do
+    for _, c in ipairs(phase.cells) do
+      local again = 0
+      for _, key in ipairs(damaged) do if key == c.key then again = 1 end end
+      assert(counts[c.key] == 1 + again, c.key .. " computed " .. tostring(counts[c.key]) .. " times")
+    end
+  end
+  assert(results(dir, fixture.job("", 0, N)) == results(root .. "/once-0", fixture.job("", 0, N)))
+  -- and a rerun says nothing
+  ok, out = run_child(dir, {})
+  assert(ok and out == "", out)
 end
 
 local function failing_cell_function()
@@ -123,6 +172,112 @@ local function failing_cell_function()
   local job = fixture.job(root .. "/nothing", 0, 1)
   job.compute = root .. "/nothing.lua"
   helper.checkerr("the cell function returned no value for cell 'sq01' (square)", cells.run, job)
+end
+
+-- issue 16: workers whose logs were on a full disk left them empty, and the run said only "a worker stopped"
+local function the_reason_of_a_worker_without_a_log()
+  local local_backend = cells.backends["local"]
+  cells.backends.full = {
+    start = function(run)
+      local r = {}
+      for k, v in pairs(run) do r[k] = v end
+      r.logs = {}
+      for k = 1, run.workers do r.logs[k] = "/dev/full" end -- every write fails, as on a full disk
+      return local_backend.start(r)
+    end,
+    running = local_backend.running, stop = local_backend.stop, reasons = local_backend.reasons,
+  }
+  local job = fixture.job(root .. "/full", 2, N, {{key = "bad1", kind = "fail"}})
+  job.backend = "full"
+  local ok, err = pcall(cells.run, job)
+  cells.backends.full = nil
+  assert(not ok and err:find("1 of 11 cells were not computed (a worker stopped); run again to resume", 1, true), err)
+  assert(err:find("\nworker %d: [^\n]*cell bad1 failed on purpose"), err)
+end
+
+-- A child bonelab running fixture.job(dir, 2, n) with a pause per cell, started in the background; its pid.
+local function start_child(dir, n, pause)
+  local exe = assert(core.executable())
+  local chunk = string.format("local fx = dofile(%q); local job = fx.job(%q, 2, %d); job.task.pause = %g; "
+                              .. "assert(require('bonelab.cells').run(job))", here .. "cells_fixture.lua", dir, n, pause)
+  return assert(core.spawn(exe, {exe, "-e", chunk}, {log = dir .. ".log"}))
+end
+
+-- The pids of the workers of the runs in dir (in their claim files), once there are two.
+local function worker_pids(dir)
+  local deadline = core.now() + 30
+  while core.now() < deadline do
+    local p = io.popen("cat '" .. dir .. "'/claims/* 2>/dev/null")
+    local pids = {}
+    for line in p:lines() do
+      local pid = math.tointeger(tonumber(line:match("^%d+")))
+      if pid then pids[pid] = true end
+    end
+    p:close()
+    local list = {}
+    for pid in pairs(pids) do list[#list + 1] = pid end
+    if #list >= 2 then return list end
+    core.sleep(0.05)
+  end
+  error("no workers in " .. dir)
+end
+
+local function gone(pids, seconds)
+  local deadline = core.now() + seconds
+  repeat
+    local alive = 0
+    for _, pid in ipairs(pids) do if core.kill(pid, "alive") then alive = alive + 1 end end
+    if alive == 0 then return true end
+    core.sleep(0.05)
+  until core.now() > deadline
+  return false
+end
+
+-- issue 16: after a kill -9 or a SIGTERM of the run, its workers ran to the end of their phase
+local function workers_end_with_their_run()
+  local dir = root .. "/orphans"
+  local pid = start_child(dir, 40, 0.5)
+  local workers = worker_pids(dir)
+  assert(core.kill(pid, "kill") and core.wait(pid) == "signal")
+  assert(gone(workers, 3), "the workers outlived their run")
+  -- SIGTERM is Ctrl-C: the run ends its workers, and says what it kept
+  dir = root .. "/terminated"
+  pid = start_child(dir, 40, 0.5)
+  workers = worker_pids(dir)
+  assert(core.kill(pid, "term"))
+  local how, code = core.wait(pid)
+  assert(how == "exit" and code == 1, how .. " " .. code)
+  local log = helper.read(dir .. ".log")
+  assert(log:find("interrupted: squares: %d+ of 40 cells done and kept; run again to resume"), log)
+  assert(gone(workers, 1), "the workers outlived their run")
+end
+
+-- issue 16: two runs on one folder claimed cells each in its own folder, and computed almost all twice
+local function two_runs_on_one_folder_compute_each_cell_once()
+  local dir = root .. "/two"
+  local a = start_child(dir, 16, 0.1)
+  local b = start_child(dir, 16, 0.1)
+  local how, code = core.wait(a)
+  assert(how == "exit" and code == 0, helper.read(dir .. ".log"))
+  how, code = core.wait(b)
+  assert(how == "exit" and code == 0, helper.read(dir .. ".log"))
+  local counts = fixture.computed(dir)
+  local job = fixture.job(dir, 2, 16)
+  for _, phase in ipairs(job.phases) do
+    for _, c in ipairs(phase.cells) do
+      assert(counts[c.key] == 1, string.format("%s computed %s times", c.key, tostring(counts[c.key])))
+    end
+  end
+  assert(listing(dir .. "/claims") == "" and not listing(dir):find("phase-", 1, true), listing(dir .. "/claims"))
+  -- a claim whose owner has died is taken over: a run after a kill -9 computes the cell
+  local dead = assert(core.spawn("/bin/sh", {"sh", "-c", "exit 0"}))
+  core.wait(dead)
+  dir = root .. "/taken-over"
+  assert(core.mkdir(dir .. "/claims"))
+  assert(core.write_atomic(dir .. "/claims/sq01.0", string.format("%d %s\n", dead, core.hostname())))
+  local stats = assert(cells.run(fixture.job(dir, 2, 3)))
+  assert(stats.computed == 4 and fixture.computed(dir).sq01 == 1)
+  assert(listing(dir .. "/claims") == "", listing(dir .. "/claims"))
 end
 
 local function unwritable_folders()
@@ -215,7 +370,11 @@ end
 
 once_in_phases_and_read_back()
 resume_after_stopped_workers()
+damaged_files_heal()
 failing_cell_function()
+the_reason_of_a_worker_without_a_log()
+workers_end_with_their_run()
+two_runs_on_one_folder_compute_each_cell_once()
 unwritable_folders()
 the_backend_contract()
 the_cell_function_is_made_once()

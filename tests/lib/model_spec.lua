@@ -73,12 +73,23 @@ do -- a second model with other parameters and another regression reuses every f
   assert(fresh.fit_hits == 0)
 end
 
+do -- issue 16: a sample that cannot be aligned was reported from inside model.lua
+  local list = {}
+  for i = 1, 3 do list[i] = {name = "s" .. i, mesh = base[i].mesh, params = base[i].params} end
+  list[2].mesh = bl.mesh.from({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{1, 2, 3}})
+  local ok, err = pcall(function()
+    local m = model.train{data = bl.dataset.new(list), vertices = 6, params = {"length"}, quiet = true}
+    return m
+  end)
+  assert(not ok and err:find("^[^:]*model_spec%.lua:%d+: cannot align sample 's2': "), err)
+end
+
 do -- save and load: the same predictions without the training data
   local dir = helper.tmpdir()
   local path = dir .. "/metatarsus.model"
   assert(mdl:save(path))
   local f = assert(io.open(path))
-  assert(f:read("l") == "bonelab-model 1")
+  assert(f:read("l") == "bonelab-model 2")
   f:close()
   local m2 = assert(model.load(path))
   assert(tostring(m2):find("loaded from '" .. path .. "'", 1, true))
@@ -95,11 +106,18 @@ do -- save and load: the same predictions without the training data
   local g = assert(io.open(dir .. "/bad.model", "w"))
   g:write("bonelab-model 7\n")
   g:close()
-  helper.checkfail("line 1: format version 7, this program reads version 1", model.load(dir .. "/bad.model"))
+  helper.checkfail("line 1: format version 7, this program reads versions 1 to 2", model.load(dir .. "/bad.model"))
   g = assert(io.open(dir .. "/bad.model", "w"))
   g:write("solid x\n")
   g:close()
   helper.checkfail("not a bonelab model", model.load(dir .. "/bad.model"))
+  -- issue 16: a model converted to CR LF line ends was "not a bonelab model"
+  g = assert(io.open(dir .. "/crlf.model", "wb"))
+  g:write((assert(io.open(path, "rb")):read("a"):gsub("\n", "\r\n")))
+  g:close()
+  helper.checkfail("cannot load model '" .. dir .. "/crlf.model': line 1: ends in CR LF, a Windows line end: "
+                   .. "the file was converted as text on its way (a bonelab model's lines end in LF; "
+                   .. "dos2unix converts it back)", model.load(dir .. "/crlf.model"))
   -- a truncated file
   local whole = assert(io.open(path)):read("a")
   g = assert(io.open(dir .. "/cut.model", "w"))
@@ -130,6 +148,45 @@ do -- save and load: the same predictions without the training data
   helper.checkfail(bad .. "line 13: the polynomial's row count must be an integer >= 1, found '0'",
                    corrupt("\npolynomial 4 51\n", "\npolynomial 0 51\n"))
   helper.checkfail(bad .. "line 6: 14 samples announced, 13 named", corrupt("\nsamples 13 ", "\nsamples 14 "))
+  -- issue 16: the messages quoted the library's functions ("bad argument #2 to 'bonelab.mesh.from' (...)")
+  do
+    local nv = tonumber(whole:match("\ncontrol (%d+) "))
+    local face = whole:find("\ncontrol ", 1, true) + 1
+    for _ = 0, nv do face = whole:find("\n", face, true) + 1 end
+    local stop = whole:find("\n", face, true)
+    g = assert(io.open(dir .. "/corrupt.model", "w"))
+    g:write(whole:sub(1, face - 1), "1 2 999", whole:sub(stop))
+    g:close()
+    v, msg = model.load(dir .. "/corrupt.model")
+    assert(v == nil and msg:find(bad .. "line %d+: the control mesh: face 1: vertex index 999 out of range 1%.%." .. nv .. "$"), msg)
+    v, msg = corrupt("\nregression linear ", "\nregression cubic ")
+    assert(v == nil and msg:find(bad .. "line %d+: the regression: option 'kind': invalid value 'cubic'"), msg)
+  end
+  -- issue 16: 30 of 60 one-byte edits loaded and predicted (one an area of 2.7e21 mm^2); the last line is
+  -- the SHA-256 of the bytes before it (sha256sum's), so none loads now
+  local lines = select(2, whole:gsub("\n", "")) -- the checksum's line
+  helper.checkfail(bad .. "line " .. lines .. ": the file does not match its checksum (changed or damaged)",
+                   corrupt("\nbeta 2\n", "\nbeta 3\n"))
+  local seed = 16
+  local function random(n) seed = (seed * 1103515245 + 12345) % 2147483648; return seed % n + 1 end
+  for _ = 1, 60 do
+    local at = random(#whole)
+    local byte = whole:byte(at)
+    local new = string.char((byte + random(255)) % 256)
+    g = assert(io.open(dir .. "/edited.model", "wb"))
+    g:write(whole:sub(1, at - 1), new, whole:sub(at + 1))
+    g:close()
+    v, msg = model.load(dir .. "/edited.model")
+    assert(v == nil and msg:find("cannot load model '" .. dir .. "/edited.model': line %d+: "), msg)
+  end
+  helper.checkfail(bad .. "line " .. lines .. ": the file has no checksum line at its end (truncated, or not written by "
+                   .. "this version of bonelab)", corrupt("\nsha256 %x+\n$", "\n"))
+  -- a file of version 1 (no checksum) still loads
+  local v1 = whole:gsub("^bonelab%-model 2\n", "bonelab-model 1\n"):gsub("sha256 %x+\n$", "")
+  g = assert(io.open(dir .. "/v1.model", "wb"))
+  g:write(v1)
+  g:close()
+  assert(model.load(dir .. "/v1.model"))
   os.execute("rm -rf '" .. dir .. "'")
 end
 

@@ -45,3 +45,8 @@ if(NOT BONELAB_SANITIZE)
                    ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(program/readme_excerpt PROPERTIES TIMEOUT 1800 LABELS slow)
 endif()
+add_test(NAME program/file_size_limit
+         COMMAND sh ${PROGRAM_TESTS}/file_size_limit_test.sh $<TARGET_FILE:bonelab>)
+add_test(NAME program/fault_campaign
+         COMMAND sh ${PROGRAM_TESTS}/fault_campaign_test.sh $<TARGET_FILE:bonelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(program/fault_campaign PROPERTIES TIMEOUT 240)

@@ -8,8 +8,12 @@ its computation needs. The key names the inputs (the SHA-256 of their contents, 
 that two cells with the same key are the same cell. cells.run computes, phase by phase, the cells that
 have no result in the results folder, and stores each result as DIR/cells/KK/KEY.lua (KK the key's first
 two characters), written to a temporary name, fsync'ed and renamed: after a kill or a power loss a result
-is complete or absent. So an interrupted run resumes where it stopped, a finished one costs the reading of
-its files, and a changed input gets a new key. The experiment's grid runs through it, and so will the
+is complete or absent. A result holds its key and ends in a line "-- sha256 <hex>" of the bytes before
+it; one that cannot be read, or whose checksum or key does not match (a full disk, an edit, another
+cell's file copied over it), is named on stderr ("bonelab: 'FILE' does not match its checksum (changed
+or damaged): computing it again"), removed and computed again, and so is the task file. So an interrupted
+or damaged run resumes where it stopped, a finished one costs the reading of its files, and a changed
+input gets a new key. The experiment's grid runs through it, and so will the
 second paper's pipeline.
 
     local stats = assert(cells.run{dir = "results/mine", compute = "mycells.lua", task = {scale = 2},
@@ -28,7 +32,11 @@ file it needs is missing) and raises on anything else.
 
 Workers. With jobs = J > 0, the pending cells of a phase are written to a phase file and J workers are
 started, each running cells.worker on it; a worker claims a cell by an exclusive create of
-DIR/claims/RUN/KEY, so a cell is computed once however the workers race, and each worker gets cores/J
+DIR/claims/KEY.0 holding its pid and host (written whole or not at all), shared by every run on the
+folder, so a cell is computed once however many workers and runs race; a worker then waits for the cells
+that others compute, and claims KEY.1 (and so on) of a cell whose owner on this machine has died. When the
+run ends the claims of the cells done are removed, and so are the phase files, logs and half-made claims
+that runs of this machine that have ended (killed, interrupted) left. Each worker gets cores/J
 OpenMP threads (OMP_NUM_THREADS, OMP_WAIT_POLICY=passive). The runner polls the results folder: progress
 goes to stderr, on a terminal one line updated in place (cells done of the phase's total, elapsed,
 remaining), otherwise a plain line every 5 seconds (quiet = true: none). jobs = 0 computes the cells in
@@ -37,16 +45,20 @@ complete.
 
 Backends. The workers are started by a backend, cells.backends[name]; the one backend now is "local":
 processes of this program on this machine, started without a shell (posix_spawn), their standard input
-/dev/null. A backend only starts, counts and stops workers (backend.start, backend.running, backend.stop);
+/dev/null, each with a report pipe (its descriptor 3) on which a failing worker writes its reason, and
+each asking to get SIGTERM when the run that started it ends (PR_SET_PDEATHSIG), so a kill -9 of the run
+leaves no worker behind. A backend only starts, counts and stops workers (backend.start, backend.running,
+backend.stop, and optionally backend.reasons);
 the workers and the runner talk through the results folder alone (the phase and task files, the claims,
 the atomic results), so a backend whose workers run elsewhere over a shared folder, such as a Slurm job
 array whose tasks run cells.worker, needs nothing more.
 
 Failures. A folder or file that cannot be made or written returns nil and a message. A worker that stops
 (killed, out of memory, or its cell function raised) leaves its cells undone: the run raises "LABEL: N of M
-cells were not computed (a worker stopped); run again to resume" with the end of the workers' logs; what
-the workers finished is kept. Ctrl-C stops the workers and raises "interrupted: LABEL: N of M cells done
-and kept; run again to resume". With jobs = 0 an error of the cell function is raised as it is.]],
+cells were not computed (a worker stopped); run again to resume" with a line "worker K: reason" from each
+worker that failed (through its report pipe, so it arrives when the logs are on a full disk) and the end
+of the workers' logs; what the workers finished is kept. Ctrl-C or SIGTERM stops the workers and raises
+"interrupted: LABEL: N of M cells done and kept; run again to resume". With jobs = 0 an error of the cell function is raised as it is.]],
   entries = {
     {name = "cells.run", usage = "cells.run{dir =, compute =, phases = {{label =, cells = {...}}, ...} [, task = {}, jobs = 2, backend = \"local\", quiet =]} -> stats | nil, message",
      text = [[
@@ -57,8 +69,10 @@ to DIR/task-HASH.lua for the workers. stats: {cells, cached, computed, time} (ce
 the run, cells computed by it, seconds). Raises on misuse (a missing option, a cell without a key), on a
 stopped worker and on Ctrl-C, as above; returns nil and a message when dir cannot be made or written, or
 when a cell function returns one (with jobs = 0).]]},
-    {name = "cells.read", usage = "cells.read(dir, key) -> value | nil",
-     text = [[The result of a cell, or nil when it has none (not computed yet, or a broken file).]]},
+    {name = "cells.read", usage = "cells.read(dir, key) -> value | nil [, problem]",
+     text = [[
+The result of a cell; nil when it has none, and with it what is wrong when its file is there but cannot
+be read or does not match its checksum or key.]]},
     {name = "cells.path", usage = "cells.path(dir, key) -> path",
      text = [[The file of a cell's result: DIR/cells/KK/KEY.lua.]]},
     {name = "cells.computer", usage = "cells.computer(compute, task) -> f | nil, message",
@@ -82,6 +96,12 @@ The local backend's workers are processes of this program (its own executable, b
     {name = "cells.backends.local.running", usage = "backend.running(handle) -> n",
      text = [[The number of the handle's workers that have not ended (the local backend reaps those that have).]]},
     {name = "cells.backends.local.stop", usage = "backend.stop(handle)",
-     text = [[Ends the handle's workers that still run (SIGTERM), and returns once none does.]]},
+     text = [[
+Ends the handle's workers that still run (SIGTERM; SIGKILL for one that has not ended 5 s later), and
+returns once none does.]]},
+    {name = "cells.backends.local.reasons", usage = "backend.reasons(handle) -> {\"worker K: reason\", ...}",
+     text = [[
+What the handle's workers that failed said on their report pipes, or how they ended ("ended by signal 9",
+"exited with status 3"). Optional in a backend.]]},
   },
 }
