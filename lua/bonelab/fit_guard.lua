@@ -1,7 +1,8 @@
 -- fit_guard: the guard of a control-mesh fit (issue 15). A fit that ends worse than its own start, or worse
 -- than the paper's steepest descent from the same start, must not pass silently: it gets a warning that names
--- the sample, which model.train and the experiment collect. Comparing with descent costs a descent fit (about
--- 15 times a least-squares fit), so mode "auto" runs it only for a suspect fit: one that ended worse than its
+-- the sample, which model.train and the experiment collect. Comparing with descent costs a descent fit (2.5
+-- times a least-squares fit on average over the pairs of scripts/bench/fit, up to 5 times), so mode "auto"
+-- runs it only for a suspect fit: one that ended worse than its
 -- start, or whose rounds ran out while it still improved (the failure of issue 15: a loss scale far below the
 -- residuals made the rounds crawl, 3% a round); mode "descent" runs it for every fit, "start" never.
 local guard = {}

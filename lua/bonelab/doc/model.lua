@@ -70,9 +70,10 @@ Options:
   fit = {...}         lat:fit's options, over model.fit_defaults
   fit_check = "auto"  the guard of the fits: a fit that ended worse than its start, or whose 95% deviation
                       is more than 1.1 times that of the paper's descent from the same start, gets a warning
-                      naming the sample (in mdl.warnings). "auto" runs the descent (about 15 times the cost
-                      of a fit, cached) only for a suspect fit: worse than its start, or still improving when
-                      its rounds ran out; "descent": for every fit; "start": never
+                      naming the sample (in mdl.warnings). "auto" runs the descent (2.5 times the cost of a
+                      fit on average, 0.6 to 5 times over the 86 pairs of scripts/bench/fit; cached) only for
+                      a suspect fit: worse than its start, or still improving when its rounds ran out;
+                      "descent": for every fit; "start": never
   cache               a model.cache, a folder name, or false (a fresh cache); default model.default_cache;
                       the alignment's transforms are kept in it too (align.dataset's cache)
   units = {...}       units by parameter name (default "deg" for names ending in _angle, else "mm")
